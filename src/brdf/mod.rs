@@ -1,0 +1,55 @@
+//! The reflection models of Blinn 1977, as small pure functions.
+//!
+//! Everything here works on the cosines and sines of the angles between the
+//! unit vectors N (surface normal), L (towards the light), E (towards the eye)
+//! and H = normalize(L + E), collected once per shading point in
+//! [`Geometry`]. Nothing in this module knows about scenes, rays or files.
+//!
+//! The renderer works in f32. Where a textbook formula loses its digits in
+//! f32 (near the peak of a very shiny highlight, cos α is within one rounding
+//! step of 1), the functions use an equivalent stable form, named in their
+//! doc comments: sin²α is taken from |N×H|², 1 − R·E from |R − E|²/2, and
+//! powers near 1 as exp(c·ln_1p(−x)).
+
+mod attenuation;
+mod blinn_phong;
+mod combine;
+mod distribution;
+mod fresnel;
+mod geometry;
+mod lambert;
+mod material;
+mod model;
+mod phong;
+mod shininess;
+mod torrance_sparrow;
+
+pub use attenuation::{attenuation, attenuation_over_n_dot_e};
+pub use blinn_phong::blinn_phong;
+pub use combine::{Shader, intensity};
+pub use distribution::{
+    Distribution, Facets, gaussian, phong_distribution, trowbridge_reitz, trowbridge_reitz_textured,
+};
+pub use fresnel::{
+    Fresnel, FresnelKind, fresnel_dielectric, fresnel_schlick, normal_incidence_reflectance,
+};
+pub use geometry::{Geometry, GeometryError};
+pub use lambert::lambert;
+pub use material::{Material, PRESETS};
+pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};
+pub use phong::phong;
+pub use shininess::{
+    C3_WITH_HALF_FALLOFF, ParameterError, Shininess, beta_from_c1, beta_from_c2, beta_from_c3,
+    c1_from_beta, c2_from_beta, c3_from_beta,
+};
+pub use torrance_sparrow::{facet_fresnel, torrance_sparrow};
+
+/// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)): exact when 1 − x rounds
+/// to 1 in f32, which `powf(1.0 - x, p)` is not (its error grows as p·ε).
+#[inline]
+pub(crate) fn pow_one_minus(x: f32, p: f32) -> f32 {
+    if x >= 1.0 {
+        return 0.0;
+    }
+    (p * (-x.max(0.0)).ln_1p()).exp()
+}

@@ -1,0 +1,39 @@
+//! The paper's "Phong": the cosine power of the angle between N and H
+//! (today "Blinn-Phong").
+//!
+//! | parameter | meaning | range |
+//! |---|---|---|
+//! | `c1` | exponent: shininess | (0, ∞), paper: 50–60 |
+
+use super::{Geometry, phong_distribution};
+
+/// s = (N·H)^c1 (Blinn 1977, eq. 3): Phong's idea with H in place of R, which
+/// is the distribution D1 on its own, without G, F or 1/(N·E). 0 when the
+/// light or the eye is below the surface.
+#[inline]
+pub fn blinn_phong(geometry: &Geometry, c1: f32) -> f32 {
+    if !geometry.lit_and_seen() {
+        return 0.0;
+    }
+    phong_distribution(geometry.n_dot_h, geometry.sin2_alpha, c1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn hand_worked_value() {
+        // L at 60°, E at 0°: H at 30°, s = cos(30°)^4 = 9/16.
+        let l = Vec3::new(60f32.to_radians().sin(), 0.0, 60f32.to_radians().cos());
+        let g = Geometry::new(Vec3::Z, l, Vec3::Z).unwrap();
+        assert!((blinn_phong(&g, 4.0) - 0.5625).abs() < 1e-6);
+    }
+
+    #[test]
+    fn light_below_the_surface_gives_nothing() {
+        let g = Geometry::new(Vec3::Z, Vec3::new(1.0, 0.0, -0.01), Vec3::Z).unwrap();
+        assert_eq!(blinn_phong(&g, 1.0), 0.0);
+    }
+}

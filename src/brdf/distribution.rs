@@ -1,0 +1,226 @@
+//! The facet distributions D of the Torrance-Sparrow model (Blinn 1977, eqs. 4–6).
+//!
+//! Each D is the fraction of facets whose normal lies along H, as a function
+//! of α, the angle between N and H, and each has its peak value 1 at α = 0
+//! (the paper's un-normalised form).
+//!
+//! | name | formula | parameter | range |
+//! |---|---|---|---|
+//! | `d1` | cos(α)^c1 (Phong) | `c1` exponent | (0, ∞) |
+//! | `d2` | exp(−(c2·α)²) (Torrance-Sparrow's Gaussian, α in radians) | `c2` | (0, ∞) |
+//! | `d3` | (c3² / (cos²α·(c3² − 1) + 1))² (Trowbridge-Reitz) | `c3` eccentricity | [1e-4, 1]: 0 shiny, 1 dull |
+//!
+//! D3 is the paper's choice and the default; D3 = π·c3²·D_GGX with the GGX
+//! roughness α_g = c3.
+
+use super::pow_one_minus;
+use super::shininess::{ParameterError, Shininess};
+use std::fmt;
+
+/// D1 = cos(α)^c1, computed as (1 − sin²α)^(c1/2) so that a large c1 does
+/// not amplify the rounding of cos α near 1. 0 for α ≥ 90°.
+#[inline]
+pub fn phong_distribution(n_dot_h: f32, sin2_alpha: f32, c1: f32) -> f32 {
+    if n_dot_h <= 0.0 {
+        return 0.0;
+    }
+    pow_one_minus(sin2_alpha, 0.5 * c1)
+}
+
+/// D2 = exp(−(c2·α)²), with α = atan2(sin α, cos α), which unlike acos(N·H)
+/// keeps its digits near α = 0. 0 for α ≥ 90°.
+#[inline]
+pub fn gaussian(n_dot_h: f32, sin2_alpha: f32, c2: f32) -> f32 {
+    if n_dot_h <= 0.0 {
+        return 0.0;
+    }
+    let alpha = sin2_alpha.sqrt().atan2(n_dot_h);
+    let c2_alpha = c2 * alpha;
+    (-c2_alpha * c2_alpha).exp()
+}
+
+/// D3 = (c3² / (cos²α·(c3² − 1) + 1))², computed with the equal denominator
+/// sin²α + c3²·cos²α, which has no cancellation at the peak of a shiny
+/// surface (nor near c3 = 1). 0 for α ≥ 90°.
+#[inline]
+pub fn trowbridge_reitz(n_dot_h: f32, sin2_alpha: f32, c3: f32) -> f32 {
+    trowbridge_reitz_textured(n_dot_h, sin2_alpha, c3, c3)
+}
+
+/// Texture-mapped D3 (Blinn 1977, Figure 8): the eccentricity c3 varies over
+/// the surface but the normalisation uses its minimum `c_min`, constant over
+/// the object: D3 = (c_min² / (sin²α + c3²·cos²α))², ≤ 1 for c3 ≥ c_min.
+#[inline]
+pub fn trowbridge_reitz_textured(n_dot_h: f32, sin2_alpha: f32, c3: f32, c_min: f32) -> f32 {
+    if n_dot_h <= 0.0 {
+        return 0.0;
+    }
+    let ratio = (c_min * c_min) / (sin2_alpha + c3 * c3 * (n_dot_h * n_dot_h));
+    ratio * ratio
+}
+
+/// Which facet distribution a Torrance-Sparrow model uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Distribution {
+    /// D1, the cosine power.
+    D1,
+    /// D2, the Gaussian.
+    D2,
+    /// D3, Trowbridge-Reitz: the paper's choice.
+    #[default]
+    D3,
+}
+
+impl Distribution {
+    /// All distributions, in the paper's order.
+    pub const ALL: [Distribution; 3] = [Distribution::D1, Distribution::D2, Distribution::D3];
+
+    /// The name used on the command line and in timelines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Distribution::D1 => "d1",
+            Distribution::D2 => "d2",
+            Distribution::D3 => "d3",
+        }
+    }
+
+    /// Parse `d1`, `d2` or `d3`.
+    pub fn from_name(name: &str) -> Option<Distribution> {
+        Distribution::ALL.into_iter().find(|d| d.name() == name)
+    }
+
+    /// This distribution with its parameter converted from `shininess`.
+    pub fn facets(self, shininess: Shininess) -> Result<Facets, ParameterError> {
+        Ok(match self {
+            Distribution::D1 => Facets::D1 {
+                c1: shininess.c1()?,
+            },
+            Distribution::D2 => Facets::D2 {
+                c2: shininess.c2()?,
+            },
+            Distribution::D3 => Facets::D3 {
+                c3: shininess.c3()?,
+            },
+        })
+    }
+}
+
+impl fmt::Display for Distribution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A facet distribution with its parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Facets {
+    /// D1 = cos(α)^c1.
+    D1 {
+        /// The exponent.
+        c1: f32,
+    },
+    /// D2 = exp(−(c2·α)²).
+    D2 {
+        /// The Gaussian's inverse width, per radian.
+        c2: f32,
+    },
+    /// D3 = (c3² / (cos²α·(c3² − 1) + 1))².
+    D3 {
+        /// The facets' eccentricity.
+        c3: f32,
+    },
+}
+
+impl Facets {
+    /// D at the angle α given by cos α = N·H and sin²α.
+    #[inline]
+    pub fn eval(self, n_dot_h: f32, sin2_alpha: f32) -> f32 {
+        match self {
+            Facets::D1 { c1 } => phong_distribution(n_dot_h, sin2_alpha, c1),
+            Facets::D2 { c2 } => gaussian(n_dot_h, sin2_alpha, c2),
+            Facets::D3 { c3 } => trowbridge_reitz(n_dot_h, sin2_alpha, c3),
+        }
+    }
+
+    /// Which distribution this is.
+    pub fn distribution(self) -> Distribution {
+        match self {
+            Facets::D1 { .. } => Distribution::D1,
+            Facets::D2 { .. } => Distribution::D2,
+            Facets::D3 { .. } => Distribution::D3,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(alpha_deg: f64) -> (f32, f32) {
+        let a = alpha_deg.to_radians();
+        (a.cos() as f32, (a.sin() * a.sin()) as f32)
+    }
+
+    #[test]
+    fn peak_is_one() {
+        for (c1, c2, c3) in [(1.0, 0.1, 1.0), (50.0, 5.0, 0.35), (1e6, 1e3, 1e-4)] {
+            assert_eq!(phong_distribution(1.0, 0.0, c1), 1.0);
+            assert_eq!(gaussian(1.0, 0.0, c2), 1.0);
+            assert_eq!(trowbridge_reitz(1.0, 0.0, c3), 1.0);
+        }
+    }
+
+    #[test]
+    fn hand_worked_values_at_30_degrees() {
+        let (cos, sin2) = at(30.0);
+        // cos(30°)^2 = 3/4.
+        assert!((phong_distribution(cos, sin2, 2.0) - 0.75).abs() < 1e-6);
+        // exp(−(c2·π/6)²) with c2 = 6/π is exp(−1).
+        let c2 = 6.0 / std::f32::consts::PI;
+        assert!((gaussian(cos, sin2, c2) - (-1f32).exp()).abs() < 1e-6);
+        // c3 = 0.5: (0.25 / (0.75·(0.25 − 1) + 1))² = (0.25/0.4375)² = 16/49.
+        assert!((trowbridge_reitz(cos, sin2, 0.5) - 16.0 / 49.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn dull_d3_is_flat_and_floors_at_c3_to_the_fourth() {
+        let (cos, sin2) = at(70.0);
+        assert!((trowbridge_reitz(cos, sin2, 1.0) - 1.0).abs() < 1e-6);
+        let (cos, sin2) = at(90.0 - 1e-4);
+        assert!((trowbridge_reitz(cos, sin2, 0.5) - 0.0625).abs() < 1e-5);
+    }
+
+    #[test]
+    fn beyond_90_degrees_is_zero() {
+        for d in [
+            phong_distribution(-0.1, 0.99, 5.0),
+            gaussian(-0.1, 0.99, 1.0),
+            trowbridge_reitz(-0.1, 0.99, 0.5),
+        ] {
+            assert_eq!(d, 0.0);
+        }
+    }
+
+    #[test]
+    fn textured_d3_is_plain_d3_when_c3_is_the_minimum_and_never_above_one() {
+        let (cos, sin2) = at(12.0);
+        assert_eq!(
+            trowbridge_reitz_textured(cos, sin2, 0.3, 0.3),
+            trowbridge_reitz(cos, sin2, 0.3)
+        );
+        for c3 in [0.3, 0.5, 0.9, 1.0] {
+            for alpha in [0.0, 1.0, 10.0, 45.0, 89.0] {
+                let (cos, sin2) = at(alpha);
+                assert!(trowbridge_reitz_textured(cos, sin2, c3, 0.3) <= 1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for d in Distribution::ALL {
+            assert_eq!(Distribution::from_name(d.name()), Some(d));
+        }
+        assert_eq!(Distribution::from_name("d4"), None);
+    }
+}

@@ -1,0 +1,185 @@
+//! The angles between N, L, E and H at one shading point.
+
+use glam::Vec3;
+use std::fmt;
+
+/// Below this |L + E|², L and E are taken as opposite and H as undefined.
+/// (|L + E|² = 2 + 2 L·E runs from 0 to 4 for unit vectors; 1e-12 is an angle
+/// of 2e-6 rad from exactly opposite.)
+const OPPOSITE_EPS: f32 = 1e-12;
+
+/// The dot products of N, L, E and H that every model needs, with the
+/// stable forms of the quantities that cancel near a highlight's peak.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// N·L: cosine of the light's incidence. Negative when the light is behind the surface.
+    pub n_dot_l: f32,
+    /// N·E: cosine of the eye's angle to the normal.
+    pub n_dot_e: f32,
+    /// N·H = cos α, α the angle of the facet normal H off N.
+    pub n_dot_h: f32,
+    /// E·H = L·H: cosine of the incidence on a facet oriented along H (the Fresnel angle).
+    pub e_dot_h: f32,
+    /// sin²α = |N×H|², exact near α = 0 where 1 − (N·H)² cancels.
+    pub sin2_alpha: f32,
+    /// R·E, R = 2(N·L)N − L the mirror direction of L (Phong 1975).
+    pub r_dot_e: f32,
+    /// 1 − R·E = |R − E|²/2, exact near the mirror direction.
+    pub one_minus_r_dot_e: f32,
+    /// L + E is (nearly) zero: H is undefined and no specular term exists.
+    pub opposite: bool,
+}
+
+/// Why a set of vectors has no geometry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GeometryError {
+    /// The named vector has zero length, or a NaN or infinite component.
+    Degenerate(&'static str),
+}
+
+impl fmt::Display for GeometryError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GeometryError::Degenerate(name) => {
+                write!(f, "the {name} vector must be finite and of non-zero length")
+            }
+        }
+    }
+}
+
+impl std::error::Error for GeometryError {}
+
+fn unit(v: Vec3, name: &'static str) -> Result<Vec3, GeometryError> {
+    let length = v.length();
+    if v.is_finite() && length.is_finite() && length > 0.0 {
+        Ok(v / length)
+    } else {
+        Err(GeometryError::Degenerate(name))
+    }
+}
+
+impl Geometry {
+    /// The geometry of N, L and E given in any length (they are normalised here).
+    pub fn new(normal: Vec3, light: Vec3, eye: Vec3) -> Result<Geometry, GeometryError> {
+        let n = unit(normal, "normal")?;
+        let l = unit(light, "light")?;
+        let e = unit(eye, "eye")?;
+        Ok(Geometry::from_unit(n, l, e, l + e))
+    }
+
+    /// The geometry of unit N, L and E, with `l_plus_e` = L + E passed in so that a
+    /// renderer whose L and E are constant over a frame computes it once.
+    #[inline]
+    pub fn from_unit(n: Vec3, l: Vec3, e: Vec3, l_plus_e: Vec3) -> Geometry {
+        let n_dot_l = n.dot(l);
+        let n_dot_e = n.dot(e);
+        let l_plus_e_length2 = l_plus_e.length_squared();
+        // R = 2(N·L)N − L; 1 − R·E = |R − E|²/2 for unit R and E.
+        let r = 2.0 * n_dot_l * n - l;
+        let one_minus_r_dot_e = 0.5 * (r - e).length_squared();
+        if l_plus_e_length2 < OPPOSITE_EPS {
+            // H is undefined. Any N sees at most one of L and E above its
+            // surface (to within 2e-6 rad), so there is no highlight: the
+            // models return s = 0 for `opposite`.
+            return Geometry {
+                n_dot_l,
+                n_dot_e,
+                n_dot_h: 0.0,
+                e_dot_h: 0.0,
+                sin2_alpha: 1.0,
+                r_dot_e: 1.0 - one_minus_r_dot_e,
+                one_minus_r_dot_e,
+                opposite: true,
+            };
+        }
+        let l_plus_e_length = l_plus_e_length2.sqrt();
+        let h = l_plus_e / l_plus_e_length;
+        Geometry {
+            n_dot_l,
+            n_dot_e,
+            n_dot_h: n.dot(h),
+            // E·H = E·(L + E)/|L + E| = (1 + L·E)/|L + E| = |L + E|/2.
+            e_dot_h: 0.5 * l_plus_e_length,
+            sin2_alpha: n.cross(h).length_squared().min(1.0),
+            r_dot_e: 1.0 - one_minus_r_dot_e,
+            one_minus_r_dot_e,
+            opposite: false,
+        }
+    }
+
+    /// Both the light and the eye are above the surface, so a highlight can exist.
+    #[inline]
+    pub fn lit_and_seen(&self) -> bool {
+        self.n_dot_l > 0.0 && self.n_dot_e > 0.0 && !self.opposite
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_incidence_has_h_along_n() {
+        let g = Geometry::new(Vec3::Z, Vec3::Z, Vec3::Z).unwrap();
+        assert_eq!(
+            (g.n_dot_l, g.n_dot_e, g.n_dot_h, g.e_dot_h),
+            (1.0, 1.0, 1.0, 1.0)
+        );
+        assert_eq!(g.sin2_alpha, 0.0);
+        assert_eq!(g.one_minus_r_dot_e, 0.0);
+    }
+
+    #[test]
+    fn hand_worked_45_degree_case() {
+        // L at 60° from N in the xz plane, E along N: H is at 30°.
+        let l = Vec3::new(60f32.to_radians().sin(), 0.0, 60f32.to_radians().cos());
+        let g = Geometry::new(Vec3::Z, l, Vec3::Z).unwrap();
+        assert!((g.n_dot_h - 30f32.to_radians().cos()).abs() < 1e-6);
+        assert!((g.e_dot_h - 30f32.to_radians().cos()).abs() < 1e-6);
+        assert!((g.sin2_alpha - 0.25).abs() < 1e-6);
+        // R is at −60°, so R·E = cos 60° = 0.5.
+        assert!((g.r_dot_e - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn lengths_do_not_matter() {
+        let a = Geometry::new(
+            Vec3::new(0.0, 0.0, 3.0),
+            Vec3::new(1.0, 0.0, 1.0),
+            Vec3::Z * 7.0,
+        );
+        let b = Geometry::new(Vec3::Z, Vec3::new(1.0, 0.0, 1.0).normalize(), Vec3::Z);
+        let (a, b) = (a.unwrap(), b.unwrap());
+        assert!((a.n_dot_h - b.n_dot_h).abs() < 1e-7 && (a.e_dot_h - b.e_dot_h).abs() < 1e-7);
+    }
+
+    #[test]
+    fn zero_and_nan_vectors_are_errors() {
+        assert_eq!(
+            Geometry::new(Vec3::ZERO, Vec3::Z, Vec3::Z),
+            Err(GeometryError::Degenerate("normal"))
+        );
+        assert_eq!(
+            Geometry::new(Vec3::Z, Vec3::splat(f32::NAN), Vec3::Z),
+            Err(GeometryError::Degenerate("light"))
+        );
+        assert_eq!(
+            Geometry::new(Vec3::Z, Vec3::Z, Vec3::new(f32::INFINITY, 0.0, 0.0)),
+            Err(GeometryError::Degenerate("eye"))
+        );
+    }
+
+    #[test]
+    fn opposite_light_and_eye_are_flagged() {
+        let g = Geometry::new(Vec3::Z, Vec3::X, -Vec3::X).unwrap();
+        assert!(g.opposite && !g.lit_and_seen());
+        let near = Geometry::new(
+            Vec3::Z,
+            Vec3::new(1.0, 0.0, 1e-3),
+            Vec3::new(-1.0, 0.0, 1e-3),
+        )
+        .unwrap();
+        assert!(!near.opposite && near.lit_and_seen());
+        assert!(near.n_dot_h > 0.999 && near.e_dot_h < 2e-3);
+    }
+}

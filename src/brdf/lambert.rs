@@ -1,0 +1,21 @@
+//! Lambert's law: the diffuse term.
+
+/// d = max(0, N·L): a perfect diffuser reflects in proportion to the cosine of
+/// the light's incidence (Blinn 1977, eq. 1); a light behind the surface gives 0.
+#[inline]
+pub fn lambert(n_dot_l: f32) -> f32 {
+    n_dot_l.max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cosine_law_and_cut_off() {
+        assert_eq!(lambert(1.0), 1.0);
+        assert!((lambert(60f32.to_radians().cos()) - 0.5).abs() < 1e-7);
+        assert_eq!(lambert(-0.3), 0.0);
+        assert_eq!(lambert(0.0), 0.0);
+    }
+}

@@ -1,0 +1,236 @@
+//! The models by name, and a model resolved for one material's parameters.
+
+use super::torrance_sparrow::facet_fresnel;
+use super::{
+    Distribution, Facets, Fresnel, FresnelKind, Geometry, Material, ParameterError, attenuation,
+    blinn_phong, phong, torrance_sparrow,
+};
+use std::fmt;
+
+/// The four reflection models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// Ambient and diffuse only: i = pa + pd·max(0, N·L).
+    Lambert,
+    /// Phong 1975: s = max(0, R·E)^c1.
+    Phong,
+    /// The paper's "Phong": s = (N·H)^c1.
+    BlinnPhong,
+    /// Torrance-Sparrow: s = D·G·F/(N·E).
+    TorranceSparrow,
+}
+
+impl ModelKind {
+    /// All models, in the paper's order.
+    pub const ALL: [ModelKind; 4] = [
+        ModelKind::Lambert,
+        ModelKind::Phong,
+        ModelKind::BlinnPhong,
+        ModelKind::TorranceSparrow,
+    ];
+
+    /// The name used on the command line, in timelines and in EXR layers.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Lambert => "lambert",
+            ModelKind::Phong => "phong",
+            ModelKind::BlinnPhong => "blinn-phong",
+            ModelKind::TorranceSparrow => "torrance-sparrow",
+        }
+    }
+
+    /// Parse a model name.
+    pub fn from_name(name: &str) -> Option<ModelKind> {
+        ModelKind::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// A model with its choices (the distribution and Fresnel term only matter
+/// for Torrance-Sparrow).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ModelSpec {
+    /// Which model.
+    pub kind: ModelKind,
+    /// Torrance-Sparrow's facet distribution.
+    pub distribution: Distribution,
+    /// Torrance-Sparrow's Fresnel term.
+    pub fresnel: FresnelKind,
+}
+
+impl ModelSpec {
+    /// The model with the paper's choices (D3, exact Fresnel).
+    pub fn new(kind: ModelKind) -> ModelSpec {
+        ModelSpec {
+            kind,
+            distribution: Distribution::D3,
+            fresnel: FresnelKind::Exact,
+        }
+    }
+
+    /// A name unique to these choices: the model's name, followed by the
+    /// distribution and Fresnel term where they are not the paper's
+    /// (`torrance-sparrow`, `torrance-sparrow-d1-schlick`).
+    pub fn label(&self) -> String {
+        let mut label = self.kind.name().to_string();
+        if self.kind == ModelKind::TorranceSparrow {
+            if self.distribution != Distribution::D3 {
+                label = format!("{label}-{}", self.distribution);
+            }
+            if self.fresnel != FresnelKind::Exact {
+                label = format!("{label}-{}", self.fresnel);
+            }
+        }
+        label
+    }
+
+    /// The specular lobe of this model for `material`'s shininess and index.
+    pub fn lobe(&self, material: &Material) -> Result<SpecularLobe, ParameterError> {
+        let shininess = material.shininess;
+        Ok(match self.kind {
+            ModelKind::Lambert => SpecularLobe::None,
+            ModelKind::Phong => SpecularLobe::Phong {
+                c1: shininess.phong_c1()?,
+            },
+            ModelKind::BlinnPhong => SpecularLobe::BlinnPhong {
+                c1: shininess.c1()?,
+            },
+            ModelKind::TorranceSparrow => SpecularLobe::TorranceSparrow {
+                facets: self.distribution.facets(shininess)?,
+                fresnel: self.fresnel.with_ior(material.ior),
+            },
+        })
+    }
+}
+
+impl fmt::Display for ModelSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.label())
+    }
+}
+
+/// A model's specular term with its parameters resolved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SpecularLobe {
+    /// No specular term (Lambert).
+    None,
+    /// Phong's (R·E)^c1.
+    Phong {
+        /// Exponent (half falloff 2β).
+        c1: f32,
+    },
+    /// The paper's (N·H)^c1.
+    BlinnPhong {
+        /// Exponent (half falloff β).
+        c1: f32,
+    },
+    /// D·G·F/(N·E).
+    TorranceSparrow {
+        /// The distribution D with its parameter.
+        facets: Facets,
+        /// The Fresnel term F.
+        fresnel: Fresnel,
+    },
+}
+
+/// The specular term s and, for Torrance-Sparrow, its factors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpecularTerms {
+    /// The specular term s.
+    pub s: f32,
+    /// The facet distribution D (Torrance-Sparrow only).
+    pub d: Option<f32>,
+    /// The attenuation G (Torrance-Sparrow only).
+    pub g: Option<f32>,
+    /// The Fresnel term F (Torrance-Sparrow only).
+    pub f: Option<f32>,
+}
+
+impl SpecularLobe {
+    /// F at this geometry: 1 for the models without one. With light and eye
+    /// at infinity it is the same for every pixel of a frame, so a renderer
+    /// computes it once and passes it to [`SpecularLobe::specular`].
+    #[inline]
+    pub fn fresnel(&self, geometry: &Geometry) -> f32 {
+        match *self {
+            SpecularLobe::TorranceSparrow { fresnel, .. } => facet_fresnel(geometry, fresnel),
+            _ => 1.0,
+        }
+    }
+
+    /// The specular term s, given F from [`SpecularLobe::fresnel`].
+    #[inline]
+    pub fn specular(&self, geometry: &Geometry, fresnel: f32) -> f32 {
+        match *self {
+            SpecularLobe::None => 0.0,
+            SpecularLobe::Phong { c1 } => phong(geometry, c1),
+            SpecularLobe::BlinnPhong { c1 } => blinn_phong(geometry, c1),
+            SpecularLobe::TorranceSparrow { facets, .. } => {
+                torrance_sparrow(geometry, facets, fresnel)
+            }
+        }
+    }
+
+    /// s with its factors D, G and F, for inspection (`hilight eval`).
+    pub fn eval(&self, geometry: &Geometry) -> SpecularTerms {
+        let fresnel = self.fresnel(geometry);
+        let s = self.specular(geometry, fresnel);
+        match *self {
+            SpecularLobe::TorranceSparrow { facets, .. } => {
+                let g = geometry;
+                SpecularTerms {
+                    s,
+                    d: Some(facets.eval(g.n_dot_h, g.sin2_alpha)),
+                    g: Some(attenuation(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h)),
+                    f: Some(fresnel),
+                }
+            }
+            _ => SpecularTerms {
+                s,
+                d: None,
+                g: None,
+                f: None,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for kind in ModelKind::ALL {
+            assert_eq!(ModelKind::from_name(kind.name()), Some(kind));
+        }
+        assert_eq!(ModelKind::from_name("cook-torrance"), None);
+    }
+
+    #[test]
+    fn labels_name_only_non_default_choices() {
+        let mut spec = ModelSpec::new(ModelKind::TorranceSparrow);
+        assert_eq!(spec.label(), "torrance-sparrow");
+        spec.distribution = Distribution::D1;
+        spec.fresnel = FresnelKind::Schlick;
+        assert_eq!(spec.label(), "torrance-sparrow-d1-schlick");
+        let phong = ModelSpec {
+            distribution: Distribution::D2,
+            ..ModelSpec::new(ModelKind::Phong)
+        };
+        assert_eq!(phong.label(), "phong");
+    }
+
+    #[test]
+    fn equal_beta_gives_equal_highlight_size() {
+        // At α = β every N·H model is at half its peak.
+        let aluminum = Material::preset("aluminum").unwrap();
+        let beta = aluminum.shininess.beta().unwrap();
+        let h = glam::Vec3::new(beta.sin(), 0.0, beta.cos());
+        let geometry = Geometry::new(glam::Vec3::Z, h, h).unwrap();
+        for distribution in Distribution::ALL {
+            let facets = distribution.facets(aluminum.shininess).unwrap();
+            let d = facets.eval(geometry.n_dot_h, geometry.sin2_alpha);
+            assert!((d - 0.5).abs() < 1e-5, "{distribution}: {d}");
+        }
+    }
+}
