@@ -1,0 +1,182 @@
+//! The validated, immutable scene: what a timeline describes, with every
+//! default filled in and every value checked.
+//!
+//! The timeline format itself (the JSON keys) is documented in `raw.rs` and
+//! in the README; `validate.rs` turns the raw form into these types.
+
+use crate::brdf::{Material, ModelSpec};
+use crate::trace::shapes::Shape;
+use glam::Vec3;
+use std::path::PathBuf;
+
+/// A whole timeline, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The sequence's name, used in file names.
+    pub name: String,
+    /// Number of frames; frames are numbered 1..=frames.
+    pub frames: u32,
+    /// Frames per second of the movies.
+    pub fps: f32,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel (stratified; 1 = the pixel centre).
+    pub samples: u32,
+    /// Seed of the sample positions.
+    pub seed: u64,
+    /// Whether the seed changes every frame (moving noise) or not (static noise).
+    pub seed_per_frame: bool,
+    /// The camera.
+    pub camera: Camera,
+    /// The objects.
+    pub objects: Vec<Object>,
+    /// The lights.
+    pub lights: Vec<Light>,
+    /// The models to render, in order; their labels are unique.
+    pub models: Vec<ModelSpec>,
+    /// Where and how frames are written.
+    pub output: Output,
+}
+
+/// The camera's projection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    /// The paper's eye at infinity: parallel rays, the same E for every pixel.
+    Orthographic {
+        /// Height of the view in world units.
+        height: f32,
+    },
+    /// A pinhole camera.
+    Perspective {
+        /// Vertical field of view in degrees.
+        fov_deg: f32,
+    },
+}
+
+/// A camera looking from `eye` at `target`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// Orthographic or perspective.
+    pub projection: Projection,
+    /// The eye position.
+    pub eye: Vec3,
+    /// The point looked at.
+    pub target: Vec3,
+    /// The up direction (not parallel to the view).
+    pub up: Vec3,
+}
+
+/// The camera basis: forward f, right r and up u.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Basis {
+    /// f = normalize(target − eye).
+    pub forward: Vec3,
+    /// r = normalize(f × up).
+    pub right: Vec3,
+    /// u = r × f.
+    pub up: Vec3,
+}
+
+impl Camera {
+    /// f = normalize(target − eye), r = normalize(f × up), u = r × f.
+    pub fn basis(&self) -> Basis {
+        let forward = (self.target - self.eye).normalize();
+        let right = forward.cross(self.up).normalize();
+        Basis { forward, right, up: right.cross(forward) }
+    }
+}
+
+/// An object: a shape with a material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// The geometry.
+    pub shape: Shape,
+    /// The surface; its `pa` is the timeline's `ambient` unless it set its own.
+    pub material: Material,
+}
+
+/// How a light is placed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// At infinity (the paper's case): L is the same at every point.
+    Directional,
+    /// At `distance` from the camera's target along the keyed direction, with
+    /// an inverse-square falloff normalised to `intensity` at the target.
+    Point {
+        /// Distance from the camera target, world units.
+        distance: f32,
+    },
+}
+
+/// A light whose direction is keyed over the frames.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    /// Directional or point.
+    pub kind: LightKind,
+    /// Scales the diffuse and specular parts.
+    pub intensity: f32,
+    /// Colour, multiplied by `intensity`.
+    pub color: Vec3,
+    /// The keyed direction towards the light.
+    pub track: DirectionTrack,
+}
+
+/// A key of a light's direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DirectionKey {
+    /// Angles in radians relative to the camera: azimuth 0 from the viewer,
+    /// π/2 from the camera's right; elevation up from the horizontal plane.
+    Angles {
+        /// Azimuth, radians.
+        azimuth: f32,
+        /// Elevation, radians.
+        elevation: f32,
+    },
+    /// A unit world-space vector towards the light.
+    Vector(Vec3),
+}
+
+/// How values between keys are found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Straight lines (in the angles, for angle keys).
+    Linear,
+    /// Ease in and out (smoothstep), in the angles.
+    Smooth,
+    /// Spherical linear interpolation of the direction vectors.
+    Slerp,
+}
+
+/// Keys at frames (1-based, strictly increasing), all of one kind, and how
+/// to interpolate between them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DirectionTrack {
+    /// (frame, key), frames strictly increasing.
+    pub keys: Vec<(f32, DirectionKey)>,
+    /// The interpolation.
+    pub interpolation: Interpolation,
+}
+
+/// EXR sample precision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExrPrecision {
+    /// 16-bit half floats (saturate at 65504).
+    Half,
+    /// 32-bit floats.
+    Float,
+}
+
+/// Where and how frames are written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    /// The output directory.
+    pub dir: PathBuf,
+    /// EXR frames, and their precision, or none.
+    pub exr: Option<ExrPrecision>,
+    /// PNG frames.
+    pub png: bool,
+    /// Exposure in stops applied to PNG frames.
+    pub exposure: f32,
+}
