@@ -1,8 +1,31 @@
 //! The validated, immutable scene: what a timeline describes, with every
 //! default filled in and every value checked.
 //!
-//! The timeline format itself (the JSON keys) is documented in `raw.rs` and
-//! in the README; `validate.rs` turns the raw form into these types.
+//! The timeline format itself (the JSON keys) is documented in [`raw`] and
+//! in the README; `validate.rs` turns the raw form into these types, with
+//! errors that name the JSON path of the offending value ([`TimelineError`]).
+//!
+//! ```no_run
+//! let scene = hilight::scene::load(std::path::Path::new("sequences/default.json"))?;
+//! println!("{}", scene.summary());
+//! # Ok::<(), hilight::scene::TimelineError>(())
+//! ```
+
+mod error;
+mod load;
+pub mod raw;
+pub mod resolved;
+mod summary;
+pub mod track;
+pub mod validate;
+
+pub use error::TimelineError;
+pub use load::{load, parse, parse_raw};
+pub use summary::{EDGE_LIT_DEG, FRONT_LIT_DEG};
+
+/// The default sequence, built into the binary: `hilight` with no arguments
+/// renders it.
+pub const DEFAULT_TIMELINE: &str = include_str!("../../sequences/default.json");
 
 use crate::brdf::{Material, ModelSpec};
 use crate::trace::shapes::Shape;
@@ -84,7 +107,11 @@ impl Camera {
     pub fn basis(&self) -> Basis {
         let forward = (self.target - self.eye).normalize();
         let right = forward.cross(self.up).normalize();
-        Basis { forward, right, up: right.cross(forward) }
+        Basis {
+            forward,
+            right,
+            up: right.cross(forward),
+        }
     }
 }
 

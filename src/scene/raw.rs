@@ -1,0 +1,381 @@
+//! The timeline as written: serde structs that mirror the JSON exactly.
+//!
+//! Nothing here checks a value or fills a default (`validate.rs` does); every
+//! struct rejects keys it does not know. Keys that depend on a `type` (a
+//! sphere's `radius`, a plane's `normal`) are all optional here, so that
+//! validation can say which key belongs to which type.
+//!
+//! # The timeline format
+//!
+//! A timeline is one JSON object. Angles are in degrees, frames are numbered
+//! from 1, vectors are `[x, y, z]` arrays and colours `[r, g, b]` (linear).
+//!
+//! ```json
+//! {
+//!   "name": "orbit", "frames": 48, "fps": 24, "resolution": [512, 512],
+//!   "samples": 1, "ambient": 0.05,
+//!   "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2.5},
+//!   "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "aluminum"}],
+//!   "lights": [{"type": "directional",
+//!               "keys": [{"frame": 1, "azimuth": 0}, {"frame": 48, "azimuth": 360}]}],
+//!   "models": ["lambert", "phong", "blinn-phong",
+//!              {"model": "torrance-sparrow", "distribution": "d3", "fresnel": "exact"}],
+//!   "output": {"dir": "out/orbit", "exr": "half", "png": true}
+//! }
+//! ```
+//!
+//! ## Top level
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `name` | string | the sequence's name, used in file names | letters, digits, `-`, `_`, `.`; not starting with `.` | required |
+//! | `frames` | integer | number of frames, numbered 1..=frames | 1..=100000 | required |
+//! | `fps` | number | frames per second of the movies | > 0 | 24 |
+//! | `resolution` | [w, h] | image size in pixels | each 1..=8192 | [512, 512] |
+//! | `samples` | integer | samples per pixel, stratified (1 = pixel centre) | 1..=1024 | 1 |
+//! | `seed` | integer | seed of the sample positions | 0..=2⁶⁴−1 | 0 |
+//! | `seed_per_frame` | bool | change the seed every frame (moving noise) | | false |
+//! | `ambient` | number | the `pa` of every material that does not set its own | ≥ 0 | 0 |
+//! | `camera` | object | see Camera | | orthographic, eye [0, 0, 5] |
+//! | `objects` | array | see Objects | at least 1 | required |
+//! | `lights` | array | see Lights | at least 1 | required |
+//! | `models` | array | see Models; labels must be unique | at least 1 | the four models |
+//! | `output` | object | see Output | | see Output |
+//!
+//! ## Camera
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `type` | string | `orthographic` (the paper's eye at infinity) or `perspective` | | `orthographic` |
+//! | `eye` | vector | the eye position | ≠ `target` | [0, 0, 5] |
+//! | `target` | vector | the point looked at | | [0, 0, 0] |
+//! | `up` | vector | the up direction | not parallel to `target − eye` | [0, 1, 0] |
+//! | `height` | number | orthographic only: height of the view, world units | > 0 | 2.5 |
+//! | `fov_deg` | number | perspective only: vertical field of view, degrees | (0, 180) | 40 |
+//!
+//! ## Objects
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `type` | string | `sphere`, `plane` or `torus` | | required |
+//! | `center` | vector | sphere, torus: the centre | | required |
+//! | `radius` | number | sphere: the radius | > 0 | required |
+//! | `point` | vector | plane: a point on the plane | | required |
+//! | `normal` | vector | plane: the normal (normalised here) | non-zero | required |
+//! | `axis` | vector | torus: the axis of revolution (normalised here) | non-zero | required |
+//! | `major_radius` | number | torus: centre to tube centre | > 0 | required |
+//! | `minor_radius` | number | torus: tube radius | > 0 | required |
+//! | `material` | string or object | a preset name (`aluminum`, `mgo`) or a Material object | | required |
+//!
+//! ## Material (object form)
+//!
+//! Without `preset`, the keys not given are those of a plain white dielectric:
+//! pd 1, ps 0, ior 1.5, beta 10°.
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `preset` | string | start from `aluminum` or `mgo` (Blinn 1977, Figure 7) | | none |
+//! | `pa` | number | ambient proportion | ≥ 0 | the timeline's `ambient` |
+//! | `pd` | number | diffuse proportion | ≥ 0 | preset's, or 1 |
+//! | `ps` | number | specular proportion | ≥ 0 | preset's, or 0 |
+//! | `ior` | number | index of refraction n | 1..=1e6 | preset's, or 1.5 |
+//! | `c1` | number | shininess as the D1 / Phong exponent | (0, 1e9] | |
+//! | `c2` | number | shininess as the D2 Gaussian's c2, per radian | (0, 1e9] | |
+//! | `c3` | number | shininess as the D3 eccentricity | [1e-4, 1] | |
+//! | `beta` | number | shininess as the half-falloff angle, degrees | (0, 90) | preset's, or 10 |
+//! | `color` | colour | scales the ambient and diffuse parts | each ≥ 0 | [1, 1, 1] |
+//! | `specular_color` | colour | scales the specular part | each ≥ 0 | [1, 1, 1] |
+//!
+//! At most one of `c1`, `c2`, `c3`, `beta` may be given. Every model of the
+//! timeline must be able to use the shininess: c3 ≥ 0.841 has no half-falloff
+//! angle, so only Lambert and Torrance-Sparrow with D3 accept it, and Phong
+//! needs beta < 45°.
+//!
+//! ## Lights
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `type` | string | `directional` (at infinity) or `point` | | `directional` |
+//! | `distance` | number | point only: distance from the camera target | > 0 | 10 |
+//! | `intensity` | number | scales the diffuse and specular parts | ≥ 0 | 1 |
+//! | `color` | colour | the light's colour | each ≥ 0 | [1, 1, 1] |
+//! | `keys` | array | the direction towards the light at some frames; see Keys | at least 1 | required |
+//! | `interpolate` | string | `linear` or `smooth` (in the angles) or `slerp` (of the vectors) | | `linear` for angle keys, `slerp` for direction keys |
+//!
+//! ## Keys
+//!
+//! Either angles relative to the camera (azimuth 0 = from the viewer, 90 = from
+//! the camera's right, 180 = from behind the object; elevation up from the
+//! camera's horizontal plane), or a world-space `direction`; all keys of a
+//! light are of one kind. Before the first key the light holds the first
+//! key's direction, after the last the last's. Angle keys are interpolated in
+//! the angles, so azimuth 0 to 360 is a full orbit. Direction keys are
+//! interpolated with `slerp` only. With `slerp`, consecutive keys must not be
+//! opposite directions.
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `frame` | number | the frame of this key | 1..=frames, strictly increasing | required |
+//! | `azimuth` | number | degrees, around the camera's up axis | any | required for angle keys |
+//! | `elevation` | number | degrees | −90..=90 | 0 |
+//! | `direction` | vector | towards the light (normalised here) | non-zero | |
+//!
+//! ## Models
+//!
+//! Each entry is a model name (`lambert`, `phong`, `blinn-phong`,
+//! `torrance-sparrow`) or an object:
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `model` | string | the model's name | | required |
+//! | `distribution` | string | torrance-sparrow only: `d1`, `d2` or `d3` | | `d3` |
+//! | `fresnel` | string | torrance-sparrow only: `exact`, `schlick` or `one` | | `exact` |
+//!
+//! ## Output
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `dir` | string | the output directory | | `out/NAME` |
+//! | `exr` | string or bool | EXR frames: `"half"`, `"float"`, or `false` for none (`true` = `"half"`) | | `"half"` |
+//! | `png` | bool | PNG frames | not `false` together with `exr: false` | true |
+//! | `exposure` | number | exposure of the PNG frames, stops | | 0 |
+
+use serde::Deserialize;
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use std::fmt;
+use std::marker::PhantomData;
+
+/// A vector or colour as written: `[x, y, z]`.
+pub type RawVec3 = [f32; 3];
+
+/// The whole timeline.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTimeline {
+    /// `name`.
+    pub name: String,
+    /// `frames`.
+    pub frames: u32,
+    /// `fps`.
+    pub fps: Option<f32>,
+    /// `resolution`: [width, height].
+    pub resolution: Option<[u32; 2]>,
+    /// `samples`.
+    pub samples: Option<u32>,
+    /// `seed`.
+    pub seed: Option<u64>,
+    /// `seed_per_frame`.
+    pub seed_per_frame: Option<bool>,
+    /// `ambient`.
+    pub ambient: Option<f32>,
+    /// `camera`.
+    pub camera: Option<RawCamera>,
+    /// `objects`.
+    pub objects: Vec<RawObject>,
+    /// `lights`.
+    pub lights: Vec<RawLight>,
+    /// `models`.
+    pub models: Option<Vec<NameOr<RawModel>>>,
+    /// `output`.
+    pub output: Option<RawOutput>,
+}
+
+/// `camera`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCamera {
+    /// `type`.
+    #[serde(rename = "type")]
+    pub kind: Option<String>,
+    /// `eye`.
+    pub eye: Option<RawVec3>,
+    /// `target`.
+    pub target: Option<RawVec3>,
+    /// `up`.
+    pub up: Option<RawVec3>,
+    /// `height` (orthographic).
+    pub height: Option<f32>,
+    /// `fov_deg` (perspective).
+    pub fov_deg: Option<f32>,
+}
+
+/// An entry of `objects`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawObject {
+    /// `type`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// `center` (sphere, torus).
+    pub center: Option<RawVec3>,
+    /// `radius` (sphere).
+    pub radius: Option<f32>,
+    /// `point` (plane).
+    pub point: Option<RawVec3>,
+    /// `normal` (plane).
+    pub normal: Option<RawVec3>,
+    /// `axis` (torus).
+    pub axis: Option<RawVec3>,
+    /// `major_radius` (torus).
+    pub major_radius: Option<f32>,
+    /// `minor_radius` (torus).
+    pub minor_radius: Option<f32>,
+    /// `material`.
+    pub material: Option<NameOr<RawMaterial>>,
+}
+
+/// The object form of a material.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMaterial {
+    /// `preset`.
+    pub preset: Option<String>,
+    /// `pa`.
+    pub pa: Option<f32>,
+    /// `pd`.
+    pub pd: Option<f32>,
+    /// `ps`.
+    pub ps: Option<f32>,
+    /// `ior`.
+    pub ior: Option<f32>,
+    /// `c1`.
+    pub c1: Option<f32>,
+    /// `c2`.
+    pub c2: Option<f32>,
+    /// `c3`.
+    pub c3: Option<f32>,
+    /// `beta`, degrees.
+    pub beta: Option<f32>,
+    /// `color`.
+    pub color: Option<RawVec3>,
+    /// `specular_color`.
+    pub specular_color: Option<RawVec3>,
+}
+
+/// An entry of `lights`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLight {
+    /// `type`.
+    #[serde(rename = "type")]
+    pub kind: Option<String>,
+    /// `distance` (point).
+    pub distance: Option<f32>,
+    /// `intensity`.
+    pub intensity: Option<f32>,
+    /// `color`.
+    pub color: Option<RawVec3>,
+    /// `keys`.
+    pub keys: Vec<RawKey>,
+    /// `interpolate`.
+    pub interpolate: Option<String>,
+}
+
+/// An entry of a light's `keys`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawKey {
+    /// `frame`.
+    pub frame: f32,
+    /// `azimuth`, degrees.
+    pub azimuth: Option<f32>,
+    /// `elevation`, degrees.
+    pub elevation: Option<f32>,
+    /// `direction`.
+    pub direction: Option<RawVec3>,
+}
+
+/// The object form of a `models` entry.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawModel {
+    /// `model`.
+    pub model: String,
+    /// `distribution`.
+    pub distribution: Option<String>,
+    /// `fresnel`.
+    pub fresnel: Option<String>,
+}
+
+/// `output`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutput {
+    /// `dir`.
+    pub dir: Option<String>,
+    /// `exr`.
+    pub exr: Option<RawExr>,
+    /// `png`.
+    pub png: Option<bool>,
+    /// `exposure`, stops.
+    pub exposure: Option<f32>,
+}
+
+/// `exr`: a precision name or a boolean.
+#[derive(Debug, PartialEq)]
+pub enum RawExr {
+    /// `"half"`, `"float"` or another string.
+    Precision(String),
+    /// `true` or `false`.
+    Flag(bool),
+}
+
+/// A value written either as a name (a string) or as an object `T`.
+#[derive(Debug)]
+pub enum NameOr<T> {
+    /// The string form.
+    Name(String),
+    /// The object form.
+    Fields(T),
+}
+
+/// Visits a string or a map; the map is handed on as it is, so that the
+/// path of an error inside it is still tracked.
+struct NameOrVisitor<T>(PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> Visitor<'de> for NameOrVisitor<T> {
+    type Value = NameOr<T>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a name (string) or an object")
+    }
+
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<Self::Value, E> {
+        Ok(NameOr::Name(name.to_owned()))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+        T::deserialize(de::value::MapAccessDeserializer::new(map)).map(NameOr::Fields)
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for NameOr<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(NameOrVisitor(PhantomData))
+    }
+}
+
+/// Visits a string or a boolean.
+struct ExrVisitor;
+
+impl Visitor<'_> for ExrVisitor {
+    type Value = RawExr;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("\"half\", \"float\" or false")
+    }
+
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<Self::Value, E> {
+        Ok(RawExr::Precision(name.to_owned()))
+    }
+
+    fn visit_bool<E: de::Error>(self, flag: bool) -> Result<Self::Value, E> {
+        Ok(RawExr::Flag(flag))
+    }
+}
+
+impl<'de> Deserialize<'de> for RawExr {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(ExrVisitor)
+    }
+}

@@ -1,0 +1,178 @@
+//! The timeline as resolved: every default filled in, materials written out
+//! in full, angles back in degrees. It parses back to an equal [`Scene`].
+
+use super::{
+    Camera, DirectionKey, ExrPrecision, Interpolation, Light, LightKind, Object, Output,
+    Projection, Scene,
+};
+use crate::brdf::{Material, ModelKind, ModelSpec, Shininess};
+use crate::trace::shapes::Shape;
+use glam::Vec3;
+use serde_json::{Value, json};
+
+impl Scene {
+    /// The timeline with every default filled in, for the manifest: every
+    /// material written out in full (its `pa` included, so `ambient` is 0),
+    /// every model as an object, angles in degrees. Numbers are written so
+    /// that they read back to the same f32: the result parses back to an
+    /// equal [`Scene`].
+    pub fn resolved_json(&self) -> Value {
+        json!({
+            "name": self.name,
+            "frames": self.frames,
+            "fps": number(self.fps),
+            "resolution": [self.width, self.height],
+            "samples": self.samples,
+            "seed": self.seed,
+            "seed_per_frame": self.seed_per_frame,
+            "ambient": 0,
+            "camera": camera(&self.camera),
+            "objects": self.objects.iter().map(object).collect::<Vec<_>>(),
+            "lights": self.lights.iter().map(light).collect::<Vec<_>>(),
+            "models": self.models.iter().map(model).collect::<Vec<_>>(),
+            "output": output(&self.output),
+        })
+    }
+}
+
+/// An f32 as a JSON number: its shortest decimal (0.05, not 0.05000000074505806), unless
+/// that decimal would not read back to the same f32.
+pub fn number(value: f32) -> Value {
+    let shortest = value.to_string().parse::<f64>().unwrap_or(f64::from(value));
+    let exact = if shortest as f32 == value {
+        shortest
+    } else {
+        f64::from(value)
+    };
+    json!(exact)
+}
+
+/// A vector as a JSON array of [`number`]s.
+pub fn vector(v: Vec3) -> Value {
+    Value::Array(v.to_array().into_iter().map(number).collect())
+}
+
+/// The degrees whose `to_radians` (as validation computes it) is exactly
+/// `radians`: `to_degrees` itself, or one of its close neighbours.
+fn degrees(radians: f32) -> Value {
+    let estimate = radians.to_degrees();
+    let (mut up, mut down) = (estimate, estimate);
+    for _ in 0..8 {
+        for candidate in [up, down] {
+            if candidate.to_radians() == radians {
+                return number(candidate);
+            }
+        }
+        (up, down) = (up.next_up(), down.next_down());
+    }
+    number(estimate)
+}
+
+fn camera(camera: &Camera) -> Value {
+    let mut value = json!({
+        "eye": vector(camera.eye),
+        "target": vector(camera.target),
+        "up": vector(camera.up),
+    });
+    match camera.projection {
+        Projection::Orthographic { height } => {
+            value["type"] = json!("orthographic");
+            value["height"] = number(height);
+        }
+        Projection::Perspective { fov_deg } => {
+            value["type"] = json!("perspective");
+            value["fov_deg"] = number(fov_deg);
+        }
+    }
+    value
+}
+
+fn object(object: &Object) -> Value {
+    let mut value = match object.shape {
+        Shape::Sphere { center, radius } => {
+            json!({"type": "sphere", "center": vector(center), "radius": number(radius)})
+        }
+        Shape::Plane { point, normal } => {
+            json!({"type": "plane", "point": vector(point), "normal": vector(normal)})
+        }
+        Shape::Torus {
+            center,
+            axis,
+            major_radius,
+            minor_radius,
+        } => json!({
+            "type": "torus", "center": vector(center), "axis": vector(axis),
+            "major_radius": number(major_radius), "minor_radius": number(minor_radius),
+        }),
+    };
+    value["material"] = material(&object.material);
+    value
+}
+
+fn material(m: &Material) -> Value {
+    let mut value = json!({
+        "pa": number(m.pa), "pd": number(m.pd), "ps": number(m.ps), "ior": number(m.ior),
+        "color": vector(m.color), "specular_color": vector(m.specular_color),
+    });
+    let (key, shininess) = match m.shininess {
+        Shininess::C1(c1) => ("c1", number(c1)),
+        Shininess::C2(c2) => ("c2", number(c2)),
+        Shininess::C3(c3) => ("c3", number(c3)),
+        Shininess::Beta(beta) => ("beta", degrees(beta)),
+    };
+    value[key] = shininess;
+    value
+}
+
+fn light(light: &Light) -> Value {
+    let keys: Vec<Value> = (light.track.keys.iter())
+        .map(|&(frame, key)| match key {
+            DirectionKey::Angles { azimuth, elevation } => json!({
+                "frame": number(frame), "azimuth": degrees(azimuth), "elevation": degrees(elevation),
+            }),
+            DirectionKey::Vector(direction) => {
+                json!({"frame": number(frame), "direction": vector(direction)})
+            }
+        })
+        .collect();
+    let interpolate = match light.track.interpolation {
+        Interpolation::Linear => "linear",
+        Interpolation::Smooth => "smooth",
+        Interpolation::Slerp => "slerp",
+    };
+    let mut value = json!({
+        "type": "directional", "intensity": number(light.intensity), "color": vector(light.color),
+        "keys": keys, "interpolate": interpolate,
+    });
+    if let LightKind::Point { distance } = light.kind {
+        value["type"] = json!("point");
+        value["distance"] = number(distance);
+    }
+    value
+}
+
+/// A model object; the distribution and Fresnel term only for Torrance-Sparrow.
+fn model(spec: &ModelSpec) -> Value {
+    if spec.kind != ModelKind::TorranceSparrow {
+        return json!({"model": spec.kind.name()});
+    }
+    json!({
+        "model": spec.kind.name(),
+        "distribution": spec.distribution.name(),
+        "fresnel": spec.fresnel.name(),
+    })
+}
+
+fn output(output: &Output) -> Value {
+    let exr = match output.exr {
+        Some(ExrPrecision::Half) => json!("half"),
+        Some(ExrPrecision::Float) => json!("float"),
+        None => json!(false),
+    };
+    json!({
+        "dir": output.dir.to_string_lossy(),
+        "exr": exr,
+        "png": output.png,
+        "exposure": number(output.exposure),
+    })
+}

@@ -1,0 +1,264 @@
+//! Raw timeline → [`Scene`]: defaults filled in, ranges checked, degrees
+//! turned into radians, materials resolved and checked against every model.
+//!
+//! Every error is recorded with its JSON path and validation goes on, so
+//! that one run reports all of a timeline's semantic errors.
+
+mod checker;
+mod lights;
+mod objects;
+
+use super::error::TimelineError;
+use super::raw::{NameOr, RawCamera, RawExr, RawModel, RawOutput, RawTimeline};
+use super::{Camera, ExrPrecision, Output, Projection, Scene};
+use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
+use checker::Checker;
+use glam::Vec3;
+use std::path::PathBuf;
+
+/// The most frames a timeline may have.
+pub const MAX_FRAMES: u32 = 100_000;
+/// The largest image side in pixels.
+pub const MAX_SIDE: u32 = 8192;
+/// The most samples per pixel.
+pub const MAX_SAMPLES: u32 = 1024;
+
+/// Check `raw` and build the [`Scene`] it describes; `origin` names the file
+/// in the messages.
+pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError> {
+    let mut c = Checker::new(origin);
+    check_name(&mut c, &raw.name);
+    let frames = count(&mut c, "frames", Some(raw.frames), 1, 1..=MAX_FRAMES);
+    let fps = c.number("fps", raw.fps, 24.0, |v| v > 0.0, "> 0");
+    let [width, height] = raw.resolution.unwrap_or([512, 512]);
+    let width = count(&mut c, "resolution[0]", Some(width), 512, 1..=MAX_SIDE);
+    let height = count(&mut c, "resolution[1]", Some(height), 512, 1..=MAX_SIDE);
+    let samples = count(&mut c, "samples", raw.samples, 1, 1..=MAX_SAMPLES);
+    let ambient = c.number("ambient", raw.ambient, 0.0, |v| v >= 0.0, "≥ 0");
+    let camera = camera(&mut c, raw.camera.as_ref());
+    let models = models(&mut c, raw.models.as_deref());
+    let objects = objects::objects(&mut c, &raw.objects, ambient, &models);
+    let lights = lights::lights(&mut c, &raw.lights, frames, &camera.basis());
+    let scene = Scene {
+        name: raw.name.clone(),
+        frames,
+        fps,
+        width,
+        height,
+        samples,
+        seed: raw.seed.unwrap_or(0),
+        seed_per_frame: raw.seed_per_frame.unwrap_or(false),
+        camera,
+        objects,
+        lights,
+        models,
+        output: output(&mut c, raw.output.as_ref(), &raw.name),
+    };
+    c.finish(scene)
+}
+
+/// An integer in `range` (`default` when absent or out of range).
+fn count(
+    c: &mut Checker,
+    path: &str,
+    value: Option<u32>,
+    default: u32,
+    range: std::ops::RangeInclusive<u32>,
+) -> u32 {
+    match value {
+        None => default,
+        Some(value) if range.contains(&value) => value,
+        Some(value) => {
+            let (low, high) = (range.start(), range.end());
+            c.fail(
+                path,
+                format!("{value} is out of range: it must be in {low}..={high}"),
+            );
+            value.clamp(*low, *high)
+        }
+    }
+}
+
+/// The name becomes file names: letters, digits, `-`, `_` and `.` only.
+fn check_name(c: &mut Checker, name: &str) {
+    let allowed = |ch: char| ch.is_ascii_alphanumeric() || "-_.".contains(ch);
+    if name.is_empty() {
+        c.fail("name", "must not be empty");
+    } else if let Some(bad) = name.chars().find(|ch| !allowed(*ch)) {
+        c.fail(
+            "name",
+            format!("`{name}` contains {bad:?}: only letters, digits, `-`, `_` and `.` (it becomes file names)"),
+        );
+    } else if name.starts_with('.') {
+        c.fail("name", format!("`{name}` must not start with `.`"));
+    }
+}
+
+/// The camera, or the default camera (orthographic, eye [0, 0, 5]).
+fn camera(c: &mut Checker, raw: Option<&RawCamera>) -> Camera {
+    let fallback = RawCamera::default();
+    let raw = raw.unwrap_or(&fallback);
+    let own: &[&str] = match raw.kind.as_deref().unwrap_or("orthographic") {
+        "perspective" => &["type", "eye", "target", "up", "fov_deg"],
+        _ => &["type", "eye", "target", "up", "height"],
+    };
+    let projection = projection(c, raw);
+    let given = [
+        ("height", raw.height.is_some()),
+        ("fov_deg", raw.fov_deg.is_some()),
+    ];
+    c.foreign_keys("camera", "this camera", &given, own);
+    let camera = Camera {
+        projection,
+        eye: c.vector("camera.eye", raw.eye, Vec3::new(0.0, 0.0, 5.0)),
+        target: c.vector("camera.target", raw.target, Vec3::ZERO),
+        up: c.vector("camera.up", raw.up, Vec3::Y),
+    };
+    if view_is_defined(c, &camera) {
+        camera
+    } else {
+        Camera {
+            projection,
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+        }
+    }
+}
+
+/// Whether `eye` differs from `target` and `up` is not along the view.
+fn view_is_defined(c: &mut Checker, camera: &Camera) -> bool {
+    let view = camera.target - camera.eye;
+    if view.length() <= 1e-6 * camera.eye.length().max(1.0) {
+        let message = "`eye` equals `target`: the camera has no view direction";
+        c.fail("camera.eye", message);
+        return false;
+    }
+    let sine = view
+        .normalize()
+        .cross(camera.up.normalize_or_zero())
+        .length();
+    if sine < 1e-4 {
+        let message = "`up` is zero or parallel to the view direction (target − eye)";
+        c.fail("camera.up", message);
+        return false;
+    }
+    true
+}
+
+fn projection(c: &mut Checker, raw: &RawCamera) -> Projection {
+    let name = raw.kind.as_deref().unwrap_or("orthographic");
+    let valid = ["orthographic", "perspective"];
+    match c.one_of("camera.type", name, "camera type", &valid) {
+        Some("perspective") => Projection::Perspective {
+            fov_deg: c.number(
+                "camera.fov_deg",
+                raw.fov_deg,
+                40.0,
+                |v| v > 0.0 && v < 180.0,
+                "in (0, 180)",
+            ),
+        },
+        _ => Projection::Orthographic {
+            height: c.number("camera.height", raw.height, 2.5, |v| v > 0.0, "> 0"),
+        },
+    }
+}
+
+/// The models, in order, with unique labels (the four models when absent).
+fn models(c: &mut Checker, raw: Option<&[NameOr<RawModel>]>) -> Vec<ModelSpec> {
+    let Some(raw) = raw else {
+        return ModelKind::ALL.map(ModelSpec::new).to_vec();
+    };
+    if raw.is_empty() {
+        c.fail(
+            "models",
+            "must list at least one model (or be left out for all four)",
+        );
+    }
+    let mut specs: Vec<(usize, ModelSpec)> = Vec::new();
+    for (index, entry) in raw.iter().enumerate() {
+        let path = format!("models[{index}]");
+        let Some(spec) = model(c, &path, entry) else {
+            continue;
+        };
+        let label = spec.label();
+        match specs.iter().find(|(_, s)| s.label() == label) {
+            Some((first, _)) => c.fail(
+                &path,
+                format!(
+                    "duplicates models[{first}] (label `{label}`): each model is rendered once"
+                ),
+            ),
+            None => specs.push((index, spec)),
+        }
+    }
+    specs.into_iter().map(|(_, spec)| spec).collect()
+}
+
+fn model(c: &mut Checker, path: &str, raw: &NameOr<RawModel>) -> Option<ModelSpec> {
+    let names = ModelKind::ALL.map(ModelKind::name);
+    let (name, name_path) = match raw {
+        NameOr::Name(name) => (name, path.to_owned()),
+        NameOr::Fields(fields) => (&fields.model, format!("{path}.model")),
+    };
+    let kind = c.named(&name_path, name, "model", &names, ModelKind::from_name)?;
+    let mut spec = ModelSpec::new(kind);
+    let NameOr::Fields(fields) = raw else {
+        return Some(spec);
+    };
+    if kind != ModelKind::TorranceSparrow {
+        let given = [
+            ("distribution", fields.distribution.is_some()),
+            ("fresnel", fields.fresnel.is_some()),
+        ];
+        c.foreign_keys(path, kind.name(), &given, &["model"]);
+    }
+    if let Some(name) = &fields.distribution {
+        let valid = Distribution::ALL.map(Distribution::name);
+        let at = format!("{path}.distribution");
+        spec.distribution = c.named(&at, name, "distribution", &valid, Distribution::from_name)?;
+    }
+    if let Some(name) = &fields.fresnel {
+        let valid = FresnelKind::ALL.map(FresnelKind::name);
+        let at = format!("{path}.fresnel");
+        spec.fresnel = c.named(&at, name, "fresnel term", &valid, FresnelKind::from_name)?;
+    }
+    Some(spec)
+}
+
+/// Where and how to write (`out/NAME`, EXR half and PNG when absent).
+fn output(c: &mut Checker, raw: Option<&RawOutput>, name: &str) -> Output {
+    let fallback = RawOutput::default();
+    let raw = raw.unwrap_or(&fallback);
+    let exr = match &raw.exr {
+        None | Some(RawExr::Flag(true)) => Some(ExrPrecision::Half),
+        Some(RawExr::Flag(false)) => None,
+        Some(RawExr::Precision(precision)) => {
+            let valid = ["half", "float"];
+            let parse = |n: &str| match n {
+                "half" => Some(ExrPrecision::Half),
+                "float" => Some(ExrPrecision::Float),
+                _ => None,
+            };
+            c.named("output.exr", precision, "EXR precision", &valid, parse)
+        }
+    };
+    let png = raw.png.unwrap_or(true);
+    if exr.is_none() && !png && raw.exr == Some(RawExr::Flag(false)) {
+        c.fail(
+            "output",
+            "nothing to write: `exr` is false and `png` is false",
+        );
+    }
+    let dir = raw.dir.clone().unwrap_or_else(|| format!("out/{name}"));
+    if dir.is_empty() {
+        c.fail("output.dir", "must not be empty");
+    }
+    Output {
+        dir: PathBuf::from(dir),
+        exr,
+        png,
+        exposure: c.number("output.exposure", raw.exposure, 0.0, |_| true, "finite"),
+    }
+}
