@@ -1,0 +1,446 @@
+//! The command line of the `hilight` binary: one clap `Cli` with a
+//! [`Command`] per subcommand, the argument groups the subcommands share
+//! ([`MaterialArgs`], [`ModelArgs`]) and their conversion into the library's
+//! requests. A new subcommand is a new [`Command`] variant with its own
+//! `Args` struct that flattens the shared groups it needs.
+//!
+//! Errors a user can fix (a bad value, a degenerate vector, a material the
+//! models cannot use) end the program with exit code 2 ([`exit_code`]); other
+//! failures (a file that cannot be written) with 1.
+
+use crate::Error;
+use crate::brdf::{
+    Distribution, FresnelKind, GeometryError, Material, ModelKind, ModelSpec, PRESETS,
+    ParameterError, Shininess,
+};
+use crate::inspect::eval::EvalRequest;
+use crate::inspect::lobe::{LobeRequest, LobeSpec};
+use crate::inspect::{InputError, parse_model_label};
+use crate::scene::TimelineError;
+use crate::sequence::RenderOptions;
+use anyhow::Context;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::{Args, Parser, Subcommand};
+use glam::Vec3;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// hilight: the reflection models of Blinn 1977 ("Models of Light Reflection
+/// for Computer Synthesized Pictures").
+#[derive(Debug, Parser)]
+#[command(name = "hilight", version, about, long_about = None)]
+pub struct Cli {
+    /// The subcommand to run; without one, hilight renders its embedded
+    /// default sequence (a copy of sequences/default.json) into out/default.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// `hilight render`.
+#[derive(Debug, Default, Args)]
+pub struct RenderArgs {
+    /// The timeline (JSON); without it, the embedded default sequence.
+    pub timeline: Option<PathBuf>,
+    /// Write into DIR instead of the timeline's `output.dir`.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Render only frames A to B (inclusive, 1-based), or only frame A.
+    #[arg(long, value_name = "A-B", value_parser = parse_frame_range)]
+    pub frames: Option<(u32, u32)>,
+    /// No progress bar and no summary line.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl RenderArgs {
+    /// The render options these flags ask for.
+    pub fn options(&self) -> RenderOptions {
+        RenderOptions {
+            out: self.out.clone(),
+            frames: self.frames,
+            quiet: self.quiet,
+        }
+    }
+}
+
+/// `hilight check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The timeline (JSON).
+    pub timeline: PathBuf,
+}
+
+/// Parse `A-B` or `A` (frame numbers from 1).
+pub fn parse_frame_range(text: &str) -> Result<(u32, u32), String> {
+    let number = |part: &str| {
+        part.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("`{part}` is not a frame number (expected A-B or A)"))
+    };
+    let (first, last) = match text.split_once('-') {
+        Some((first, last)) => (number(first)?, number(last)?),
+        None => (number(text)?, number(text)?),
+    };
+    if first == 0 || first > last {
+        return Err(format!(
+            "`{text}` is not a range of frames A-B with 1 ≤ A ≤ B"
+        ));
+    }
+    Ok((first, last))
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a timeline: a frame sequence for every model (EXR and PNG),
+    /// and a manifest.
+    Render(RenderArgs),
+    /// Validate a timeline without rendering and print its summary.
+    Check(CheckArgs),
+    /// Evaluate one model at one geometry and print its terms as JSON.
+    ///
+    /// Prints {"model", "diffuse", "specular", "d", "g", "f", "intensity"}:
+    /// diffuse = max(0, N·L), specular = s, d/g/f the Torrance-Sparrow factors
+    /// (null for the other models), intensity = pa + pd·diffuse + ps·specular.
+    /// The vectors need not be unit length; a zero vector is an error (exit 2).
+    /// L = −E leaves H undefined: the specular term (and d, g, f) is then 0 by
+    /// definition, with a note on stderr.
+    Eval(EvalArgs),
+    /// Sample the light reflected in the plane of incidence (the paper's
+    /// Figures 5 and 6) as CSV and/or a polar plot.
+    ///
+    /// N = (0,0,1), L = (−sin θi, 0, cos θi), E = (sin θe, 0, cos θe). Each
+    /// value is pd·max(0, N·L) + ps·s (no ambient). The CSV's header is
+    /// `exit_deg,` then one column per model label; with several incidences it
+    /// is `incidence_deg,exit_deg,...`, the rows of each incidence in turn.
+    /// The exit angles run from −90 to 90 by --step, plus ±89.5, ±89.9 and
+    /// ±89.99 to show the grazing behaviour; at exactly ±90 the eye is in the
+    /// surface plane and s = 0. Without --csv or --png the CSV goes to stdout.
+    Lobe(LobeArgs),
+}
+
+/// The material: a preset, with any of its parameters overridden.
+#[derive(Clone, Debug, Args)]
+pub struct MaterialArgs {
+    /// Preset to start from (Blinn 1977, Figure 7).
+    #[arg(long, value_name = "NAME", default_value = "aluminum",
+          value_parser = PossibleValuesParser::new(PRESETS))]
+    pub material: String,
+    /// Ambient proportion pa (default 0).
+    #[arg(long, value_name = "PA", allow_negative_numbers = true)]
+    pub pa: Option<f32>,
+    /// Diffuse proportion pd.
+    #[arg(long, value_name = "PD", allow_negative_numbers = true)]
+    pub pd: Option<f32>,
+    /// Specular proportion ps.
+    #[arg(long, value_name = "PS", allow_negative_numbers = true)]
+    pub ps: Option<f32>,
+    /// Index of refraction n, in [1, 1e6].
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub ior: Option<f32>,
+    /// Shininess as the D1 / Phong exponent c1.
+    #[arg(long, value_name = "C1", allow_negative_numbers = true, conflicts_with_all = ["c2", "c3", "beta"])]
+    pub c1: Option<f32>,
+    /// Shininess as the D2 Gaussian's c2 (per radian).
+    #[arg(long, value_name = "C2", allow_negative_numbers = true, conflicts_with_all = ["c3", "beta"])]
+    pub c2: Option<f32>,
+    /// Shininess as the D3 eccentricity c3, in [1e-4, 1].
+    #[arg(
+        long,
+        value_name = "C3",
+        allow_negative_numbers = true,
+        conflicts_with = "beta"
+    )]
+    pub c3: Option<f32>,
+    /// Shininess as the half-falloff angle β, in degrees.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub beta: Option<f32>,
+}
+
+impl MaterialArgs {
+    /// The material: the preset with the given parameters replaced, validated.
+    pub fn resolve(&self) -> anyhow::Result<Material> {
+        let mut material = Material::preset(&self.material).ok_or_else(|| {
+            InputError(format!(
+                "unknown material '{}': the presets are {}",
+                self.material,
+                PRESETS.join(", ")
+            ))
+        })?;
+        material.pa = self.pa.unwrap_or(0.0);
+        material.pd = self.pd.unwrap_or(material.pd);
+        material.ps = self.ps.unwrap_or(material.ps);
+        material.ior = self.ior.unwrap_or(material.ior);
+        if let Some(shininess) = self.shininess() {
+            material.shininess = shininess;
+        }
+        material.validate()?;
+        Ok(material)
+    }
+
+    /// The shininess given on the command line, if any (β converted to radians).
+    fn shininess(&self) -> Option<Shininess> {
+        (self.c1.map(Shininess::C1))
+            .or(self.c2.map(Shininess::C2))
+            .or(self.c3.map(Shininess::C3))
+            .or(self.beta.map(|deg| Shininess::Beta(deg.to_radians())))
+    }
+
+    /// A one-line description for plot titles: the preset's name, and the
+    /// parameters as resolved.
+    pub fn describe(&self, material: &Material) -> String {
+        let shininess = match material.shininess {
+            Shininess::C1(c1) => format!("c1 {c1}"),
+            Shininess::C2(c2) => format!("c2 {c2}"),
+            Shininess::C3(c3) => format!("c3 {c3}"),
+            Shininess::Beta(beta) => format!("β {}°", beta.to_degrees()),
+        };
+        let overridden = [self.pa, self.pd, self.ps, self.ior]
+            .iter()
+            .any(Option::is_some)
+            || self.shininess().is_some();
+        let name = if overridden {
+            format!("{} (modified)", self.material)
+        } else {
+            self.material.clone()
+        };
+        format!(
+            "{name}: pd {}, ps {}, n {}, {shininess}",
+            material.pd, material.ps, material.ior
+        )
+    }
+}
+
+/// The Torrance-Sparrow model's choices.
+#[derive(Clone, Copy, Debug, Args)]
+pub struct ModelArgs {
+    /// Torrance-Sparrow's facet distribution.
+    #[arg(long, value_name = "D", default_value = "d3", value_parser = distribution_parser())]
+    pub distribution: Distribution,
+    /// Torrance-Sparrow's Fresnel term.
+    #[arg(long, value_name = "F", default_value = "exact", value_parser = fresnel_parser())]
+    pub fresnel: FresnelKind,
+}
+
+impl ModelArgs {
+    /// `kind` with these choices.
+    pub fn spec(&self, kind: ModelKind) -> ModelSpec {
+        ModelSpec {
+            kind,
+            distribution: self.distribution,
+            fresnel: self.fresnel,
+        }
+    }
+}
+
+fn distribution_parser() -> impl TypedValueParser<Value = Distribution> {
+    PossibleValuesParser::new(Distribution::ALL.map(Distribution::name))
+        .try_map(|name| Distribution::from_name(&name).ok_or("unknown distribution"))
+}
+
+fn fresnel_parser() -> impl TypedValueParser<Value = FresnelKind> {
+    PossibleValuesParser::new(FresnelKind::ALL.map(FresnelKind::name))
+        .try_map(|name| FresnelKind::from_name(&name).ok_or("unknown Fresnel term"))
+}
+
+fn model_parser() -> impl TypedValueParser<Value = ModelKind> {
+    PossibleValuesParser::new(ModelKind::ALL.map(ModelKind::name))
+        .try_map(|name| ModelKind::from_name(&name).ok_or("unknown model"))
+}
+
+/// `hilight eval`: one model at one geometry (see [`Command::Eval`]).
+#[derive(Clone, Debug, Args)]
+pub struct EvalArgs {
+    /// The reflection model.
+    #[arg(long, value_name = "MODEL", default_value = "torrance-sparrow",
+          value_parser = model_parser())]
+    pub model: ModelKind,
+    /// Torrance-Sparrow's choices.
+    #[command(flatten)]
+    pub choices: ModelArgs,
+    /// The material.
+    #[command(flatten)]
+    pub material: MaterialArgs,
+    /// Surface normal N.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1",
+          value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub normal: Vec3,
+    /// Direction towards the light L.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1",
+          value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub light: Vec3,
+    /// Direction towards the eye E.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1",
+          value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub eye: Vec3,
+}
+
+impl EvalArgs {
+    /// The library's request.
+    pub fn request(&self) -> anyhow::Result<EvalRequest> {
+        Ok(EvalRequest {
+            spec: self.choices.spec(self.model),
+            material: self.material.resolve().context("invalid material")?,
+            normal: self.normal,
+            light: self.light,
+            eye: self.eye,
+        })
+    }
+}
+
+/// `hilight lobe`: the paper's Figures 5 and 6 (see [`Command::Lobe`]).
+#[derive(Clone, Debug, Args)]
+pub struct LobeArgs {
+    /// The material.
+    #[command(flatten)]
+    pub material: MaterialArgs,
+    /// Angle(s) of incidence θi in degrees, in [0, 90], comma-separated.
+    #[arg(long, value_name = "DEG[,DEG...]", value_delimiter = ',', default_value = "30,70",
+          allow_negative_numbers = true,
+          value_parser = parse_incidence)]
+    pub incidence: Vec<f32>,
+    /// Models, comma-separated: lambert, phong, blinn-phong, torrance-sparrow,
+    /// or a torrance-sparrow label naming its choices (torrance-sparrow-d1-schlick).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        default_value = "blinn-phong,torrance-sparrow"
+    )]
+    pub models: Vec<String>,
+    /// Torrance-Sparrow's choices, for the models that do not name them.
+    #[command(flatten)]
+    pub choices: ModelArgs,
+    /// Step between exit angles, in degrees, in [0.001, 90].
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value = "1",
+        allow_negative_numbers = true
+    )]
+    pub step: f64,
+    /// Write the samples as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Draw the polar plot into FILE (PNG, one panel per incidence).
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+}
+
+impl LobeArgs {
+    /// The library's request.
+    pub fn request(&self) -> anyhow::Result<LobeRequest> {
+        let material = self.material.resolve().context("invalid material")?;
+        let models = self
+            .models
+            .iter()
+            .map(|label| parse_model_label(label, self.choices.distribution, self.choices.fresnel))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(LobeRequest {
+            spec: LobeSpec {
+                material,
+                models,
+                incidences_deg: self.incidence.clone(),
+                step_deg: self.step,
+            },
+            title: self.material.describe(&material),
+            csv: self.csv.clone(),
+            png: self.png.clone(),
+        })
+    }
+}
+
+/// Parse `X,Y,Z`: exactly three comma-separated finite numbers (spaces
+/// around them allowed).
+pub fn parse_vec3(text: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "expected three comma-separated numbers X,Y,Z, got {} part(s) in '{text}'",
+            parts.len()
+        ));
+    }
+    let mut xyz = [0f32; 3];
+    for (slot, part) in xyz.iter_mut().zip(&parts) {
+        *slot = match part.parse::<f32>() {
+            Ok(value) if value.is_finite() => value,
+            _ => return Err(format!("'{part}' in '{text}' is not a finite number")),
+        };
+    }
+    Ok(Vec3::from_array(xyz))
+}
+
+/// Parse one angle of incidence in degrees, in [0, 90].
+pub fn parse_incidence(text: &str) -> Result<f32, String> {
+    match text.trim().parse::<f32>() {
+        Ok(deg) if (0.0..=90.0).contains(&deg) => Ok(deg),
+        Ok(deg) => Err(format!("{deg}° is outside [0, 90]")),
+        Err(_) => Err(format!("'{text}' is not a number")),
+    }
+}
+
+/// The exit code for an error: 2 when the input was bad (an [`InputError`],
+/// a [`ParameterError`] or a [`GeometryError`] anywhere in its chain), 1
+/// otherwise.
+pub fn exit_code(error: &anyhow::Error) -> ExitCode {
+    let bad_input = error.chain().any(|cause| {
+        cause.is::<InputError>()
+            || cause.is::<ParameterError>()
+            || cause.is::<GeometryError>()
+            || cause.is::<TimelineError>()
+            || cause
+                .downcast_ref::<Error>()
+                .is_some_and(|e| e.exit_code() == 2)
+    });
+    ExitCode::from(if bad_input { 2 } else { 1 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn frame_ranges_parse() {
+        assert_eq!(parse_frame_range("3-7"), Ok((3, 7)));
+        assert_eq!(parse_frame_range("12"), Ok((12, 12)));
+        for bad in ["0-3", "5-2", "a-b", "", "3-"] {
+            assert!(parse_frame_range(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn the_cli_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn vectors_parse_strictly() {
+        assert_eq!(parse_vec3("1, -2,3e-1"), Ok(Vec3::new(1.0, -2.0, 0.3)));
+        for bad in [
+            "1,2", "1,2,3,4", "1,x,3", "1,inf,0", "nan,0,0", "1e39,0,0", "",
+        ] {
+            assert!(parse_vec3(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn material_overrides_apply() {
+        let cli = Cli::parse_from([
+            "hilight",
+            "eval",
+            "--material",
+            "mgo",
+            "--pa",
+            "0.1",
+            "--beta",
+            "10",
+        ]);
+        let Some(Command::Eval(args)) = cli.command else {
+            panic!("not eval")
+        };
+        let m = args.material.resolve().unwrap();
+        assert_eq!((m.pa, m.pd, m.ior), (0.1, 0.333, 1.8));
+        assert_eq!(m.shininess, Shininess::Beta(10f32.to_radians()));
+    }
+}

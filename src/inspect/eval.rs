@@ -1,0 +1,172 @@
+//! `hilight eval`: one model evaluated at one geometry, with the
+//! Torrance-Sparrow factors D, G and F.
+//!
+//! Degenerate input: a zero vector is an error naming the vector; L = −E
+//! leaves H undefined, which [`Geometry`] flags as `opposite` and the models
+//! answer with s = 0 (and D = G = F = 0): a defined, finite answer, reported
+//! in [`EvalReport::opposite`]. Nothing non-finite is ever returned.
+
+use crate::brdf::{Geometry, Material, ModelSpec, Shader, intensity, lambert};
+use anyhow::Context;
+use glam::Vec3;
+use serde::Serialize;
+
+/// What to evaluate: a model, a material and the three vectors (any length).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EvalRequest {
+    /// The model with its choices.
+    pub spec: ModelSpec,
+    /// The material (already validated or not: it is validated again here).
+    pub material: Material,
+    /// The surface normal N.
+    pub normal: Vec3,
+    /// The direction towards the light L.
+    pub light: Vec3,
+    /// The direction towards the eye E.
+    pub eye: Vec3,
+}
+
+/// One evaluation, serialised as `hilight eval` prints it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EvalReport {
+    /// The model's label ([`ModelSpec::label`]).
+    pub model: String,
+    /// The diffuse term max(0, N·L).
+    pub diffuse: f32,
+    /// The specular term s.
+    pub specular: f32,
+    /// The facet distribution D (Torrance-Sparrow only, else null).
+    pub d: Option<f32>,
+    /// The geometrical attenuation G (Torrance-Sparrow only, else null).
+    pub g: Option<f32>,
+    /// The Fresnel term F (Torrance-Sparrow only, else null).
+    pub f: Option<f32>,
+    /// pa + pd·diffuse + ps·specular.
+    pub intensity: f32,
+    /// L and E are opposite, H is undefined and s is 0 by definition (not serialised).
+    #[serde(skip)]
+    pub opposite: bool,
+}
+
+impl EvalReport {
+    /// The report as one line of JSON.
+    pub fn to_json(&self) -> anyhow::Result<String> {
+        serde_json::to_string(self).context("cannot serialise the evaluation")
+    }
+
+    fn check_finite(&self) -> anyhow::Result<()> {
+        let values = [
+            Some(self.diffuse),
+            Some(self.specular),
+            self.d,
+            self.g,
+            self.f,
+        ];
+        let all = values.into_iter().flatten().chain([self.intensity]);
+        if all.into_iter().all(f32::is_finite) {
+            Ok(())
+        } else {
+            anyhow::bail!("internal error: a non-finite result for {self:?}")
+        }
+    }
+}
+
+/// Evaluate `request` with the renderer's code: [`Shader::new`],
+/// [`Geometry::new`], [`crate::brdf::SpecularLobe::eval`], [`lambert`] and [`intensity`].
+pub fn evaluate(request: &EvalRequest) -> anyhow::Result<EvalReport> {
+    let spec = request.spec;
+    let shader = Shader::new(spec, request.material)
+        .with_context(|| format!("cannot use {spec} with this material"))?;
+    let geometry = Geometry::new(
+        prescale(request.normal),
+        prescale(request.light),
+        prescale(request.eye),
+    )
+    .context("invalid vectors")?;
+    let terms = shader.lobe.eval(&geometry);
+    let diffuse = lambert(geometry.n_dot_l);
+    let m = &shader.material;
+    let report = EvalReport {
+        model: spec.label(),
+        diffuse,
+        specular: terms.s,
+        d: terms.d,
+        g: terms.g,
+        f: terms.f,
+        intensity: intensity(m.pa, m.pd, m.ps, diffuse, terms.s),
+        opposite: geometry.opposite,
+    };
+    report.check_finite()?;
+    Ok(report)
+}
+
+/// `v` scaled by a power of two so that its largest component is in [1, 2):
+/// the direction, and its normalisation in [`Geometry::new`], are unchanged
+/// to the bit, but vectors like 1e-30,0,0 or 1e30,1e30,0 no longer
+/// underflow or overflow when squared. Zero vectors are left as they are.
+fn prescale(v: Vec3) -> Vec3 {
+    let largest = v.abs().max_element();
+    if !(largest > 0.0 && largest.is_finite()) {
+        return v;
+    }
+    let scale = 2f64.powi(-(largest.log2().floor() as i32));
+    Vec3::from_array(v.to_array().map(|x| (f64::from(x) * scale) as f32))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brdf::{ModelKind, fresnel_dielectric};
+
+    fn request(kind: ModelKind, light: Vec3, eye: Vec3) -> EvalRequest {
+        EvalRequest {
+            spec: ModelSpec::new(kind),
+            material: Material::preset("aluminum").unwrap(),
+            normal: Vec3::Z,
+            light,
+            eye,
+        }
+    }
+
+    #[test]
+    fn normal_incidence_torrance_sparrow_is_f() {
+        let r = evaluate(&request(ModelKind::TorranceSparrow, Vec3::Z, Vec3::Z)).unwrap();
+        let f = fresnel_dielectric(1.0, 200.0);
+        assert_eq!((r.d, r.g, r.f), (Some(1.0), Some(1.0), Some(f)));
+        assert_eq!(r.specular, f);
+        assert!((r.intensity - (0.6 + 0.4 * f)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn prescaling_changes_nothing_but_the_range() {
+        for v in [
+            Vec3::new(0.3, -2.0, 7.0),
+            Vec3::new(1e3, 1.0, -5e2),
+            Vec3::ZERO,
+        ] {
+            assert_eq!(prescale(v).normalize_or_zero(), v.normalize_or_zero());
+        }
+        let tiny = prescale(Vec3::new(1e-30, 0.0, 1e-30)).normalize();
+        assert!((tiny - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-7);
+        assert_eq!(prescale(Vec3::new(3.0, 0.0, 0.0)), Vec3::new(1.5, 0.0, 0.0));
+        let tiny = evaluate(&request(ModelKind::Lambert, Vec3::Z * 1e-30, Vec3::Z)).unwrap();
+        assert_eq!(tiny.diffuse, 1.0);
+    }
+
+    #[test]
+    fn opposite_light_and_eye_give_zero_specular() {
+        let r = evaluate(&request(ModelKind::TorranceSparrow, Vec3::X, -Vec3::X)).unwrap();
+        assert!(r.opposite);
+        assert_eq!(
+            (r.specular, r.d, r.g, r.f),
+            (0.0, Some(0.0), Some(0.0), Some(0.0))
+        );
+    }
+
+    #[test]
+    fn zero_vectors_are_named() {
+        let r = request(ModelKind::Phong, Vec3::ZERO, Vec3::Z);
+        let message = format!("{:#}", evaluate(&r).unwrap_err());
+        assert!(message.contains("light vector"), "{message}");
+    }
+}
