@@ -1,6 +1,23 @@
 //! hilight: movies of light reflection, after J. F. Blinn, "Models of Light
 //! Reflection for Computer Synthesized Pictures" (SIGGRAPH 1977).
+//!
+//! Data flows one way: a timeline (JSON) is parsed and validated into a
+//! [`scene::Scene`]; [`plan`] resolves the models once per sequence and
+//! snapshots each frame; [`trace`] shades every model from one hit per
+//! sample into [`film::Framebuffers`]; [`output`] writes EXR, PNG and the
+//! manifest; [`sequence`] runs the frames in parallel.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod brdf;
+pub mod cli;
+pub mod error;
+pub mod film;
+pub mod inspect;
+pub mod output;
+pub mod plan;
+pub mod scene;
+pub mod sequence;
+pub mod trace;
+
+pub use error::{Error, Result};

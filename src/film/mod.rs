@@ -1,0 +1,50 @@
+//! Framebuffers and the conversion of linear values to display values.
+
+mod tonemap;
+
+pub use tonemap::{ToneMap, encode_srgb8};
+
+use glam::Vec3;
+
+/// One frame's linear radiance for every model, sharing one coverage plane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Framebuffers {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Number of models.
+    pub models: usize,
+    /// Linear RGB, pixel-major: index (y·width + x)·models + model.
+    pub color: Vec<Vec3>,
+    /// Fraction of each pixel's samples that hit an object (alpha).
+    pub alpha: Vec<f32>,
+}
+
+impl Framebuffers {
+    /// Black, transparent buffers.
+    pub fn new(width: u32, height: u32, models: usize) -> Framebuffers {
+        let pixels = width as usize * height as usize;
+        Framebuffers {
+            width,
+            height,
+            models,
+            color: vec![Vec3::ZERO; pixels * models],
+            alpha: vec![0.0; pixels],
+        }
+    }
+
+    /// The linear RGB of `model` at pixel (x, y).
+    pub fn pixel(&self, model: usize, x: u32, y: u32) -> Vec3 {
+        self.color[(y as usize * self.width as usize + x as usize) * self.models + model]
+    }
+
+    /// One channel (0 = R, 1 = G, 2 = B) of one model, row-major.
+    pub fn channel(&self, model: usize, channel: usize) -> impl Iterator<Item = f32> + '_ {
+        self.color
+            .iter()
+            .skip(model)
+            .step_by(self.models)
+            .map(move |rgb| rgb[channel])
+    }
+}

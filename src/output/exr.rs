@@ -1,0 +1,83 @@
+//! Multi-layer EXR frames: one layer per model, channels `MODEL.R`,
+//! `MODEL.G`, `MODEL.B`, `MODEL.A`, linear values exactly as shaded, and the
+//! render's parameters as header attributes.
+
+use crate::film::Framebuffers;
+use crate::scene::ExrPrecision;
+use exr::prelude::*;
+use std::path::Path;
+
+/// The largest finite half float.
+pub const HALF_MAX: f32 = 65504.0;
+
+/// What writing a frame found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ExrReport {
+    /// Samples above [`HALF_MAX`], clamped to it in a half-float file.
+    pub saturated: usize,
+}
+
+/// A header attribute as UTF-8 text (OpenEXR stores attribute text as bytes).
+fn text(value: &str) -> Text {
+    Text::from_bytes_unchecked(value.as_bytes().into())
+}
+
+fn samples(
+    values: impl Iterator<Item = f32>,
+    precision: ExrPrecision,
+    saturated: &mut usize,
+) -> FlatSamples {
+    match precision {
+        ExrPrecision::Float => FlatSamples::F32(values.collect()),
+        ExrPrecision::Half => FlatSamples::F16(
+            values
+                .map(|v| {
+                    if v > HALF_MAX {
+                        *saturated += 1;
+                    }
+                    f16::from_f32(v.min(HALF_MAX))
+                })
+                .collect(),
+        ),
+    }
+}
+
+/// Write `film` to `path`, one layer per entry of `labels`, with `attributes`
+/// (name, value) in the header. Compression: ZIP in blocks of 16 lines.
+pub fn write(
+    path: &Path,
+    film: &Framebuffers,
+    labels: &[String],
+    precision: ExrPrecision,
+    attributes: &[(String, String)],
+) -> exr::error::Result<ExrReport> {
+    let mut saturated = 0;
+    let mut channels = Vec::with_capacity(labels.len() * 4);
+    for (model, label) in labels.iter().enumerate() {
+        for (channel, suffix) in ["R", "G", "B"].into_iter().enumerate() {
+            let values = samples(film.channel(model, channel), precision, &mut saturated);
+            channels.push(AnyChannel::new(
+                format!("{label}.{suffix}").as_str(),
+                values,
+            ));
+        }
+        let alpha = samples(film.alpha.iter().copied(), precision, &mut saturated);
+        channels.push(AnyChannel::new(format!("{label}.A").as_str(), alpha));
+    }
+    let size = (film.width as usize, film.height as usize);
+    let layer = Layer::new(
+        size,
+        LayerAttributes::default(),
+        Encoding::SMALL_LOSSLESS,
+        AnyChannels::sort(SmallVec::from_vec(channels)),
+    );
+    let mut image = Image::from_layer(layer);
+    for (name, value) in attributes {
+        image
+            .attributes
+            .other
+            .insert(text(name), AttributeValue::Text(text(value)));
+    }
+    image.write().to_file(path)?;
+    Ok(ExrReport { saturated })
+}

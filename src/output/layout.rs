@@ -1,0 +1,81 @@
+//! Where each file of a sequence goes.
+//!
+//! ```text
+//! DIR/exr/NAME.####.exr          one multi-layer EXR per frame
+//! DIR/png/MODEL/NAME.####.png    one PNG sequence per model
+//! DIR/manifest.json              the resolved timeline, frames, files, timings
+//! ```
+//! Frame numbers are zero-padded to at least 4 digits, and to as many as the
+//! last frame needs.
+
+use std::path::{Path, PathBuf};
+
+/// The file names of one sequence.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    dir: PathBuf,
+    name: String,
+    digits: usize,
+}
+
+impl Layout {
+    /// The layout of sequence `name` in `dir`, whose last frame is `last_frame`.
+    pub fn new(dir: &Path, name: &str, last_frame: u32) -> Layout {
+        let digits = last_frame.to_string().len().max(4);
+        Layout {
+            dir: dir.to_path_buf(),
+            name: name.to_string(),
+            digits,
+        }
+    }
+
+    /// The output directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    fn frame_file(&self, frame: u32, extension: &str) -> String {
+        format!(
+            "{}.{:0width$}.{extension}",
+            self.name,
+            frame,
+            width = self.digits
+        )
+    }
+
+    /// `DIR/exr/NAME.####.exr`.
+    pub fn exr(&self, frame: u32) -> PathBuf {
+        self.dir.join("exr").join(self.frame_file(frame, "exr"))
+    }
+
+    /// `DIR/png/MODEL/NAME.####.png`.
+    pub fn png(&self, model: &str, frame: u32) -> PathBuf {
+        self.dir
+            .join("png")
+            .join(model)
+            .join(self.frame_file(frame, "png"))
+    }
+
+    /// `DIR/manifest.json`.
+    pub fn manifest(&self) -> PathBuf {
+        self.dir.join("manifest.json")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_padded_to_four_digits_or_more() {
+        let short = Layout::new(Path::new("out/x"), "orbit", 48);
+        assert_eq!(short.exr(7), Path::new("out/x/exr/orbit.0007.exr"));
+        assert_eq!(
+            short.png("torrance-sparrow", 48),
+            Path::new("out/x/png/torrance-sparrow/orbit.0048.png")
+        );
+        let long = Layout::new(Path::new("o"), "s", 123_456);
+        assert_eq!(long.exr(12), Path::new("o/exr/s.000012.exr"));
+        assert_eq!(long.manifest(), Path::new("o/manifest.json"));
+    }
+}

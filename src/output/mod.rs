@@ -1,0 +1,43 @@
+//! Writing frames: multi-layer EXR, PNG per model, the manifest; file names.
+//!
+//! Every file is written under a temporary name in its own directory and
+//! renamed into place when complete, so an interrupted render never leaves a
+//! truncated file under a final name.
+
+pub mod exr;
+pub mod layout;
+pub mod png;
+
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// Write a file through `write` at a temporary name beside `path`, then
+/// rename it into place (atomic on one file system).
+pub fn write_atomically<E: From<io::Error>>(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
+    if let Some(parent) = path.parent() {
+        fs::create_dir_all(parent)?;
+    }
+    let temporary = temporary_name(path);
+    match write(&temporary) {
+        Ok(()) => Ok(fs::rename(&temporary, path)?),
+        Err(error) => {
+            // The partial file is useless; its removal failing changes nothing.
+            let _ = fs::remove_file(&temporary);
+            Err(error)
+        }
+    }
+}
+
+/// `dir/.name.tmp`: hidden, in the same directory so that rename is atomic,
+/// and with an extension no reader of the sequence picks up.
+fn temporary_name(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}

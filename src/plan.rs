@@ -1,0 +1,143 @@
+//! From the validated scene to what each frame needs: the models resolved
+//! for every material once per sequence, and per frame an owned snapshot of
+//! the lights with the quantities that are constant over the frame hoisted.
+
+use crate::brdf::{Geometry, ModelSpec, ParameterError, Shader};
+use crate::scene::{Basis, LightKind, Projection, Scene};
+use crate::trace::shapes::Shape;
+use glam::Vec3;
+
+/// What the whole sequence shares: built once, read by every frame.
+#[derive(Clone, Debug)]
+pub struct SequencePlan {
+    /// The camera basis.
+    pub basis: Basis,
+    /// `shaders[object][model]`: each model resolved for each object's material.
+    pub shaders: Vec<Vec<Shader>>,
+    /// The model labels, in the scene's order (EXR layer and folder names).
+    pub labels: Vec<String>,
+    /// Whether any object can shadow any point (more than one object, or a
+    /// torus, which shadows itself). Spheres and planes alone cast no shadow
+    /// rays.
+    pub casts_shadows: bool,
+    /// The eye is at infinity (orthographic): E is the same for every pixel.
+    pub eye_at_infinity: bool,
+}
+
+impl SequencePlan {
+    /// Resolve every model for every object of `scene`.
+    pub fn new(scene: &Scene) -> Result<SequencePlan, ParameterError> {
+        let shaders = scene
+            .objects
+            .iter()
+            .map(|object| {
+                let resolve = |spec: &ModelSpec| Shader::new(*spec, object.material);
+                scene
+                    .models
+                    .iter()
+                    .map(resolve)
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let self_shadowing = |shape: &Shape| matches!(shape, Shape::Torus { .. });
+        Ok(SequencePlan {
+            basis: scene.camera.basis(),
+            shaders,
+            labels: scene.models.iter().map(ModelSpec::label).collect(),
+            casts_shadows: scene.objects.len() > 1
+                || scene.objects.iter().any(|o| self_shadowing(&o.shape)),
+            eye_at_infinity: matches!(scene.camera.projection, Projection::Orthographic { .. }),
+        })
+    }
+
+    /// The plan of frame `frame` (1-based).
+    pub fn frame(&self, scene: &Scene, frame: u32) -> FramePlan {
+        let eye = self.eye_at_infinity.then_some(-self.basis.forward);
+        let lights = scene
+            .lights
+            .iter()
+            .map(|light| {
+                let direction = light.track.direction_at(frame as f32, &self.basis);
+                let (azimuth, elevation) = light.track.angles_at(frame as f32, &self.basis);
+                let position = match light.kind {
+                    LightKind::Directional => None,
+                    LightKind::Point { distance } => {
+                        Some(scene.camera.target + distance * direction)
+                    }
+                };
+                let fresnel = match (eye, position) {
+                    (Some(eye), None) => Some(self.hoisted_fresnel(direction, eye)),
+                    _ => None,
+                };
+                FrameLight {
+                    direction,
+                    position,
+                    distance: match light.kind {
+                        LightKind::Point { distance } => distance,
+                        LightKind::Directional => f32::INFINITY,
+                    },
+                    radiance: light.intensity * light.color,
+                    azimuth,
+                    elevation,
+                    fresnel,
+                }
+            })
+            .collect();
+        let seed = if scene.seed_per_frame {
+            scene.seed ^ (u64::from(frame) << 32)
+        } else {
+            scene.seed
+        };
+        FramePlan {
+            frame,
+            lights,
+            seed,
+        }
+    }
+
+    /// F for each (object, model) when L and E are both constant over the
+    /// frame: F depends on E·H and n only (the paper's first saving).
+    fn hoisted_fresnel(&self, light: Vec3, eye: Vec3) -> Vec<Vec<f32>> {
+        // E·H = |L + E|/2 does not depend on N: any normal gives the same F.
+        let geometry = Geometry::from_unit(eye, light, eye, light + eye);
+        self.shaders
+            .iter()
+            .map(|models| {
+                models
+                    .iter()
+                    .map(|shader| shader.lobe.fresnel(&geometry))
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// One light as it is at one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameLight {
+    /// Unit direction towards the light (for a point light, from the camera target).
+    pub direction: Vec3,
+    /// Position of a point light; None at infinity.
+    pub position: Option<Vec3>,
+    /// A point light's distance from the camera target (its falloff is 1 there).
+    pub distance: f32,
+    /// Colour times intensity.
+    pub radiance: Vec3,
+    /// Azimuth relative to the camera, radians.
+    pub azimuth: f32,
+    /// Elevation relative to the camera, radians.
+    pub elevation: f32,
+    /// `fresnel[object][model]` when constant over the frame.
+    pub fresnel: Option<Vec<Vec<f32>>>,
+}
+
+/// Everything that varies from frame to frame, owned.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FramePlan {
+    /// The frame number, 1-based.
+    pub frame: u32,
+    /// The lights at this frame.
+    pub lights: Vec<FrameLight>,
+    /// The seed of this frame's sample positions.
+    pub seed: u64,
+}

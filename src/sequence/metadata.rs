@@ -1,0 +1,129 @@
+//! What a render records about itself: the EXR header's `hilight` attribute
+//! and the manifest, as JSON.
+
+use crate::brdf::{Facets, Fresnel, Shader, SpecularLobe};
+use crate::plan::{FramePlan, SequencePlan};
+use crate::scene::Scene;
+use crate::scene::resolved::{number, vector};
+use serde_json::{Value, json};
+
+/// The lights of a frame: angles relative to the camera and direction.
+pub fn lights(plan: &FramePlan) -> Value {
+    plan.lights
+        .iter()
+        .map(|light| {
+            json!({
+                "azimuth_deg": number(light.azimuth.to_degrees()),
+                "elevation_deg": number(light.elevation.to_degrees()),
+                "direction": vector(light.direction),
+            })
+        })
+        .collect()
+}
+
+/// The resolved parameters of one model on one material.
+fn shader(label: &str, shader: &Shader) -> Value {
+    let m = &shader.material;
+    let mut value = json!({
+        "model": label, "pa": number(m.pa), "pd": number(m.pd), "ps": number(m.ps), "ior": number(m.ior),
+    });
+    let lobe = match shader.lobe {
+        SpecularLobe::None => json!({}),
+        SpecularLobe::Phong { c1 } | SpecularLobe::BlinnPhong { c1 } => json!({"c1": number(c1)}),
+        SpecularLobe::TorranceSparrow { facets, fresnel } => {
+            let (name, c) = match facets {
+                Facets::D1 { c1 } => ("c1", c1),
+                Facets::D2 { c2 } => ("c2", c2),
+                Facets::D3 { c3 } => ("c3", c3),
+            };
+            let fresnel = match fresnel {
+                Fresnel::Exact { .. } => "exact",
+                Fresnel::Schlick { .. } => "schlick",
+                Fresnel::One => "one",
+            };
+            json!({"distribution": facets.distribution().name(), name: number(c), "fresnel": fresnel})
+        }
+    };
+    if let (Some(value), Value::Object(lobe)) = (value.as_object_mut(), lobe) {
+        value.extend(lobe);
+    }
+    value
+}
+
+/// `parameters[object][model]`: every model's parameters on every object.
+pub fn parameters(plan: &SequencePlan) -> Value {
+    plan.shaders
+        .iter()
+        .map(|models| {
+            models
+                .iter()
+                .zip(&plan.labels)
+                .map(|(s, label)| shader(label, s))
+                .collect::<Value>()
+        })
+        .collect()
+}
+
+/// The EXR header attribute `hilight`: one JSON text, so that the header's
+/// bytes are the same on every run (the exr crate writes separate custom
+/// attributes in hash order).
+pub fn exr_attribute(scene: &Scene, plan: &SequencePlan, frame: &FramePlan) -> (String, String) {
+    let value = json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "timeline": scene.name,
+        "frame": frame.frame,
+        "time_s": number((frame.frame - 1) as f32 / scene.fps),
+        "samples": scene.samples,
+        "seed": frame.seed,
+        "models": plan.labels,
+        "lights": lights(frame),
+        "parameters": parameters(plan),
+    });
+    ("hilight".to_string(), value.to_string())
+}
+
+/// One rendered frame, as the manifest lists it.
+#[derive(Clone, Debug)]
+pub struct FrameRecord {
+    /// Frame number.
+    pub frame: u32,
+    /// The frame's lights, from [`lights`].
+    pub lights: Value,
+    /// Files written, relative to the output directory.
+    pub files: Vec<String>,
+    /// Tracing and shading time, milliseconds.
+    pub render_ms: f64,
+    /// Encoding and writing time, milliseconds.
+    pub write_ms: f64,
+    /// Half-float samples clamped.
+    pub saturated: usize,
+}
+
+/// The manifest: the resolved timeline, the models and their parameters,
+/// every frame written (sorted) with its lights and files, and timings.
+pub fn manifest(scene: &Scene, plan: &SequencePlan, records: &[FrameRecord], wall_s: f64) -> Value {
+    let mut records: Vec<&FrameRecord> = records.iter().collect();
+    records.sort_by_key(|r| r.frame);
+    let frames: Vec<Value> = records
+        .iter()
+        .map(|r| {
+            json!({
+                "frame": r.frame,
+                "time_s": number((r.frame - 1) as f32 / scene.fps),
+                "lights": r.lights,
+                "files": r.files,
+                "render_ms": r.render_ms,
+                "write_ms": r.write_ms,
+            })
+        })
+        .collect();
+    json!({
+        "hilight_version": env!("CARGO_PKG_VERSION"),
+        "timeline": scene.resolved_json(),
+        "models": plan.labels,
+        "parameters": parameters(plan),
+        "shadow_rays": plan.casts_shadows,
+        "frames": frames,
+        "timings": {"wall_s": wall_s, "threads": rayon::current_num_threads()},
+    })
+}
