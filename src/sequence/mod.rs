@@ -102,7 +102,9 @@ fn frame_list(scene: &Scene, range: Option<(u32, u32)>) -> Result<Vec<u32>> {
 }
 
 fn progress_bar(frames: u64, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
+    // Quiet when asked, or when either stream goes to a file or a pipe (a log
+    // must not fill with bar redraws).
+    if quiet || !std::io::stdout().is_terminal() || !std::io::stderr().is_terminal() {
         return ProgressBar::with_draw_target(Some(frames), ProgressDrawTarget::hidden());
     }
     let bar = ProgressBar::new(frames);
