@@ -87,6 +87,6 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
 fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
     let scene = load(Some(&args.timeline))?;
     hilight::plan::SequencePlan::new(&scene)?;
-    print!("{}", scene.summary());
+    println!("{}", scene.summary().trim_end());
     Ok(())
 }
