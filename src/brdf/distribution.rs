@@ -24,6 +24,12 @@ pub fn phong_distribution(n_dot_h: f32, sin2_alpha: f32, c1: f32) -> f32 {
     if n_dot_h <= 0.0 {
         return 0.0;
     }
+    // Far from the peak the stable form is the unstable one: 1 − sin²α = cos²α
+    // cancels as α → 90° (at α = 89.999°, sin²α rounds to 1 and D1 came out 0
+    // instead of 0.33 for c1 = 0.1), while N·H itself keeps its digits there.
+    if sin2_alpha > 0.5 {
+        return n_dot_h.powf(c1);
+    }
     pow_one_minus(sin2_alpha, 0.5 * c1)
 }
 

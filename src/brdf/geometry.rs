@@ -5,7 +5,7 @@ use std::fmt;
 
 /// Below this |L + E|², L and E are taken as opposite and H as undefined.
 /// (|L + E|² = 2 + 2 L·E runs from 0 to 4 for unit vectors; 1e-12 is an angle
-/// of 2e-6 rad from exactly opposite.)
+/// of 1e-6 rad from exactly opposite.)
 const OPPOSITE_EPS: f32 = 1e-12;
 
 /// The dot products of N, L, E and H that every model needs, with the
@@ -50,6 +50,15 @@ impl fmt::Display for GeometryError {
 impl std::error::Error for GeometryError {}
 
 fn unit(v: Vec3, name: &'static str) -> Result<Vec3, GeometryError> {
+    // |v|² overflows above |v| ≈ 1.8e19 and is subnormal (inexact) or 0 below
+    // ≈ 1e-19, which rejected or skewed finite non-zero vectors: scale those
+    // by their largest component first, so that any length works as documented.
+    let largest = v.abs().max_element();
+    let v = if (1e-18..=1e18).contains(&largest) {
+        v
+    } else {
+        v / largest
+    };
     let length = v.length();
     if v.is_finite() && length.is_finite() && length > 0.0 {
         Ok(v / length)
@@ -79,7 +88,7 @@ impl Geometry {
         let one_minus_r_dot_e = 0.5 * (r - e).length_squared();
         if l_plus_e_length2 < OPPOSITE_EPS {
             // H is undefined. Any N sees at most one of L and E above its
-            // surface (to within 2e-6 rad), so there is no highlight: the
+            // surface (to within 1e-6 rad), so there is no highlight: the
             // models return s = 0 for `opposite`.
             return Geometry {
                 n_dot_l,

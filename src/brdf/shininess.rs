@@ -150,7 +150,21 @@ impl Shininess {
     pub fn beta(self) -> Result<f32, ParameterError> {
         match self {
             Shininess::C1(c1) => Ok(beta_from_c1(c1)),
-            Shininess::C2(c2) => Ok(beta_from_c2(c2)),
+            Shininess::C2(c2) => {
+                // D2 falls to 1/2 before 90° only for c2 > 2√(ln 2)/π ≈ 0.530; a
+                // duller Gaussian's β = √(ln 2)/c2 lies past 90°, which made c1
+                // NaN and c3 wrong (c2 = 0.3 gave c3 = 0.486): it has no β.
+                let beta = beta_from_c2(c2);
+                if beta < std::f32::consts::FRAC_PI_2 {
+                    Ok(beta)
+                } else {
+                    Err(ParameterError::OutOfRange {
+                        parameter: "c2",
+                        value: c2,
+                        range: "(0.530, 1e9] to give another model the same shininess",
+                    })
+                }
+            }
             Shininess::C3(c3) => beta_from_c3(c3).ok_or(ParameterError::NoHalfFalloff { c3 }),
             Shininess::Beta(beta) => Ok(beta),
         }
