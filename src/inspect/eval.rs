@@ -77,12 +77,8 @@ pub fn evaluate(request: &EvalRequest) -> anyhow::Result<EvalReport> {
     let spec = request.spec;
     let shader = Shader::new(spec, request.material)
         .with_context(|| format!("cannot use {spec} with this material"))?;
-    let geometry = Geometry::new(
-        prescale(request.normal),
-        prescale(request.light),
-        prescale(request.eye),
-    )
-    .context("invalid vectors")?;
+    let geometry =
+        Geometry::new(request.normal, request.light, request.eye).context("invalid vectors")?;
     let terms = shader.lobe.eval(&geometry);
     let diffuse = lambert(geometry.n_dot_l);
     let m = &shader.material;
@@ -98,19 +94,6 @@ pub fn evaluate(request: &EvalRequest) -> anyhow::Result<EvalReport> {
     };
     report.check_finite()?;
     Ok(report)
-}
-
-/// `v` scaled by a power of two so that its largest component is in [1, 2):
-/// the direction, and its normalisation in [`Geometry::new`], are unchanged
-/// to the bit, but vectors like 1e-30,0,0 or 1e30,1e30,0 no longer
-/// underflow or overflow when squared. Zero vectors are left as they are.
-fn prescale(v: Vec3) -> Vec3 {
-    let largest = v.abs().max_element();
-    if !(largest > 0.0 && largest.is_finite()) {
-        return v;
-    }
-    let scale = 2f64.powi(-(largest.log2().floor() as i32));
-    Vec3::from_array(v.to_array().map(|x| (f64::from(x) * scale) as f32))
 }
 
 #[cfg(test)]
@@ -138,19 +121,16 @@ mod tests {
     }
 
     #[test]
-    fn prescaling_changes_nothing_but_the_range() {
-        for v in [
-            Vec3::new(0.3, -2.0, 7.0),
-            Vec3::new(1e3, 1.0, -5e2),
-            Vec3::ZERO,
-        ] {
-            assert_eq!(prescale(v).normalize_or_zero(), v.normalize_or_zero());
-        }
-        let tiny = prescale(Vec3::new(1e-30, 0.0, 1e-30)).normalize();
-        assert!((tiny - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-7);
-        assert_eq!(prescale(Vec3::new(3.0, 0.0, 0.0)), Vec3::new(1.5, 0.0, 0.0));
+    fn vectors_of_any_length_work() {
         let tiny = evaluate(&request(ModelKind::Lambert, Vec3::Z * 1e-30, Vec3::Z)).unwrap();
         assert_eq!(tiny.diffuse, 1.0);
+        let huge = evaluate(&request(
+            ModelKind::Lambert,
+            Vec3::new(1e30, 0.0, 1e30),
+            Vec3::Z,
+        ))
+        .unwrap();
+        assert!((huge.diffuse - std::f32::consts::FRAC_1_SQRT_2).abs() < 1e-7);
     }
 
     #[test]
