@@ -70,6 +70,16 @@ pub struct CheckArgs {
     pub timeline: PathBuf,
 }
 
+/// `hilight bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The timeline (JSON), e.g. sequences/bench-orbit.json.
+    pub timeline: PathBuf,
+    /// How many times to render all frames (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
+}
+
 /// Parse `A-B` or `A` (frame numbers from 1).
 pub fn parse_frame_range(text: &str) -> Result<(u32, u32), String> {
     let number = |part: &str| {
@@ -97,6 +107,8 @@ pub enum Command {
     Render(RenderArgs),
     /// Validate a timeline without rendering and print its summary.
     Check(CheckArgs),
+    /// Measure the trace+shade core on a timeline, output off.
+    Bench(BenchArgs),
     /// Evaluate one model at one geometry and print its terms as JSON.
     ///
     /// Prints {"model", "diffuse", "specular", "d", "g", "f", "intensity"}:

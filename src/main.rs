@@ -3,7 +3,7 @@
 //! with their causes, and set the exit code (0 ok, 2 bad input, 1 other).
 
 use clap::Parser;
-use hilight::cli::{CheckArgs, Cli, Command, EvalArgs, LobeArgs, RenderArgs, exit_code};
+use hilight::cli::{BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, RenderArgs, exit_code};
 use hilight::inspect::{eval, lobe};
 use hilight::scene::{self, Scene};
 use hilight::sequence::render_sequence;
@@ -23,6 +23,7 @@ fn main() -> ExitCode {
         None => run_render(&RenderArgs::default()),
         Some(Command::Render(args)) => run_render(&args),
         Some(Command::Check(args)) => run_check(&args),
+        Some(Command::Bench(args)) => run_bench(&args),
         Some(Command::Eval(args)) => run_eval(&args),
         Some(Command::Lobe(args)) => run_lobe(&args),
     };
@@ -88,5 +89,27 @@ fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
     let scene = load(Some(&args.timeline))?;
     hilight::plan::SequencePlan::new(&scene)?;
     println!("{}", scene.summary().trim_end());
+    Ok(())
+}
+
+fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
+    let scene = load(Some(&args.timeline))?;
+    let speed = hilight::bench::core_speed(&scene, args.runs)?;
+    println!(
+        "{}: {} frames × {} models, output off, {} threads: median {:.3} s ({:.2} ms/frame), \
+         {:.0} million model-shades/s; runs {:?}",
+        scene.name,
+        speed.frames,
+        speed.models,
+        rayon::current_num_threads(),
+        speed.median_s,
+        speed.ms_per_frame(),
+        speed.shades_per_s() / 1e6,
+        speed
+            .runs_s
+            .iter()
+            .map(|s| format!("{s:.3}"))
+            .collect::<Vec<_>>()
+    );
     Ok(())
 }
