@@ -2,7 +2,7 @@
 //! for every material once per sequence, and per frame an owned snapshot of
 //! the lights with the quantities that are constant over the frame hoisted.
 
-use crate::brdf::{Geometry, ModelSpec, ParameterError, Shader};
+use crate::brdf::{Geometry, HalfVector, ModelSpec, ParameterError, Shader};
 use crate::scene::{Basis, LightKind, Projection, Scene};
 use crate::trace::shapes::Shape;
 use glam::Vec3;
@@ -22,6 +22,27 @@ pub struct SequencePlan {
     pub casts_shadows: bool,
     /// The eye is at infinity (orthographic): E is the same for every pixel.
     pub eye_at_infinity: bool,
+    /// The tracing kernel the scene gets.
+    pub kernel: Kernel,
+}
+
+/// How a scene's pixels are traced, chosen once per sequence from what the
+/// scene requires. Every kernel computes the same hits and shades them with
+/// the same functions; the specialised ones skip work the scene cannot need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kernel {
+    /// Any scene: every object intersected, shadow rays where something can
+    /// shadow, L and F per pixel where a light or the eye is not at infinity.
+    General,
+    /// One sphere, an orthographic camera and lights at infinity (the
+    /// paper's own case): no object list, no shadow rays, no surface (u, v),
+    /// and L, E, H and F constant over the frame.
+    OrthographicSphere {
+        /// The sphere's centre.
+        center: Vec3,
+        /// Its radius.
+        radius: f32,
+    },
 }
 
 impl SequencePlan {
@@ -40,14 +61,58 @@ impl SequencePlan {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let self_shadowing = |shape: &Shape| matches!(shape, Shape::Torus { .. });
+        let eye_at_infinity = matches!(scene.camera.projection, Projection::Orthographic { .. });
+        let lights_at_infinity = scene
+            .lights
+            .iter()
+            .all(|l| l.kind == LightKind::Directional);
+        let kernel = match scene.objects.as_slice() {
+            [only] if eye_at_infinity && lights_at_infinity => match only.shape {
+                Shape::Sphere { center, radius } => Kernel::OrthographicSphere { center, radius },
+                _ => Kernel::General,
+            },
+            _ => Kernel::General,
+        };
         Ok(SequencePlan {
             basis: scene.camera.basis(),
             shaders,
             labels: scene.models.iter().map(ModelSpec::label).collect(),
             casts_shadows: scene.objects.len() > 1
                 || scene.objects.iter().any(|o| self_shadowing(&o.shape)),
-            eye_at_infinity: matches!(scene.camera.projection, Projection::Orthographic { .. }),
+            eye_at_infinity,
+            kernel,
         })
+    }
+
+    /// What this plan specialised and why, one line each (`render --explain`).
+    pub fn explain(&self) -> Vec<String> {
+        let mut lines = vec![match self.kernel {
+            Kernel::General => "kernel: general (several objects, a perspective camera, a point \
+                                light or a shape other than a sphere)"
+                .to_string(),
+            Kernel::OrthographicSphere { .. } => {
+                "kernel: orthographic-sphere (one sphere, eye and \
+                                                  lights at infinity: the paper's case)"
+                    .to_string()
+            }
+        }];
+        lines.push(if self.casts_shadows {
+            "shadow rays: yes (more than one object, or a torus, which shadows itself)".to_string()
+        } else {
+            "shadow rays: none (nothing in the scene can shadow)".to_string()
+        });
+        lines.push(if self.eye_at_infinity {
+            "F: once per frame and light where the light is at infinity (E·H is constant)"
+                .to_string()
+        } else {
+            "F: per pixel (a perspective eye makes E·H vary)".to_string()
+        });
+        lines.push(format!(
+            "shading: one hit per sample shaded with {} models ({})",
+            self.labels.len(),
+            self.labels.join(", ")
+        ));
+        lines
     }
 
     /// The plan of frame `frame` (1-based).
@@ -99,7 +164,7 @@ impl SequencePlan {
     /// frame: F depends on E·H and n only (the paper's first saving).
     fn hoisted_fresnel(&self, light: Vec3, eye: Vec3) -> Vec<Vec<f32>> {
         // E·H = |L + E|/2 does not depend on N: any normal gives the same F.
-        let geometry = Geometry::from_unit(eye, light, eye, light + eye);
+        let geometry = Geometry::from_unit(eye, light, eye, &HalfVector::new(light, eye));
         self.shaders
             .iter()
             .map(|models| {

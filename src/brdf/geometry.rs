@@ -67,52 +67,69 @@ fn unit(v: Vec3, name: &'static str) -> Result<Vec3, GeometryError> {
     }
 }
 
+/// H = normalize(L + E) and E·H, which depend on L and E only.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HalfVector {
+    /// H, or None where L and E are (nearly) opposite and H is undefined.
+    /// Then any N sees at most one of L and E above its surface (to within
+    /// 1e-6 rad), so there is no highlight.
+    pub h: Option<Vec3>,
+    /// E·H = L·H (0 where H is undefined).
+    pub e_dot_h: f32,
+}
+
+impl HalfVector {
+    /// H and E·H of unit L and E.
+    #[inline]
+    pub fn new(l: Vec3, e: Vec3) -> HalfVector {
+        let l_plus_e = l + e;
+        let length2 = l_plus_e.length_squared();
+        if length2 < OPPOSITE_EPS {
+            return HalfVector {
+                h: None,
+                e_dot_h: 0.0,
+            };
+        }
+        let length = length2.sqrt();
+        // E·H = E·(L + E)/|L + E| = (1 + L·E)/|L + E| = |L + E|/2.
+        HalfVector {
+            h: Some(l_plus_e / length),
+            e_dot_h: 0.5 * length,
+        }
+    }
+}
+
 impl Geometry {
     /// The geometry of N, L and E given in any length (they are normalised here).
     pub fn new(normal: Vec3, light: Vec3, eye: Vec3) -> Result<Geometry, GeometryError> {
         let n = unit(normal, "normal")?;
         let l = unit(light, "light")?;
         let e = unit(eye, "eye")?;
-        Ok(Geometry::from_unit(n, l, e, l + e))
+        Ok(Geometry::from_unit(n, l, e, &HalfVector::new(l, e)))
     }
 
-    /// The geometry of unit N, L and E, with `l_plus_e` = L + E passed in so that a
-    /// renderer whose L and E are constant over a frame computes it once.
+    /// The geometry of unit N, L and E, with H from [`HalfVector::new`] so that
+    /// a renderer whose L and E are constant over a frame computes it once.
     #[inline]
-    pub fn from_unit(n: Vec3, l: Vec3, e: Vec3, l_plus_e: Vec3) -> Geometry {
+    pub fn from_unit(n: Vec3, l: Vec3, e: Vec3, half: &HalfVector) -> Geometry {
         let n_dot_l = n.dot(l);
-        let n_dot_e = n.dot(e);
-        let l_plus_e_length2 = l_plus_e.length_squared();
         // R = 2(N·L)N − L; 1 − R·E = |R − E|²/2 for unit R and E.
         let r = 2.0 * n_dot_l * n - l;
         let one_minus_r_dot_e = 0.5 * (r - e).length_squared();
-        if l_plus_e_length2 < OPPOSITE_EPS {
-            // H is undefined. Any N sees at most one of L and E above its
-            // surface (to within 1e-6 rad), so there is no highlight: the
-            // models return s = 0 for `opposite`.
-            return Geometry {
-                n_dot_l,
-                n_dot_e,
-                n_dot_h: 0.0,
-                e_dot_h: 0.0,
-                sin2_alpha: 1.0,
-                r_dot_e: 1.0 - one_minus_r_dot_e,
-                one_minus_r_dot_e,
-                opposite: true,
-            };
-        }
-        let l_plus_e_length = l_plus_e_length2.sqrt();
-        let h = l_plus_e / l_plus_e_length;
+        let (n_dot_h, sin2_alpha) = match half.h {
+            Some(h) => (n.dot(h), n.cross(h).length_squared().min(1.0)),
+            // The models return s = 0 for `opposite`; these are placeholders.
+            None => (0.0, 1.0),
+        };
         Geometry {
             n_dot_l,
-            n_dot_e,
-            n_dot_h: n.dot(h),
-            // E·H = E·(L + E)/|L + E| = (1 + L·E)/|L + E| = |L + E|/2.
-            e_dot_h: 0.5 * l_plus_e_length,
-            sin2_alpha: n.cross(h).length_squared().min(1.0),
+            n_dot_e: n.dot(e),
+            n_dot_h,
+            e_dot_h: half.e_dot_h,
+            sin2_alpha,
             r_dot_e: 1.0 - one_minus_r_dot_e,
             one_minus_r_dot_e,
-            opposite: false,
+            opposite: half.h.is_none(),
         }
     }
 

@@ -33,7 +33,7 @@ pub use distribution::{
 pub use fresnel::{
     Fresnel, FresnelKind, fresnel_dielectric, fresnel_schlick, normal_incidence_reflectance,
 };
-pub use geometry::{Geometry, GeometryError};
+pub use geometry::{Geometry, GeometryError, HalfVector};
 pub use lambert::lambert;
 pub use material::{Material, PRESETS};
 pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};

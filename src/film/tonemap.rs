@@ -1,6 +1,7 @@
 //! Linear values to 8-bit sRGB for PNG frames.
 
 use glam::Vec3;
+use std::sync::OnceLock;
 
 /// How linear values become display values.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,26 +24,45 @@ impl ToneMap {
     }
 }
 
-/// The sRGB transfer function (IEC 61966-2-1) of a linear value clipped to
-/// [0, 1], rounded to 8 bits. NaN encodes as 0.
+/// The inverse of the sRGB transfer function (IEC 61966-2-1): the linear
+/// value of an sRGB value in [0, 1].
+fn srgb_decode(encoded: f64) -> f64 {
+    if encoded <= 0.040_45 {
+        encoded / 12.92
+    } else {
+        ((encoded + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// `THRESHOLDS[k − 1]` is the least linear value that encodes to k or more:
+/// where sRGB(v)·255 + ½ reaches k. A pixel then costs a binary search of
+/// 255 floats (8 comparisons) instead of a `powf`.
+fn thresholds() -> &'static [f32; 255] {
+    static THRESHOLDS: OnceLock<[f32; 255]> = OnceLock::new();
+    THRESHOLDS.get_or_init(|| std::array::from_fn(|k| srgb_decode((k as f64 + 0.5) / 255.0) as f32))
+}
+
+/// A linear value clipped to [0, 1], sRGB-encoded and rounded to 8 bits.
+/// NaN encodes as 0.
 #[inline]
 pub fn encode_srgb8(linear: f32) -> u8 {
-    let v = if linear.is_nan() {
-        0.0
-    } else {
-        linear.clamp(0.0, 1.0)
-    };
-    let encoded = if v <= 0.003_130_8 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    };
-    (encoded * 255.0 + 0.5) as u8
+    // The count of thresholds at or below the value is its 8-bit code; NaN
+    // compares false everywhere and counts none.
+    thresholds().partition_point(|&t| t <= linear) as u8
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sRGB transfer function (IEC 61966-2-1), the reference for the table.
+    fn srgb_encode(linear: f64) -> f64 {
+        if linear <= 0.003_130_8 {
+            12.92 * linear
+        } else {
+            1.055 * linear.powf(1.0 / 2.4) - 0.055
+        }
+    }
 
     #[test]
     fn srgb_reference_points() {
@@ -55,6 +75,25 @@ mod tests {
         // ((0.50196 + 0.055)/1.055)^2.4 = 0.21586.
         assert_eq!(encode_srgb8(0.5), 188);
         assert_eq!(encode_srgb8(0.215_86), 128);
+    }
+
+    #[test]
+    fn the_table_agrees_with_the_formula_everywhere_but_at_rounding_ties() {
+        for i in 0..=100_000 {
+            let linear = i as f32 / 100_000.0;
+            let exact = srgb_encode(f64::from(linear)) * 255.0 + 0.5;
+            let code = encode_srgb8(linear);
+            if (exact - exact.round()).abs() > 1e-4 {
+                assert_eq!(f64::from(code), exact.floor(), "at {linear}");
+            }
+        }
+    }
+
+    #[test]
+    fn decode_inverts_encode() {
+        for v in [0.0, 0.001, 0.003_130_8, 0.2, 0.5, 1.0] {
+            assert!((srgb_decode(srgb_encode(v)) - v).abs() < 1e-12);
+        }
     }
 
     #[test]

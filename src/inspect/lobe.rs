@@ -11,7 +11,7 @@
 //! Torrance-Sparrow 1/(N·E) grows until G caps it).
 
 use super::{InputError, plot};
-use crate::brdf::{Geometry, Material, ModelSpec, Shader, intensity, lambert};
+use crate::brdf::{Geometry, HalfVector, Material, ModelSpec, Shader, intensity, lambert};
 use anyhow::Context;
 use glam::Vec3;
 use std::fmt::Write as _;
@@ -124,7 +124,7 @@ pub fn plane_direction(theta_deg: f32) -> Vec3 {
 pub fn reflected(shader: &Shader, incidence_deg: f32, exit_deg: f32) -> f32 {
     let light = plane_direction(-incidence_deg);
     let eye = plane_direction(exit_deg);
-    let geometry = Geometry::from_unit(Vec3::Z, light, eye, light + eye);
+    let geometry = Geometry::from_unit(Vec3::Z, light, eye, &HalfVector::new(light, eye));
     let s = shader
         .lobe
         .specular(&geometry, shader.lobe.fresnel(&geometry));

@@ -4,11 +4,11 @@
 use super::camera::RayGenerator;
 use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
-use super::shapes::Shape;
+use super::shapes::{Shape, sphere_candidate};
 use super::world::{World, WorldHit};
-use crate::brdf::{Geometry, lambert};
+use crate::brdf::{Geometry, HalfVector, Shader, lambert};
 use crate::film::Framebuffers;
-use crate::plan::{FrameLight, FramePlan, SequencePlan};
+use crate::plan::{FrameLight, FramePlan, Kernel, SequencePlan};
 use crate::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -52,8 +52,21 @@ impl<'s> Renderer<'s> {
         &self.plan
     }
 
-    /// Render one frame into framebuffers (one per model).
+    /// Render one frame into framebuffers (one per model), with the kernel
+    /// the plan chose.
     pub fn render(&self, frame: &FramePlan) -> Framebuffers {
+        match self.plan.kernel {
+            Kernel::General => self.render_with(|x, y, out| self.pixel(frame, x, y, out)),
+            Kernel::OrthographicSphere { center, radius } => {
+                let sphere = OrthographicSphere::new(self, frame, center, radius);
+                self.render_with(|x, y, out| sphere.pixel(x, y, out))
+            }
+        }
+    }
+
+    /// Fill framebuffers by calling `pixel(x, y, models' radiance)` for every
+    /// pixel, bands of rows in parallel; `pixel` returns the coverage.
+    fn render_with(&self, pixel: impl Fn(u32, u32, &mut [Vec3]) -> f32 + Sync) -> Framebuffers {
         let (width, height) = (self.scene.width, self.scene.height);
         let models = self.plan.labels.len();
         let mut film = Framebuffers::new(width, height, models);
@@ -63,23 +76,38 @@ impl<'s> Renderer<'s> {
             .zip(film.alpha.par_chunks_mut(width as usize * BAND_ROWS))
             .enumerate()
             .for_each(|(band, (color, alpha))| {
-                for (dy, (color, alpha)) in color
-                    .chunks_mut(row)
-                    .zip(alpha.chunks_mut(width as usize))
-                    .enumerate()
-                {
+                let rows = color.chunks_mut(row).zip(alpha.chunks_mut(width as usize));
+                for (dy, (color, alpha)) in rows.enumerate() {
                     let y = (band * BAND_ROWS + dy) as u32;
-                    for x in 0..width {
-                        let pixel = &mut color[x as usize * models..(x as usize + 1) * models];
-                        alpha[x as usize] = self.pixel(frame, x, y, pixel);
+                    for (x, (out, alpha)) in color.chunks_mut(models).zip(alpha).enumerate() {
+                        *alpha = pixel(x as u32, y, out);
                     }
                 }
             });
         film
     }
 
-    /// Trace pixel (x, y): its models' mean radiance into `out`, its coverage returned.
+    /// Trace pixel (x, y) in the general kernel: its models' mean radiance
+    /// into `out`, its coverage returned.
     pub fn pixel(&self, frame: &FramePlan, x: u32, y: u32, out: &mut [Vec3]) -> f32 {
+        self.supersample(frame, x, y, out, |ray, out| {
+            let hit = self.world.nearest(ray, 0.0)?;
+            self.shade(frame, &hit, ray, out);
+            Some(())
+        })
+    }
+
+    /// Average `trace(ray, out)` over the pixel's stratified samples; `trace`
+    /// adds into `out` and returns None for a miss.
+    #[inline]
+    fn supersample(
+        &self,
+        frame: &FramePlan,
+        x: u32,
+        y: u32,
+        out: &mut [Vec3],
+        trace: impl Fn(&Ray, &mut [Vec3]) -> Option<()>,
+    ) -> f32 {
         let samples = self.scene.samples;
         let hash = pixel_hash(frame.seed, x, y);
         let mut hits = 0u32;
@@ -91,14 +119,15 @@ impl<'s> Renderer<'s> {
                 self.scene.width,
                 self.scene.height,
             );
-            if let Some(hit) = self.world.nearest(&ray, 0.0) {
-                self.shade(frame, &hit, &ray, out);
+            if trace(&ray, out).is_some() {
                 hits += 1;
             }
         }
-        let weight = 1.0 / samples as f32;
-        out.iter_mut().for_each(|v| *v *= weight);
-        hits as f32 * weight
+        if samples > 1 {
+            let weight = 1.0 / samples as f32;
+            out.iter_mut().for_each(|v| *v *= weight);
+        }
+        hits as f32 / samples as f32
     }
 
     /// Add every model's radiance at `hit` into `out`.
@@ -110,23 +139,17 @@ impl<'s> Renderer<'s> {
             // A plane is seen from either side; closed shapes keep their outward normal.
             n = -n;
         }
-        for (out, shader) in out.iter_mut().zip(shaders) {
-            *out += shader.ambient();
-        }
+        add_ambient(shaders, out);
         for light in &frame.lights {
             let Some((l, radiance)) = self.incident(light, hit.hit.point, n) else {
                 continue;
             };
-            let geometry = Geometry::from_unit(n, l, e, l + e);
-            let d = lambert(geometry.n_dot_l);
-            for (m, (out, shader)) in out.iter_mut().zip(shaders).enumerate() {
-                let f = match &light.fresnel {
-                    Some(table) => table[hit.object][m],
-                    None => shader.lobe.fresnel(&geometry),
-                };
-                let s = shader.lobe.specular(&geometry, f);
-                *out += radiance * shader.reflected(d, s);
-            }
+            let fresnel = light
+                .fresnel
+                .as_ref()
+                .map(|table| table[hit.object].as_slice());
+            let geometry = Geometry::from_unit(n, l, e, &HalfVector::new(l, e));
+            add_light(&geometry, shaders, fresnel, radiance, out);
         }
     }
 
@@ -158,5 +181,90 @@ impl<'s> Renderer<'s> {
             }
         }
         Some((l, radiance))
+    }
+}
+
+/// Add every model's ambient part into `out`.
+#[inline]
+fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
+    for (out, shader) in out.iter_mut().zip(shaders) {
+        *out += shader.ambient();
+    }
+}
+
+/// Add every model's diffuse and specular parts for one light into `out`;
+/// `fresnel[model]` where F is constant over the frame.
+#[inline]
+fn add_light(
+    geometry: &Geometry,
+    shaders: &[Shader],
+    fresnel: Option<&[f32]>,
+    radiance: Vec3,
+    out: &mut [Vec3],
+) {
+    let d = lambert(geometry.n_dot_l);
+    for (m, (out, shader)) in out.iter_mut().zip(shaders).enumerate() {
+        let f = match fresnel {
+            Some(row) => row[m],
+            None => shader.lobe.fresnel(geometry),
+        };
+        *out += radiance * shader.reflected(d, shader.lobe.specular(geometry, f));
+    }
+}
+
+/// The orthographic-sphere kernel's per-frame constants: E, and each light's
+/// L, H, radiance and F (for the one object).
+struct OrthographicSphere<'r> {
+    renderer: &'r Renderer<'r>,
+    frame: &'r FramePlan,
+    center: Vec3,
+    radius: f32,
+    eye: Vec3,
+    lights: Vec<(Vec3, HalfVector, Vec3, &'r [f32])>,
+}
+
+impl<'r> OrthographicSphere<'r> {
+    fn new(renderer: &'r Renderer<'r>, frame: &'r FramePlan, center: Vec3, radius: f32) -> Self {
+        let eye = -renderer.plan.basis.forward;
+        let lights = frame
+            .lights
+            .iter()
+            // The kernel is chosen only where every light is at infinity, so
+            // every light has its F hoisted; a light without one is no light.
+            .filter_map(|light| {
+                let fresnel = light.fresnel.as_ref()?.first()?.as_slice();
+                let l = light.direction;
+                Some((l, HalfVector::new(l, eye), light.radiance, fresnel))
+            })
+            .collect();
+        OrthographicSphere {
+            renderer,
+            frame,
+            center,
+            radius,
+            eye,
+            lights,
+        }
+    }
+
+    /// The same hit as the general kernel's (the same f32 ray, the same f64
+    /// sphere solution), shaded by the same functions, without the object
+    /// list, the shadow test, the (u, v) or a per-pixel F.
+    fn pixel(&self, x: u32, y: u32, out: &mut [Vec3]) -> f32 {
+        let shaders = &self.renderer.plan.shaders[0];
+        self.renderer
+            .supersample(self.frame, x, y, out, |ray, out| {
+                let hit = sphere_candidate(self.center, self.radius, ray, 0.0, f32::INFINITY)?;
+                let n = hit.normal.as_vec3();
+                add_ambient(shaders, out);
+                for (l, half, radiance, fresnel) in &self.lights {
+                    let (l, radiance) = (*l, *radiance);
+                    if n.dot(l) > 0.0 {
+                        let geometry = Geometry::from_unit(n, l, self.eye, half);
+                        add_light(&geometry, shaders, Some(fresnel), radiance, out);
+                    }
+                }
+                Some(())
+            })
     }
 }

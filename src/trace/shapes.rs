@@ -110,12 +110,16 @@ impl Shape {
     }
 }
 
-/// A validated hit before its uv, the only part shadow rays do not need.
+/// A validated hit before its uv, the only part shadow rays (and shading
+/// without textures) do not need.
 #[derive(Clone, Copy, Debug)]
-struct Candidate {
-    t: f32,
-    point: DVec3,
-    normal: DVec3,
+pub struct Candidate {
+    /// The ray parameter, strictly inside the interval asked for.
+    pub t: f32,
+    /// The hit point, in f64.
+    pub point: DVec3,
+    /// The unit outward normal, in f64.
+    pub normal: DVec3,
 }
 
 impl Candidate {
@@ -180,7 +184,7 @@ fn sphere_roots(center: DVec3, radius: f64, origin: DVec3, dir: DVec3) -> Option
 }
 
 /// The nearest valid sphere hit in `(t_min, t_max)`, without uv.
-fn sphere_candidate(
+pub fn sphere_candidate(
     center: Vec3,
     radius: f32,
     ray: &Ray,
