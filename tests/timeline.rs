@@ -586,6 +586,85 @@ const INVALID: &[(&str, &str, &str)] = &[
         "models[0].distribution",
         "`distribution` does not apply to phong",
     ),
+    (
+        "resolution-too-large.json",
+        "resolution",
+        "8192×8192 pixels × 4 models need 3.25 GiB of framebuffers per frame (at most 1 GiB)",
+    ),
+    (
+        "samples-zero.json",
+        "samples",
+        "0 is out of range: it must be in 1..=1024",
+    ),
+    (
+        "negative-pd.json",
+        "objects[0].material.pd",
+        "pd = -0.5 is out of range: it must be in [0, ∞)",
+    ),
+    (
+        "negative-colour.json",
+        "objects[0].material.color[1]",
+        "colour components must be ≥ 0",
+    ),
+    (
+        "c3-zero.json",
+        "objects[0].material.c3",
+        "c3 = 0 is out of range: it must be in [1e-4, 1]",
+    ),
+    (
+        "beta-90.json",
+        "objects[0].material.beta",
+        "beta = 90 is out of range: it must be in [0.00057°, 90°)",
+    ),
+    (
+        "ior-below-one.json",
+        "objects[0].material.ior",
+        "ior = 0.5 is out of range: it must be in [1, 1e6]",
+    ),
+    (
+        "frames-zero.json",
+        "frames",
+        "0 is out of range: it must be in 1..=100000",
+    ),
+    ("empty-objects.json", "objects", "needs at least one object"),
+    ("empty-lights.json", "lights", "needs at least one light"),
+    (
+        "torus-minor-radius-zero.json",
+        "objects[0].minor_radius",
+        "0 is out of range: it must be > 0",
+    ),
+    (
+        "key-frame-zero.json",
+        "lights[0].keys[0].frame",
+        "0 is out of range: it must be within the frames 1..=10",
+    ),
+    (
+        "negative-intensity.json",
+        "lights[0].intensity",
+        "-1 is out of range: it must be ≥ 0",
+    ),
+    (
+        "fov-180.json",
+        "camera.fov_deg",
+        "180 is out of range: it must be in (0, 180)",
+    ),
+    (
+        "frames-not-integer.json",
+        "frames",
+        "invalid type: floating point `2.5`, expected u32",
+    ),
+    (
+        "deep-nesting.json",
+        "objects[0].material",
+        "invalid type: sequence, expected a name (string) or an object",
+    ),
+];
+
+/// (fixture, line, column, a phrase of the message): files that are not JSON.
+const SYNTAX: &[(&str, usize, usize, &str)] = &[
+    ("syntax-error.json", 4, 3, "expected `,` or `}`"),
+    ("huge-number.json", 6, 14, "number out of range"),
+    ("truncated.json", 10, 63, "EOF while parsing a string"),
 ];
 
 fn invalid(name: &str) -> TimelineError {
@@ -624,11 +703,42 @@ fn every_invalid_fixture_is_listed() {
     for path in json_files(&dir) {
         let name = path.file_name().unwrap().to_str().unwrap();
         assert!(
-            name == "syntax-error.json" || INVALID.iter().any(|(n, _, _)| *n == name),
-            "{name} is not in INVALID"
+            SYNTAX.iter().any(|(n, ..)| *n == name) || INVALID.iter().any(|(n, ..)| *n == name),
+            "{name} is in neither INVALID nor SYNTAX"
         );
     }
-    assert!(INVALID.len() >= 12);
+    assert!(INVALID.len() + SYNTAX.len() >= 30);
+}
+
+#[test]
+fn every_file_that_is_not_json_names_its_line_and_column() {
+    for &(name, line, column, phrase) in SYNTAX {
+        let error = invalid(name);
+        let TimelineError::Syntax {
+            line: found_line,
+            column: found_column,
+            message,
+            ..
+        } = &error
+        else {
+            panic!("{name}: not a syntax error: {error}");
+        };
+        assert_eq!(
+            (*found_line, *found_column),
+            (line, column),
+            "{name}: {error}"
+        );
+        assert!(
+            message.contains(phrase),
+            "{name}: `{message}` lacks `{phrase}`"
+        );
+        assert!(
+            error
+                .to_string()
+                .starts_with(&format!("{name}:{line}:{column}: ")),
+            "{error}"
+        );
+    }
 }
 
 #[test]

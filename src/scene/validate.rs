@@ -22,6 +22,10 @@ pub const MAX_FRAMES: u32 = 100_000;
 pub const MAX_SIDE: u32 = 8192;
 /// The most samples per pixel.
 pub const MAX_SAMPLES: u32 = 1024;
+/// The most memory one frame's framebuffers may take: 1 GiB (8192² pixels
+/// for one model, 4096² for four). Frames render in parallel, one per
+/// thread, and encoding needs about as much again.
+pub const MAX_FRAME_BYTES: u64 = 1 << 30;
 
 /// Check `raw` and build the [`Scene`] it describes; `origin` names the file
 /// in the messages.
@@ -37,6 +41,7 @@ pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError>
     let ambient = c.number("ambient", raw.ambient, 0.0, |v| v >= 0.0, "≥ 0");
     let camera = camera(&mut c, raw.camera.as_ref());
     let models = models(&mut c, raw.models.as_deref());
+    check_memory(&mut c, width, height, models.len());
     let objects = objects::objects(&mut c, &raw.objects, ambient, &models);
     let lights = lights::lights(&mut c, &raw.lights, frames, &camera.basis());
     let scene = Scene {
@@ -76,6 +81,24 @@ fn count(
             );
             value.clamp(*low, *high)
         }
+    }
+}
+
+/// The framebuffers of one frame (RGB f32 per model and one f32 alpha per
+/// pixel, as `film::Framebuffers` stores them) must fit in [`MAX_FRAME_BYTES`].
+fn check_memory(c: &mut Checker, width: u32, height: u32, models: usize) {
+    let bytes = u64::from(width) * u64::from(height) * (12 * models as u64 + 4);
+    if bytes > MAX_FRAME_BYTES {
+        let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
+        c.fail(
+            "resolution",
+            format!(
+                "{width}×{height} pixels × {models} models need {:.2} GiB of framebuffers per \
+                 frame (at most {:.0} GiB): lower the resolution or render fewer models",
+                gib(bytes),
+                gib(MAX_FRAME_BYTES)
+            ),
+        );
     }
 }
 
