@@ -18,6 +18,8 @@ use crate::inspect::lobe::{LobeRequest, LobeSpec};
 use crate::inspect::{InputError, parse_model_label};
 use crate::scene::TimelineError;
 use crate::sequence::RenderOptions;
+use crate::sequence::frames::FrameRanges;
+use crate::sequence::shard::{Shard, ShardMode};
 use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
@@ -44,12 +46,33 @@ pub struct RenderArgs {
     /// Write into DIR instead of the timeline's `output.dir`.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Render only frames A to B (inclusive, 1-based), or only frame A.
-    #[arg(long, value_name = "A-B", value_parser = parse_frame_range)]
-    pub frames: Option<(u32, u32)>,
+    /// Render only these frames (1-based): A-B, A, or a comma-separated
+    /// list of them (3-5,9), as `hilight verify` prints.
+    #[arg(long, value_name = "A-B,...")]
+    pub frames: Option<FrameRanges>,
     /// No progress bar and no summary line.
     #[arg(long)]
     pub quiet: bool,
+    /// Render only shard K of N (1 ≤ K ≤ N) of the frames, for N processes
+    /// sharing a sequence; writes manifest.shard-K-of-N.json.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
+    /// How --shard deals out the frames.
+    #[arg(
+        long,
+        value_name = "MODE",
+        default_value = "interleaved",
+        requires = "shard"
+    )]
+    pub shard_mode: ShardMode,
+    /// Skip the frames already complete in the output directory and made
+    /// from this timeline; render the missing ones.
+    #[arg(long)]
+    pub resume: bool,
+    /// Render even into a directory holding another timeline's frames,
+    /// replacing them.
+    #[arg(long)]
+    pub force: bool,
 }
 
 impl RenderArgs {
@@ -57,10 +80,45 @@ impl RenderArgs {
     pub fn options(&self) -> RenderOptions {
         RenderOptions {
             out: self.out.clone(),
-            frames: self.frames,
+            frames: self.frames.clone(),
             quiet: self.quiet,
+            shard: self.shard.map(|shard| Shard {
+                mode: self.shard_mode,
+                ..shard
+            }),
+            resume: self.resume,
+            force: self.force,
         }
     }
+}
+
+/// `hilight verify`.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// The output directory of a render (or of all its shards).
+    pub dir: PathBuf,
+    /// The timeline; without it, the one recorded in the directory's manifest.
+    #[arg(long, value_name = "FILE")]
+    pub timeline: Option<PathBuf>,
+}
+
+/// `hilight manifest`.
+#[derive(Debug, Args)]
+pub struct ManifestArgs {
+    /// What to do with the manifests.
+    #[command(subcommand)]
+    pub action: ManifestAction,
+}
+
+/// `hilight manifest ...`.
+#[derive(Debug, Subcommand)]
+pub enum ManifestAction {
+    /// Join the shard manifests (manifest.shard-K-of-N.json) of DIR into
+    /// DIR/manifest.json.
+    Merge {
+        /// The output directory the shards rendered into.
+        dir: PathBuf,
+    },
 }
 
 /// `hilight check`.
@@ -68,25 +126,6 @@ impl RenderArgs {
 pub struct CheckArgs {
     /// The timeline (JSON).
     pub timeline: PathBuf,
-}
-
-/// Parse `A-B` or `A` (frame numbers from 1).
-pub fn parse_frame_range(text: &str) -> Result<(u32, u32), String> {
-    let number = |part: &str| {
-        part.trim()
-            .parse::<u32>()
-            .map_err(|_| format!("`{part}` is not a frame number (expected A-B or A)"))
-    };
-    let (first, last) = match text.split_once('-') {
-        Some((first, last)) => (number(first)?, number(last)?),
-        None => (number(text)?, number(text)?),
-    };
-    if first == 0 || first > last {
-        return Err(format!(
-            "`{text}` is not a range of frames A-B with 1 ≤ A ≤ B"
-        ));
-    }
-    Ok((first, last))
 }
 
 /// The subcommands.
@@ -117,6 +156,14 @@ pub enum Command {
     /// ±89.99 to show the grazing behaviour; at exactly ±90 the eye is in the
     /// surface plane and s = 0. Without --csv or --png the CSV goes to stdout.
     Lobe(LobeArgs),
+    /// Check that a rendered sequence is complete: every frame of the
+    /// timeline present, readable and made from it, nothing extra.
+    ///
+    /// Exits 0 when complete, 3 when not, printing what is missing as a
+    /// --frames list to render again.
+    Verify(VerifyArgs),
+    /// Manifests of sharded renders.
+    Manifest(ManifestArgs),
 }
 
 /// The material: a preset, with any of its parameters overridden.
@@ -379,20 +426,21 @@ pub fn parse_incidence(text: &str) -> Result<f32, String> {
     }
 }
 
-/// The exit code for an error: 2 when the input was bad (an [`InputError`],
-/// a [`ParameterError`] or a [`GeometryError`] anywhere in its chain), 1
-/// otherwise.
+/// The exit code for an error: the crate [`Error`]'s own code if there is
+/// one in its chain ([`Error::exit_code`]), 2 when the input was bad (an
+/// [`InputError`], a [`ParameterError`], a [`GeometryError`] or a
+/// [`TimelineError`] anywhere in its chain), 1 otherwise.
 pub fn exit_code(error: &anyhow::Error) -> ExitCode {
+    let own = error
+        .chain()
+        .find_map(|cause| cause.downcast_ref::<Error>().map(Error::exit_code));
     let bad_input = error.chain().any(|cause| {
         cause.is::<InputError>()
             || cause.is::<ParameterError>()
             || cause.is::<GeometryError>()
             || cause.is::<TimelineError>()
-            || cause
-                .downcast_ref::<Error>()
-                .is_some_and(|e| e.exit_code() == 2)
     });
-    ExitCode::from(if bad_input { 2 } else { 1 })
+    ExitCode::from(own.unwrap_or(if bad_input { 2 } else { 1 }))
 }
 
 #[cfg(test)]
@@ -401,11 +449,37 @@ mod tests {
     use clap::CommandFactory;
 
     #[test]
-    fn frame_ranges_parse() {
-        assert_eq!(parse_frame_range("3-7"), Ok((3, 7)));
-        assert_eq!(parse_frame_range("12"), Ok((12, 12)));
-        for bad in ["0-3", "5-2", "a-b", "", "3-"] {
-            assert!(parse_frame_range(bad).is_err(), "{bad}");
+    fn render_flags_become_options() {
+        let cli = Cli::parse_from([
+            "hilight",
+            "render",
+            "t.json",
+            "--frames",
+            "3-7,9",
+            "--shard",
+            "2/3",
+            "--shard-mode",
+            "blocked",
+            "--resume",
+        ]);
+        let Some(Command::Render(args)) = cli.command else {
+            panic!("not render")
+        };
+        let options = args.options();
+        assert_eq!(options.frames.unwrap().to_string(), "3-7,9");
+        let shard = options.shard.unwrap();
+        assert_eq!(
+            (shard.index, shard.count, shard.mode),
+            (2, 3, ShardMode::Blocked)
+        );
+        assert!(options.resume && !options.force);
+        for bad in [
+            ["--frames", "0-3"],
+            ["--shard", "4/3"],
+            ["--shard-mode", "blocked"],
+        ] {
+            let args = ["hilight", "render", "t.json", bad[0], bad[1]];
+            assert!(Cli::try_parse_from(args).is_err(), "{bad:?}");
         }
     }
 

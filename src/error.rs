@@ -38,6 +38,23 @@ pub enum Error {
         /// The exr crate's error.
         source: exr::error::Error,
     },
+    /// A render stopped by Ctrl-C or SIGTERM before all its frames.
+    #[error(
+        "interrupted: {done} frames written to {}; frames {left} were not rendered. \
+         Run the same command with --resume to finish the sequence",
+        dir.display()
+    )]
+    Interrupted {
+        /// The output directory.
+        dir: PathBuf,
+        /// Frames written before the stop.
+        done: usize,
+        /// The frames not started.
+        left: crate::sequence::frames::FrameRanges,
+    },
+    /// `hilight verify` found the sequence incomplete.
+    #[error("{0}")]
+    Incomplete(String),
     /// A PNG file could not be written or read.
     #[error("{}: {source}", path.display())]
     Image {
@@ -49,10 +66,13 @@ pub enum Error {
 }
 
 impl Error {
-    /// 2 for bad input (the user's to fix), 1 for anything else.
+    /// 2 for bad input (the user's to fix), 3 for an incomplete sequence
+    /// (`hilight verify`), 130 for an interrupted render, 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Timeline(_) | Error::Parameter { .. } | Error::Input(_) => 2,
+            Error::Incomplete(_) => 3,
+            Error::Interrupted { .. } => crate::sequence::interrupt::EXIT_INTERRUPTED,
             _ => 1,
         }
     }

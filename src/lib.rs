@@ -5,7 +5,8 @@
 //! [`scene::Scene`]; [`plan`] resolves the models once per sequence and
 //! snapshots each frame; [`trace`] shades every model from one hit per
 //! sample into [`film::Framebuffers`]; [`output`] writes EXR, PNG and the
-//! manifest; [`sequence`] runs the frames in parallel.
+//! manifest; [`sequence`] runs the frames in parallel (resumable, in
+//! shards); [`verify`] checks a rendered sequence for completeness.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -19,5 +20,6 @@ pub mod plan;
 pub mod scene;
 pub mod sequence;
 pub mod trace;
+pub mod verify;
 
 pub use error::{Error, Result};

@@ -1,12 +1,15 @@
 //! The `hilight` binary: parses the command line, runs the subcommand from
 //! the library and prints its result; errors go to stderr as `error: ...`
-//! with their causes, and set the exit code (0 ok, 2 bad input, 1 other).
+//! with their causes, and set the exit code (0 ok, 2 bad input, 3 incomplete
+//! sequence, 130 interrupted, 1 other).
 
 use clap::Parser;
-use hilight::cli::{CheckArgs, Cli, Command, EvalArgs, LobeArgs, RenderArgs, exit_code};
+use hilight::cli::{
+    CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, RenderArgs, VerifyArgs, exit_code,
+};
 use hilight::inspect::{eval, lobe};
 use hilight::scene::{self, Scene};
-use hilight::sequence::render_sequence;
+use hilight::sequence::{interrupt, render_sequence, shard};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -25,14 +28,35 @@ fn main() -> ExitCode {
         Some(Command::Check(args)) => run_check(&args),
         Some(Command::Eval(args)) => run_eval(&args),
         Some(Command::Lobe(args)) => run_lobe(&args),
+        Some(Command::Verify(args)) => run_verify(&args),
+        Some(Command::Manifest(args)) => match args.action {
+            ManifestAction::Merge { dir } => run_merge(&dir),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            eprintln!("error: {}", message(&error));
             exit_code(&error)
         }
     }
+}
+
+/// The error and its causes, each cause only if the message does not
+/// already end with it (several of our errors and of serde's print their
+/// cause themselves).
+fn message(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain() {
+        let cause = cause.to_string();
+        if !text.ends_with(&cause) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&cause);
+        }
+    }
+    text
 }
 
 fn run_eval(args: &EvalArgs) -> anyhow::Result<()> {
@@ -63,6 +87,11 @@ fn load(timeline: Option<&Path>) -> anyhow::Result<Scene> {
 
 fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     let scene = load(args.timeline.as_deref())?;
+    // Without the handler Ctrl-C still stops the render at once, and no file
+    // is left half-written: only the manifest of the frames done is lost.
+    if let Err(error) = interrupt::install() {
+        eprintln!("warning: Ctrl-C will not write the manifest: {error}");
+    }
     let summary = render_sequence(&scene, &args.options())?;
     if summary.saturated > 0 {
         eprintln!(
@@ -72,6 +101,9 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
         );
     }
     if !args.quiet {
+        if summary.skipped > 0 {
+            println!("{} frames were already done (--resume)", summary.skipped);
+        }
         println!(
             "{} frames × {} models in {:.2} s ({:.0} Mpixel/s) → {}",
             summary.frames,
@@ -88,5 +120,48 @@ fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
     let scene = load(Some(&args.timeline))?;
     hilight::plan::SequencePlan::new(&scene)?;
     print!("{}", scene.summary());
+    Ok(())
+}
+
+fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
+    let (scene, hash) = match &args.timeline {
+        Some(path) => {
+            let scene = scene::load(path)?;
+            let hash = hilight::sequence::resume::timeline_hash(&scene);
+            (scene, hash)
+        }
+        None => hilight::verify::recorded_timeline(&args.dir)?,
+    };
+    let report = hilight::verify::verify(&args.dir, &scene, &hash);
+    print!("{report}");
+    if report.is_complete() {
+        return Ok(());
+    }
+    let timeline = args
+        .timeline
+        .as_ref()
+        .map_or("TIMELINE".into(), |p| p.display().to_string());
+    let advice = match report.rerender.is_empty() {
+        true => "remove the extra files listed".to_string(),
+        false => format!(
+            "render the frames again with `hilight render {timeline} --out {} --resume --frames {}`",
+            args.dir.display(),
+            report.rerender
+        ),
+    };
+    Err(
+        hilight::Error::Incomplete(format!("{} is incomplete: {advice}", args.dir.display()))
+            .into(),
+    )
+}
+
+fn run_merge(dir: &Path) -> anyhow::Result<()> {
+    let report = shard::merge_manifests(dir)?;
+    println!(
+        "{} manifests → {} ({} frames)",
+        report.inputs,
+        report.path.display(),
+        report.frames
+    );
     Ok(())
 }

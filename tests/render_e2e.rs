@@ -170,7 +170,7 @@ fn exr_files_are_readable_by_openexr_and_openimageio_tools() {
         &scene,
         &RenderOptions {
             quiet: true,
-            frames: Some((2, 2)),
+            frames: Some(hilight::sequence::frames::FrameRanges::range(2, 2)),
             ..Default::default()
         },
     )

@@ -81,3 +81,66 @@ pub fn write(
     image.write().to_file(path)?;
     Ok(ExrReport { saturated })
 }
+
+/// The text attribute `name` in the headers of `headers`.
+fn find_text(headers: &[exr::meta::header::Header], name: &str) -> Option<String> {
+    headers
+        .iter()
+        .flat_map(|h| {
+            h.own_attributes
+                .other
+                .iter()
+                .chain(&h.shared_attributes.other)
+        })
+        .find_map(|(key, value)| match value {
+            AttributeValue::Text(text) if key.to_string() == name => Some(text.to_string()),
+            _ => None,
+        })
+}
+
+/// The text attribute `name` of the EXR at `path`, from its header alone
+/// (cheap: no pixel is decoded).
+pub fn read_text_attribute(path: &Path, name: &str) -> exr::error::Result<Option<String>> {
+    let meta = exr::meta::MetaData::read_from_file(path, false)?;
+    Ok(find_text(&meta.headers, name))
+}
+
+/// What [`read_whole`] found in a file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExrContents {
+    /// Width and height in pixels.
+    pub size: (usize, usize),
+    /// The channel names.
+    pub channels: Vec<String>,
+    /// The requested text attribute.
+    pub attribute: Option<String>,
+}
+
+/// Decode every pixel of the EXR at `path` (so that a damaged file is an
+/// error), and return its size, channels and text attribute `name`.
+pub fn read_whole(path: &Path, name: &str) -> exr::error::Result<ExrContents> {
+    let image = read_all_flat_layers_from_file(path)?;
+    let layer = image.layer_data.first();
+    let attribute = image
+        .attributes
+        .other
+        .iter()
+        .chain(layer.into_iter().flat_map(|l| &l.attributes.other))
+        .find_map(|(key, value)| match value {
+            AttributeValue::Text(text) if key.to_string() == name => Some(text.to_string()),
+            _ => None,
+        });
+    Ok(ExrContents {
+        size: layer.map_or((0, 0), |l| (l.size.0, l.size.1)),
+        channels: layer
+            .map(|l| {
+                l.channel_data
+                    .list
+                    .iter()
+                    .map(|c| c.name.to_string())
+                    .collect()
+            })
+            .unwrap_or_default(),
+        attribute,
+    })
+}

@@ -32,7 +32,18 @@ pub fn write_atomically<E: From<io::Error>>(
     }
 }
 
-/// `dir/.name.tmp`: hidden, in the same directory so that rename is atomic,
+/// The final file name a temporary name made by [`write_atomically`]
+/// (`.NAME.PID.tmp`) stands for, or None if `name` is not one.
+pub fn temporary_target(name: &str) -> Option<&str> {
+    let (target, pid) = name
+        .strip_prefix('.')?
+        .strip_suffix(".tmp")?
+        .rsplit_once('.')?;
+    (!target.is_empty() && !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+        .then_some(target)
+}
+
+/// `dir/.name.PID.tmp`: hidden, in the same directory so that rename is atomic,
 /// and with an extension no reader of the sequence picks up.
 fn temporary_name(path: &Path) -> PathBuf {
     let name = path
@@ -40,4 +51,25 @@ fn temporary_name(path: &Path) -> PathBuf {
         .map(|n| n.to_string_lossy())
         .unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temporary_names_map_back_to_their_targets() {
+        let path = Path::new("out/exr/orbit.0001.exr");
+        let temporary = temporary_name(path);
+        let name = temporary.file_name().unwrap().to_str().unwrap();
+        assert_eq!(temporary_target(name), Some("orbit.0001.exr"));
+        for other in [
+            "orbit.0001.exr",
+            ".orbit.0001.exr.tmp",
+            ".x.12a.tmp",
+            "..1.tmp",
+        ] {
+            assert_eq!(temporary_target(other), None, "{other}");
+        }
+    }
 }

@@ -28,3 +28,10 @@ pub fn write_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> image::Im
         ExtendedColorType::Rgb8,
     )
 }
+
+/// Decode the PNG at `path` (so that a damaged file is an error) and
+/// return its width and height.
+pub fn read_size(path: &Path) -> image::ImageResult<(u32, u32)> {
+    let image = image::open(path)?;
+    Ok((image.width(), image.height()))
+}

@@ -66,10 +66,17 @@ pub fn parameters(plan: &SequencePlan) -> Value {
 
 /// The EXR header attribute `hilight`: one JSON text, so that the header's
 /// bytes are the same on every run (the exr crate writes separate custom
-/// attributes in hash order).
-pub fn exr_attribute(scene: &Scene, plan: &SequencePlan, frame: &FramePlan) -> (String, String) {
+/// attributes in hash order). `timeline_hash` identifies the timeline the
+/// frame was made from (see `resume.rs`).
+pub fn exr_attribute(
+    scene: &Scene,
+    plan: &SequencePlan,
+    frame: &FramePlan,
+    timeline_hash: &str,
+) -> (String, String) {
     let value = json!({
         "version": env!("CARGO_PKG_VERSION"),
+        "timeline_hash": timeline_hash,
         "timeline": scene.name,
         "frame": frame.frame,
         "time_s": number((frame.frame - 1) as f32 / scene.fps),
@@ -97,6 +104,8 @@ pub struct FrameRecord {
     pub write_ms: f64,
     /// Half-float samples clamped.
     pub saturated: usize,
+    /// Done by an earlier run and kept (`--resume`): no timings.
+    pub resumed: bool,
 }
 
 /// The manifest: the resolved timeline, the models and their parameters,
@@ -107,14 +116,20 @@ pub fn manifest(scene: &Scene, plan: &SequencePlan, records: &[FrameRecord], wal
     let frames: Vec<Value> = records
         .iter()
         .map(|r| {
-            json!({
+            let mut entry = json!({
                 "frame": r.frame,
                 "time_s": number((r.frame - 1) as f32 / scene.fps),
                 "lights": r.lights,
                 "files": r.files,
                 "render_ms": r.render_ms,
                 "write_ms": r.write_ms,
-            })
+            });
+            if r.resumed {
+                entry["render_ms"] = Value::Null;
+                entry["write_ms"] = Value::Null;
+                entry["resumed"] = true.into();
+            }
+            entry
         })
         .collect();
     json!({

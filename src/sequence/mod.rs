@@ -1,7 +1,11 @@
 //! Rendering a whole sequence: frames traced and written in parallel, a
 //! progress bar, the manifest.
 
+pub mod frames;
+pub mod interrupt;
 mod metadata;
+pub mod resume;
+pub mod shard;
 
 use crate::error::{Error, Result};
 use crate::film::{Framebuffers, ToneMap};
@@ -14,6 +18,7 @@ use metadata::FrameRecord;
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// How to render a sequence (what the command line can change).
@@ -21,10 +26,16 @@ use std::time::{Duration, Instant};
 pub struct RenderOptions {
     /// Replaces the timeline's `output.dir`.
     pub out: Option<PathBuf>,
-    /// Only these frames (inclusive, 1-based).
-    pub frames: Option<(u32, u32)>,
+    /// Only these frames (1-based).
+    pub frames: Option<frames::FrameRanges>,
     /// No progress bar and no summary.
     pub quiet: bool,
+    /// Only this shard's part of the frames (see [`shard`]).
+    pub shard: Option<shard::Shard>,
+    /// Skip the frames already complete on disk (see [`resume`]).
+    pub resume: bool,
+    /// Render over another timeline's frames instead of refusing to.
+    pub force: bool,
 }
 
 /// What a render did.
@@ -34,6 +45,8 @@ pub struct RenderSummary {
     pub dir: PathBuf,
     /// Frames written.
     pub frames: usize,
+    /// Frames skipped by `--resume` because they were already done.
+    pub skipped: usize,
     /// Models per frame.
     pub models: usize,
     /// Wall time.
@@ -44,9 +57,11 @@ pub struct RenderSummary {
     pub saturated: usize,
 }
 
-/// Render every frame (or `options.frames`) of `scene` and write its files.
-/// Frames already written stay on disk if a later one fails; the manifest
-/// lists what was written.
+/// Render every frame (or `options.frames`, or a shard of them) of `scene`
+/// and write its files. Frames already written stay on disk if a later one
+/// fails or the render is interrupted ([`interrupt`]); after the first
+/// failure no new frame is started. The manifest lists every frame of this
+/// timeline complete on disk (of the shard's frames, for a shard).
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
     let start = Instant::now();
     let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
@@ -59,29 +74,76 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         .clone()
         .unwrap_or_else(|| scene.output.dir.clone());
     let layout = Layout::new(&dir, &scene.name, scene.frames);
-    let frames = frame_list(scene, options.frames)?;
-    let progress = progress_bar(frames.len() as u64, options.quiet);
-    let results: Vec<Result<FrameRecord>> = frames
+    let (selected, scope) = frame_list(scene, options)?;
+    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
+        path: dir.clone(),
+        source,
+    })?;
+    let hash = resume::timeline_hash(scene);
+    let labels = &renderer.plan().labels;
+    let survey = resume::survey(scene, labels, &layout, &hash, &scope, options.force)?;
+    let todo: Vec<u32> = (selected.iter().copied())
+        .filter(|f| !(options.resume && survey.done.contains_key(f)))
+        .collect();
+    let manifest = manifest_path(&layout, options.shard);
+    let mut leftovers: Vec<PathBuf> = (todo.iter())
+        .flat_map(|&f| resume::frame_files(scene, labels, &layout, f))
+        .collect();
+    leftovers.push(manifest.clone());
+    resume::remove_leftovers(&leftovers);
+    let context = FrameContext {
+        scene,
+        renderer: &renderer,
+        layout: &layout,
+        hash: &hash,
+    };
+    let progress = progress_bar(todo.len() as u64, options.quiet);
+    let failed = AtomicBool::new(false);
+    let results: Vec<Option<Result<FrameRecord>>> = todo
         .par_iter()
         .map(|&frame| {
-            let record = render_frame(scene, &renderer, &layout, frame);
+            if interrupt::requested() || failed.load(Ordering::SeqCst) {
+                return None;
+            }
+            let record = render_frame(&context, frame);
+            failed.fetch_or(record.is_err(), Ordering::SeqCst);
             progress.inc(1);
-            record
+            Some(record)
         })
         .collect();
     progress.finish_and_clear();
     let wall = start.elapsed();
-    let (records, errors): (Vec<_>, Vec<_>) = results.into_iter().partition(Result::is_ok);
+    let not_started: Vec<u32> = (todo.iter().zip(&results))
+        .filter_map(|(f, r)| r.is_none().then_some(*f))
+        .collect();
+    let (records, errors): (Vec<_>, Vec<_>) =
+        results.into_iter().flatten().partition(Result::is_ok);
     let records: Vec<FrameRecord> = records.into_iter().filter_map(Result::ok).collect();
-    write_manifest(scene, renderer.plan(), &layout, &records, wall)?;
+    let kept = kept_records(&context, &survey, &records);
+    let all: Vec<FrameRecord> = records.iter().chain(&kept).cloned().collect();
+    let info = ManifestInfo {
+        hash: &hash,
+        shard: options.shard,
+        path: &manifest,
+    };
+    let written = write_manifest(scene, renderer.plan(), &info, &all, wall);
     if let Some(Err(error)) = errors.into_iter().next() {
         return Err(error);
+    }
+    written?;
+    if !not_started.is_empty() {
+        return Err(Error::Interrupted {
+            dir,
+            done: records.len(),
+            left: frames::FrameRanges::covering(&not_started),
+        });
     }
     let shaded =
         records.len() as f64 * f64::from(scene.width * scene.height) * scene.models.len() as f64;
     Ok(RenderSummary {
         dir,
         frames: records.len(),
+        skipped: selected.len() - todo.len(),
         models: scene.models.len(),
         wall,
         mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
@@ -89,16 +151,60 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     })
 }
 
-/// The frames to render: all, or a checked inclusive range.
-fn frame_list(scene: &Scene, range: Option<(u32, u32)>) -> Result<Vec<u32>> {
-    let (first, last) = range.unwrap_or((1, scene.frames));
-    if first < 1 || first > last || last > scene.frames {
-        return Err(Error::Input(format!(
-            "--frames {first}-{last} is outside the timeline's frames 1-{}",
-            scene.frames
-        )));
+/// The frames to render (those of `--frames`, or all, then the shard's part
+/// of them), and the frames the manifest covers (all, or the shard's part
+/// of all).
+fn frame_list(scene: &Scene, options: &RenderOptions) -> Result<(Vec<u32>, Vec<u32>)> {
+    let all: Vec<u32> = (1..=scene.frames).collect();
+    let selected = match &options.frames {
+        None => all.clone(),
+        Some(ranges) => ranges.frames(scene.frames).map_err(|(first, last)| {
+            Error::Input(format!(
+                "--frames {first}-{last} is outside the timeline's frames 1-{}",
+                scene.frames
+            ))
+        })?,
+    };
+    Ok(match options.shard {
+        None => (selected, all),
+        Some(shard) => (shard.select(&selected), shard.select(&all)),
+    })
+}
+
+/// `manifest.json`, or the shard's own manifest.
+fn manifest_path(layout: &Layout, shard: Option<shard::Shard>) -> PathBuf {
+    match shard {
+        None => layout.manifest(),
+        Some(shard) => layout.dir().join(shard.manifest_name()),
     }
-    Ok((first..=last).collect())
+}
+
+/// The records of the frames done earlier and not rendered now.
+fn kept_records(
+    context: &FrameContext,
+    survey: &resume::Survey,
+    rendered: &[FrameRecord],
+) -> Vec<FrameRecord> {
+    let labels = &context.renderer.plan().labels;
+    (survey.done.keys())
+        .filter(|frame| !rendered.iter().any(|r| r.frame == **frame))
+        .map(|&frame| {
+            let plan = context.renderer.plan().frame(context.scene, frame);
+            let files = resume::frame_files(context.scene, labels, context.layout, frame);
+            FrameRecord {
+                frame,
+                lights: metadata::lights(&plan),
+                files: files
+                    .iter()
+                    .map(|f| relative(f, context.layout.dir()))
+                    .collect(),
+                render_ms: 0.0,
+                write_ms: 0.0,
+                saturated: 0,
+                resumed: true,
+            }
+        })
+        .collect()
 }
 
 fn progress_bar(frames: u64, quiet: bool) -> ProgressBar {
@@ -117,17 +223,26 @@ fn progress_bar(frames: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
-fn render_frame(
-    scene: &Scene,
-    renderer: &Renderer,
-    layout: &Layout,
-    frame: u32,
-) -> Result<FrameRecord> {
+/// What every frame of one render shares.
+struct FrameContext<'a> {
+    scene: &'a Scene,
+    renderer: &'a Renderer<'a>,
+    layout: &'a Layout,
+    hash: &'a str,
+}
+
+fn render_frame(context: &FrameContext, frame: u32) -> Result<FrameRecord> {
+    let FrameContext {
+        scene,
+        renderer,
+        layout,
+        hash,
+    } = *context;
     let started = Instant::now();
     let plan = renderer.plan().frame(scene, frame);
     let film = renderer.render(&plan);
     let rendered = Instant::now();
-    let (files, saturated) = write_frame(scene, renderer.plan(), layout, &plan, &film)?;
+    let (files, saturated) = write_frame(scene, renderer.plan(), layout, &plan, &film, hash)?;
     Ok(FrameRecord {
         frame,
         lights: metadata::lights(&plan),
@@ -135,6 +250,7 @@ fn render_frame(
         render_ms: (rendered - started).as_secs_f64() * 1e3,
         write_ms: rendered.elapsed().as_secs_f64() * 1e3,
         saturated,
+        resumed: false,
     })
 }
 
@@ -144,12 +260,13 @@ fn write_frame(
     layout: &Layout,
     frame: &FramePlan,
     film: &Framebuffers,
+    hash: &str,
 ) -> Result<(Vec<PathBuf>, usize)> {
     let mut files = Vec::new();
     let mut saturated = 0;
     if let Some(precision) = scene.output.exr {
         let path = layout.exr(frame.frame);
-        let attributes = [metadata::exr_attribute(scene, plan, frame)];
+        let attributes = [metadata::exr_attribute(scene, plan, frame, hash)];
         output::write_atomically(&path, |temporary| {
             let report = output::exr::write(temporary, film, &plan.labels, precision, &attributes)
                 .map_err(|source| Error::Exr {
@@ -211,15 +328,28 @@ fn relative(path: &Path, dir: &Path) -> String {
         .into_owned()
 }
 
+/// Where the manifest goes and what identifies the render.
+struct ManifestInfo<'a> {
+    hash: &'a str,
+    shard: Option<shard::Shard>,
+    path: &'a Path,
+}
+
 fn write_manifest(
     scene: &Scene,
     plan: &SequencePlan,
-    layout: &Layout,
+    info: &ManifestInfo,
     records: &[FrameRecord],
     wall: Duration,
 ) -> Result<()> {
-    let manifest = metadata::manifest(scene, plan, records, wall.as_secs_f64());
-    let path = layout.manifest();
+    let mut manifest = metadata::manifest(scene, plan, records, wall.as_secs_f64());
+    if let Some(object) = manifest.as_object_mut() {
+        object.insert("timeline_hash".into(), info.hash.into());
+        if let Some(shard) = info.shard {
+            object.insert("shard".into(), shard.to_json());
+        }
+    }
+    let path = info.path.to_path_buf();
     let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     output::write_atomically(&path, |temporary| std::fs::write(temporary, &text)).map_err(
         |source| Error::Io {

@@ -1,0 +1,164 @@
+//! What an output directory already holds: which frames of this timeline
+//! are complete on disk (so `--resume` can skip them and the manifest can
+//! list them), whether the directory holds another timeline's frames (which
+//! a render refuses to overwrite without `--force`), and the temporary files
+//! an earlier, killed render left behind.
+//!
+//! A timeline is identified by its *timeline hash*: SHA-256 of the hilight
+//! version and the resolved timeline ([`Scene::resolved_json`]) without
+//! `output.dir`. The version is included because another version of the
+//! renderer may shade the same timeline differently, and a sequence must not
+//! mix the two; `output.dir` is left out because where the frames go does
+//! not change them (`--out` overrides it anyway). The hash is written in the
+//! manifest (`timeline_hash`) and in every EXR's `hilight` header attribute.
+//!
+//! A frame counts as done when every file it should have exists and it was
+//! made from this timeline: its EXR's header says so, or (when the timeline
+//! writes no EXR) a manifest of this timeline in the directory lists it.
+
+use crate::error::{Error, Result};
+use crate::output::{self, layout::Layout};
+use crate::scene::Scene;
+use serde_json::Value;
+use sha2::{Digest, Sha256};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+
+/// The timeline hash of `scene` (lower-case hex), as described in the
+/// module documentation.
+pub fn timeline_hash(scene: &Scene) -> String {
+    let mut resolved = scene.resolved_json();
+    if let Some(output) = resolved.get_mut("output").and_then(Value::as_object_mut) {
+        output.remove("dir");
+    }
+    let text = format!("hilight {}\n{resolved}", env!("CARGO_PKG_VERSION"));
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|byte| format!("{byte:02x}"))
+        .collect()
+}
+
+/// The files frame `frame` of `scene` is written to, EXR first.
+pub fn frame_files(scene: &Scene, labels: &[String], layout: &Layout, frame: u32) -> Vec<PathBuf> {
+    let exr = scene.output.exr.map(|_| layout.exr(frame));
+    let pngs = labels
+        .iter()
+        .filter(|_| scene.output.png)
+        .map(|label| layout.png(label, frame));
+    exr.into_iter().chain(pngs).collect()
+}
+
+/// The timeline hash recorded in the EXR at `path`, if it can be read.
+pub fn exr_hash(path: &Path) -> Option<String> {
+    let text = output::exr::read_text_attribute(path, "hilight").ok()??;
+    let value: Value = serde_json::from_str(&text).ok()?;
+    value["timeline_hash"].as_str().map(str::to_owned)
+}
+
+/// What a directory holds of one timeline.
+#[derive(Debug, Default)]
+pub struct Survey {
+    /// Frames complete on disk and made from this timeline, with their entry
+    /// in an earlier manifest of it when there is one.
+    pub done: BTreeMap<u32, Option<Value>>,
+}
+
+/// Survey `layout`'s directory for the frames `scope` of `scene` (hash
+/// `hash`). Another timeline's manifest or frame there is an error unless
+/// `force`.
+pub fn survey(
+    scene: &Scene,
+    labels: &[String],
+    layout: &Layout,
+    hash: &str,
+    scope: &[u32],
+    force: bool,
+) -> Result<Survey> {
+    let listed = manifest_entries(layout.dir(), hash, force)?;
+    let mut survey = Survey::default();
+    for &frame in scope {
+        let files = frame_files(scene, labels, layout, frame);
+        let made_here = match scene.output.exr {
+            Some(_) => match files
+                .first()
+                .filter(|p| p.is_file())
+                .map(|p| (p, exr_hash(p)))
+            {
+                Some((_, Some(found))) if found == hash => true,
+                Some((path, Some(_))) if !force => return Err(conflict(layout.dir(), path)),
+                _ => false,
+            },
+            None => listed.contains_key(&frame),
+        };
+        if made_here && files.iter().all(|f| f.is_file()) {
+            survey.done.insert(frame, listed.get(&frame).cloned());
+        }
+    }
+    Ok(survey)
+}
+
+/// The frames listed by the manifests in `dir` made from timeline `hash`;
+/// a manifest of another timeline is an error unless `force`.
+fn manifest_entries(dir: &Path, hash: &str, force: bool) -> Result<BTreeMap<u32, Value>> {
+    let mut paths = super::shard::shard_manifests(dir).unwrap_or_default();
+    paths.push(dir.join("manifest.json"));
+    let mut entries = BTreeMap::new();
+    for path in paths.iter().filter(|p| p.is_file()) {
+        let manifest = super::shard::read_manifest(path).unwrap_or(Value::Null);
+        if manifest["timeline_hash"].as_str() != Some(hash) {
+            if force {
+                continue;
+            }
+            return Err(conflict(dir, path));
+        }
+        for entry in manifest["frames"].as_array().into_iter().flatten() {
+            if let Some(frame) = entry["frame"].as_u64().and_then(|f| u32::try_from(f).ok()) {
+                entries.insert(frame, entry.clone());
+            }
+        }
+    }
+    Ok(entries)
+}
+
+fn conflict(dir: &Path, file: &Path) -> Error {
+    Error::Input(format!(
+        "{} holds another timeline's render ({} was not made from this timeline, or by this \
+         version of hilight): render into another directory with --out DIR, or pass --force \
+         to re-render over it",
+        dir.display(),
+        file.display()
+    ))
+}
+
+/// Remove the temporary files (`.NAME.PID.tmp`) that a killed render left
+/// beside `files`: only theirs, so that other processes rendering other
+/// frames into the same directory (shards) are left alone. Returns how many
+/// were removed.
+pub fn remove_leftovers(files: &[PathBuf]) -> usize {
+    let mut wanted: HashMap<&Path, BTreeSet<&str>> = HashMap::new();
+    for file in files {
+        if let (Some(parent), Some(name)) =
+            (file.parent(), file.file_name().and_then(|n| n.to_str()))
+        {
+            wanted.entry(parent).or_default().insert(name);
+        }
+    }
+    let mut removed = 0;
+    for (dir, names) in wanted {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            continue;
+        };
+        for entry in entries.filter_map(std::result::Result::ok) {
+            let name = entry.file_name();
+            let target = name.to_str().and_then(output::temporary_target);
+            // A leftover that cannot be removed is harmless: it is hidden and
+            // no reader of the sequence picks it up.
+            if target.is_some_and(|t| names.contains(t))
+                && std::fs::remove_file(entry.path()).is_ok()
+            {
+                removed += 1;
+            }
+        }
+    }
+    removed
+}

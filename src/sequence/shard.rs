@@ -1,0 +1,243 @@
+//! Frame shards: `--shard K/N` gives process K of N a deterministic, disjoint
+//! part of the frames, so that N processes on N machines render the whole
+//! sequence between them; `hilight manifest merge` joins their manifests.
+//!
+//! The partition is of the frames selected (all, or `--frames`), in order:
+//! *interleaved* (the default) gives shard K the K-th, (K+N)-th, ... frames,
+//! so every shard's frames spread over the whole movie and the shards finish
+//! together even when some parts of the movie are slower to render;
+//! *blocked* gives shard K one contiguous run (the frames at positions
+//! ⌊(K−1)·M/N⌋ to ⌊K·M/N⌋ − 1 of the M selected), for tools that want
+//! contiguous chunks. Either way each frame belongs to exactly one shard.
+
+use crate::error::{Error, Result};
+use crate::output;
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+/// How frames are dealt out to the shards.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum ShardMode {
+    /// Shard K renders the K-th, (K+N)-th, (K+2N)-th ... selected frames.
+    #[default]
+    Interleaved,
+    /// Shard K renders the K-th of N contiguous runs of the selected frames.
+    Blocked,
+}
+
+/// Shard `index` (1-based) of `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// Which shard, 1..=count.
+    pub index: u32,
+    /// How many shards.
+    pub count: u32,
+    /// How the frames are dealt out.
+    pub mode: ShardMode,
+}
+
+impl Shard {
+    /// This shard's part of `frames` (which are in order).
+    pub fn select(&self, frames: &[u32]) -> Vec<u32> {
+        let (k, n) = (self.index as usize - 1, self.count as usize);
+        match self.mode {
+            ShardMode::Interleaved => frames.iter().skip(k).step_by(n).copied().collect(),
+            ShardMode::Blocked => {
+                let m = frames.len();
+                frames[k * m / n..(k + 1) * m / n].to_vec()
+            }
+        }
+    }
+
+    /// The shard's manifest file name: `manifest.shard-K-of-N.json`.
+    pub fn manifest_name(&self) -> String {
+        format!("manifest.shard-{}-of-{}.json", self.index, self.count)
+    }
+
+    /// What the manifest records about the shard.
+    pub fn to_json(self) -> Value {
+        let mode = match self.mode {
+            ShardMode::Interleaved => "interleaved",
+            ShardMode::Blocked => "blocked",
+        };
+        json!({"index": self.index, "count": self.count, "mode": mode})
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl FromStr for Shard {
+    type Err = String;
+
+    /// `K/N` with 1 ≤ K ≤ N (the mode is interleaved).
+    fn from_str(text: &str) -> std::result::Result<Shard, String> {
+        let parse = |part: &str| part.trim().parse::<u32>().ok();
+        match text.split_once('/').map(|(k, n)| (parse(k), parse(n))) {
+            Some((Some(index), Some(count))) if index >= 1 && index <= count => Ok(Shard {
+                index,
+                count,
+                mode: ShardMode::Interleaved,
+            }),
+            _ => Err(format!(
+                "`{text}` is not a shard K/N with 1 ≤ K ≤ N (shard K of N, counted from 1)"
+            )),
+        }
+    }
+}
+
+/// Whether `name` is a shard's manifest file name.
+pub fn is_shard_manifest(name: &str) -> bool {
+    name.strip_prefix("manifest.shard-")
+        .and_then(|rest| rest.strip_suffix(".json"))
+        .and_then(|rest| rest.split_once("-of-"))
+        .is_some_and(|(k, n)| k.parse::<u32>().is_ok() && n.parse::<u32>().is_ok())
+}
+
+/// The shard manifests in `dir`, sorted by name.
+pub fn shard_manifests(dir: &Path) -> Result<Vec<PathBuf>> {
+    let entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(std::result::Result::ok)
+        .map(|entry| entry.path())
+        .filter(|path| {
+            path.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(is_shard_manifest)
+        })
+        .collect();
+    paths.sort();
+    Ok(paths)
+}
+
+/// Read a manifest as JSON.
+pub fn read_manifest(path: &Path) -> Result<Value> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| Error::Input(format!("{}: {e}", path.display())))
+}
+
+/// What a merge did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MergeReport {
+    /// The merged manifest.
+    pub path: PathBuf,
+    /// The manifests read.
+    pub inputs: usize,
+    /// Frames listed in the merged manifest.
+    pub frames: usize,
+}
+
+/// Join the shard manifests of `dir` (and its `manifest.json`, if made from
+/// the same timeline) into `dir/manifest.json`: every frame once, sorted;
+/// the shards' timings kept in a list. Manifests of different timelines are
+/// an error naming both files.
+pub fn merge_manifests(dir: &Path) -> Result<MergeReport> {
+    let target = dir.join("manifest.json");
+    let mut inputs = shard_manifests(dir)?;
+    if inputs.is_empty() {
+        return Err(Error::Input(format!(
+            "{} holds no shard manifests (manifest.shard-K-of-N.json) to merge",
+            dir.display()
+        )));
+    }
+    if target.is_file() {
+        inputs.insert(0, target.clone());
+    }
+    let manifests = inputs
+        .iter()
+        .map(|path| read_manifest(path).map(|m| (path, m)))
+        .collect::<Result<Vec<_>>>()?;
+    let (first_path, first) = &manifests[0];
+    let mut frames: BTreeMap<u64, Value> = BTreeMap::new();
+    let mut timings = Vec::new();
+    for (path, manifest) in &manifests {
+        if manifest["timeline_hash"] != first["timeline_hash"] {
+            return Err(Error::Input(format!(
+                "{} and {} were made from different timelines (timeline_hash differs): \
+                 merge only the shards of one render",
+                first_path.display(),
+                path.display()
+            )));
+        }
+        for frame in manifest["frames"].as_array().into_iter().flatten() {
+            if let Some(number) = frame["frame"].as_u64() {
+                frames.insert(number, frame.clone());
+            }
+        }
+        timings.push(json!({"manifest": path.file_name().map(|n| n.to_string_lossy()), "timings": manifest["timings"]}));
+    }
+    let mut merged = first.clone();
+    if let Some(object) = merged.as_object_mut() {
+        object.remove("shard");
+        object.insert("frames".into(), frames.values().cloned().collect());
+        object.insert("timings".into(), json!({"merged": timings}));
+    }
+    let text = serde_json::to_string_pretty(&merged).unwrap_or_default();
+    output::write_atomically(&target, |temporary| std::fs::write(temporary, &text)).map_err(
+        |source| Error::Io {
+            path: target.clone(),
+            source,
+        },
+    )?;
+    Ok(MergeReport {
+        path: target,
+        inputs: manifests.len(),
+        frames: frames.len(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shard(index: u32, count: u32, mode: ShardMode) -> Shard {
+        Shard { index, count, mode }
+    }
+
+    #[test]
+    fn shards_partition_the_frames() {
+        let frames: Vec<u32> = (3..=12).collect();
+        for mode in [ShardMode::Interleaved, ShardMode::Blocked] {
+            for count in [1, 2, 3, 7, 10, 13] {
+                let mut union: Vec<u32> = (1..=count)
+                    .flat_map(|k| shard(k, count, mode).select(&frames))
+                    .collect();
+                union.sort_unstable();
+                assert_eq!(union, frames, "{mode:?} {count}");
+            }
+        }
+        assert_eq!(
+            shard(2, 3, ShardMode::Interleaved).select(&frames),
+            [4, 7, 10]
+        );
+        assert_eq!(shard(2, 3, ShardMode::Blocked).select(&frames), [6, 7, 8]);
+        assert_eq!(
+            shard(3, 3, ShardMode::Blocked).select(&frames),
+            [9, 10, 11, 12]
+        );
+    }
+
+    #[test]
+    fn shards_parse() {
+        let parsed: Shard = "2/5".parse().unwrap();
+        assert_eq!(parsed, shard(2, 5, ShardMode::Interleaved));
+        assert_eq!(parsed.manifest_name(), "manifest.shard-2-of-5.json");
+        assert!(is_shard_manifest(&parsed.manifest_name()));
+        assert!(!is_shard_manifest("manifest.json"));
+        for bad in ["0/3", "4/3", "1", "a/b", "1/0", "/", "-1/2"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+}

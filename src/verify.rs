@@ -1,0 +1,200 @@
+//! `hilight verify DIR`: is a rendered (or sharded) sequence complete?
+//! Every frame of the timeline present with all its files, each file
+//! decoding in full with the timeline's size (and, for an EXR, its layers
+//! and the timeline hash in its header), and no other file among the frames.
+//! What is missing, damaged or made from another timeline is listed as a
+//! `--frames` list to render again.
+//!
+//! A PNG carries no hash; it is checked for being readable and of the right
+//! size (its frame's EXR, when the timeline writes one, carries the hash).
+
+use crate::error::{Error, Result};
+use crate::output::{self, layout::Layout};
+use crate::scene::{self, Scene};
+use crate::sequence::frames::FrameRanges;
+use crate::sequence::resume::{frame_files, timeline_hash};
+use crate::sequence::shard::{read_manifest, shard_manifests};
+use rayon::prelude::*;
+use std::collections::BTreeSet;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// What is wrong with one expected file.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Problem {
+    /// Not there.
+    Missing,
+    /// There, but it does not decode or has the wrong size or layers.
+    Damaged(String),
+    /// Made from another timeline (or another version of hilight).
+    Stale,
+}
+
+/// The result of a verification.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// The directory.
+    pub dir: PathBuf,
+    /// The timeline's frame count.
+    pub frames: u32,
+    /// Files per frame.
+    pub files_per_frame: usize,
+    /// The timeline hash the frames must carry.
+    pub hash: String,
+    /// Every expected file with a problem, sorted.
+    pub problems: Vec<(PathBuf, Problem)>,
+    /// Files among the frames' folders that belong to no frame (leftover
+    /// temporary files, frames past the end, other models), sorted.
+    pub extra: Vec<PathBuf>,
+    /// The frames to render again.
+    pub rerender: FrameRanges,
+}
+
+impl Report {
+    /// Whether the sequence is complete and nothing else is there.
+    pub fn is_complete(&self) -> bool {
+        self.problems.is_empty() && self.extra.is_empty()
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let short = &self.hash[..self.hash.len().min(12)];
+        if self.is_complete() {
+            return writeln!(
+                f,
+                "{}: complete: {} frames × {} files, timeline {short}",
+                self.dir.display(),
+                self.frames,
+                self.files_per_frame
+            );
+        }
+        for (path, problem) in &self.problems {
+            match problem {
+                Problem::Missing => writeln!(f, "missing: {}", path.display())?,
+                Problem::Damaged(why) => writeln!(f, "damaged: {}: {why}", path.display())?,
+                Problem::Stale => writeln!(
+                    f,
+                    "stale: {}: made from another timeline (not {short})",
+                    path.display()
+                )?,
+            }
+        }
+        for path in &self.extra {
+            writeln!(f, "extra: {}", path.display())?;
+        }
+        if !self.rerender.is_empty() {
+            writeln!(f, "render again: --frames {}", self.rerender)?;
+        }
+        Ok(())
+    }
+}
+
+/// The timeline recorded in `dir`'s manifest (`manifest.json`, else a shard
+/// manifest), with the hash the manifest gives it.
+pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
+    let merged = dir.join("manifest.json");
+    let path = match merged.is_file() {
+        true => merged,
+        false => shard_manifests(dir)?.into_iter().next().ok_or_else(|| {
+            Error::Input(format!(
+                "{} holds no manifest: pass the timeline with --timeline FILE",
+                dir.display()
+            ))
+        })?,
+    };
+    let manifest = read_manifest(&path)?;
+    let origin = path.display().to_string();
+    let scene = scene::parse(&manifest["timeline"].to_string(), &origin)?;
+    let hash = match manifest["timeline_hash"].as_str() {
+        Some(hash) => hash.to_owned(),
+        None => timeline_hash(&scene),
+    };
+    Ok((scene, hash))
+}
+
+/// Verify the sequence of `scene` (frames carrying `hash`) in `dir`.
+pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
+    let labels: Vec<String> = scene.models.iter().map(|m| m.label()).collect();
+    let layout = Layout::new(dir, &scene.name, scene.frames);
+    let expected: Vec<(u32, PathBuf)> = (1..=scene.frames)
+        .flat_map(|frame| {
+            let files = frame_files(scene, &labels, &layout, frame);
+            files.into_iter().map(move |file| (frame, file))
+        })
+        .collect();
+    let size = (scene.width as usize, scene.height as usize);
+    let channels = labels.len() * 4;
+    let mut problems: Vec<(u32, PathBuf, Problem)> = expected
+        .par_iter()
+        .filter_map(|(frame, path)| {
+            check(path, size, channels, hash).map(|problem| (*frame, path.clone(), problem))
+        })
+        .collect();
+    problems.sort_by(|a, b| a.1.cmp(&b.1));
+    let rerender: Vec<u32> = problems.iter().map(|(frame, _, _)| *frame).collect();
+    let files_per_frame = expected.len() / scene.frames.max(1) as usize;
+    let expected: BTreeSet<PathBuf> = expected.into_iter().map(|(_, path)| path).collect();
+    Report {
+        dir: dir.to_path_buf(),
+        frames: scene.frames,
+        files_per_frame,
+        hash: hash.to_owned(),
+        problems: problems.into_iter().map(|(_, p, why)| (p, why)).collect(),
+        extra: extra_files(dir, &expected),
+        rerender: FrameRanges::covering(&rerender),
+    }
+}
+
+/// The problem with the file at `path`, if any.
+fn check(path: &Path, size: (usize, usize), channels: usize, hash: &str) -> Option<Problem> {
+    if !path.is_file() {
+        return Some(Problem::Missing);
+    }
+    let is_exr = path.extension().is_some_and(|e| e == "exr");
+    if !is_exr {
+        return match output::png::read_size(path) {
+            Err(error) => Some(Problem::Damaged(error.to_string())),
+            Ok((w, h)) if (w as usize, h as usize) != size => Some(Problem::Damaged(format!(
+                "{w}×{h}, not {}×{}",
+                size.0, size.1
+            ))),
+            Ok(_) => None,
+        };
+    }
+    let contents = match output::exr::read_whole(path, "hilight") {
+        Err(error) => return Some(Problem::Damaged(error.to_string())),
+        Ok(contents) => contents,
+    };
+    if contents.size != size || contents.channels.len() != channels {
+        let (w, h) = contents.size;
+        let found = contents.channels.len();
+        return Some(Problem::Damaged(format!(
+            "{w}×{h} with {found} channels, not {}×{} with {channels}",
+            size.0, size.1
+        )));
+    }
+    let found = (contents.attribute.as_deref())
+        .and_then(|text| serde_json::from_str::<serde_json::Value>(text).ok())
+        .and_then(|value| value["timeline_hash"].as_str().map(str::to_owned));
+    (found.as_deref() != Some(hash)).then_some(Problem::Stale)
+}
+
+/// Files in `dir/exr` and `dir/png/*` that are not `expected`.
+fn extra_files(dir: &Path, expected: &BTreeSet<PathBuf>) -> Vec<PathBuf> {
+    let list = |folder: &Path| -> Vec<PathBuf> {
+        std::fs::read_dir(folder)
+            .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
+            .unwrap_or_default()
+    };
+    let models = list(&dir.join("png"));
+    let files = list(&dir.join("exr"))
+        .into_iter()
+        .chain(models.iter().flat_map(|model| match model.is_dir() {
+            true => list(model),
+            false => vec![model.clone()],
+        }));
+    let mut extra: Vec<PathBuf> = files.filter(|f| !expected.contains(f)).collect();
+    extra.sort();
+    extra
+}
