@@ -69,7 +69,7 @@ impl fmt::Display for Report {
                 self.files_per_frame
             );
         }
-        for (path, problem) in &self.problems {
+        for (path, problem) in self.problems.iter().take(LISTED) {
             match problem {
                 Problem::Missing => writeln!(f, "missing: {}", path.display())?,
                 Problem::Damaged(why) => writeln!(f, "damaged: {}: {why}", path.display())?,
@@ -80,13 +80,25 @@ impl fmt::Display for Report {
                 )?,
             }
         }
-        for path in &self.extra {
+        more(f, self.problems.len())?;
+        for path in self.extra.iter().take(LISTED) {
             writeln!(f, "extra: {}", path.display())?;
         }
+        more(f, self.extra.len())?;
         if !self.rerender.is_empty() {
             writeln!(f, "render again: --frames {}", self.rerender)?;
         }
         Ok(())
+    }
+}
+
+/// The most files of each list printed: a report fits on one screen.
+const LISTED: usize = 20;
+
+fn more(f: &mut fmt::Formatter<'_>, count: usize) -> fmt::Result {
+    match count.checked_sub(LISTED) {
+        Some(rest) if rest > 0 => writeln!(f, "… and {rest} more"),
+        _ => Ok(()),
     }
 }
 

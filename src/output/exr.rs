@@ -82,27 +82,28 @@ pub fn write(
     Ok(ExrReport { saturated })
 }
 
-/// The text attribute `name` in the headers of `headers`.
-fn find_text(headers: &[exr::meta::header::Header], name: &str) -> Option<String> {
-    headers
-        .iter()
-        .flat_map(|h| {
-            h.own_attributes
-                .other
-                .iter()
-                .chain(&h.shared_attributes.other)
-        })
-        .find_map(|(key, value)| match value {
-            AttributeValue::Text(text) if key.to_string() == name => Some(text.to_string()),
-            _ => None,
-        })
+/// The text attribute `name` among `attributes`.
+fn find_text<'a>(
+    mut attributes: impl Iterator<Item = (&'a Text, &'a AttributeValue)>,
+    name: &str,
+) -> Option<String> {
+    attributes.find_map(|(key, value)| match value {
+        AttributeValue::Text(text) if key == name => Some(text.to_string()),
+        _ => None,
+    })
 }
 
 /// The text attribute `name` of the EXR at `path`, from its header alone
 /// (cheap: no pixel is decoded).
 pub fn read_text_attribute(path: &Path, name: &str) -> exr::error::Result<Option<String>> {
     let meta = exr::meta::MetaData::read_from_file(path, false)?;
-    Ok(find_text(&meta.headers, name))
+    let attributes = (meta.headers.iter()).flat_map(|h| {
+        h.own_attributes
+            .other
+            .iter()
+            .chain(&h.shared_attributes.other)
+    });
+    Ok(find_text(attributes, name))
 }
 
 /// What [`read_whole`] found in a file.
@@ -121,15 +122,9 @@ pub struct ExrContents {
 pub fn read_whole(path: &Path, name: &str) -> exr::error::Result<ExrContents> {
     let image = read_all_flat_layers_from_file(path)?;
     let layer = image.layer_data.first();
-    let attribute = image
-        .attributes
-        .other
-        .iter()
-        .chain(layer.into_iter().flat_map(|l| &l.attributes.other))
-        .find_map(|(key, value)| match value {
-            AttributeValue::Text(text) if key.to_string() == name => Some(text.to_string()),
-            _ => None,
-        });
+    let attributes =
+        (image.attributes.other.iter()).chain(layer.into_iter().flat_map(|l| &l.attributes.other));
+    let attribute = find_text(attributes, name);
     Ok(ExrContents {
         size: layer.map_or((0, 0), |l| (l.size.0, l.size.1)),
         channels: layer

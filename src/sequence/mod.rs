@@ -86,7 +86,9 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         .filter(|f| !(options.resume && survey.done.contains_key(f)))
         .collect();
     let manifest = manifest_path(&layout, options.shard);
-    let mut leftovers: Vec<PathBuf> = (todo.iter())
+    // Every frame of the scope is this process's (a shard's scope is its own
+    // part), so a temporary file beside any of them is a killed run's.
+    let mut leftovers: Vec<PathBuf> = (scope.iter())
         .flat_map(|&f| resume::frame_files(scene, labels, &layout, f))
         .collect();
     leftovers.push(manifest.clone());
