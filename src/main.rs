@@ -141,12 +141,15 @@ fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
         .timeline
         .as_ref()
         .map_or("TIMELINE".into(), |p| p.display().to_string());
+    // Frames of another timeline are replaced only with --force.
+    let stale = (report.problems.iter()).any(|(_, p)| *p == hilight::verify::Problem::Stale);
     let advice = match report.rerender.is_empty() {
         true => "remove the extra files listed".to_string(),
         false => format!(
-            "render the frames again with `hilight render {timeline} --out {} --resume --frames {}`",
+            "render the frames again with `hilight render {timeline} --out {} --frames {}{}`",
             args.dir.display(),
-            report.rerender
+            report.rerender,
+            if stale { " --force" } else { "" }
         ),
     };
     Err(

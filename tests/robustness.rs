@@ -333,7 +333,7 @@ fn verify_lists_damaged_missing_and_extra_files() {
     );
     assert!(text.contains("render again: --frames 2,5-6\n"), "{text}");
     assert!(
-        stderr(&output).contains("--resume --frames 2,5-6"),
+        stderr(&output).contains("--out ") && stderr(&output).contains(" --frames 2,5-6`"),
         "{}",
         stderr(&output)
     );
