@@ -4,7 +4,6 @@
 
 use crate::brdf::{Geometry, ModelSpec, ParameterError, Shader};
 use crate::scene::{Basis, LightKind, Projection, Scene};
-use crate::trace::shapes::Shape;
 use glam::Vec3;
 
 /// What the whole sequence shares: built once, read by every frame.
@@ -17,8 +16,8 @@ pub struct SequencePlan {
     /// The model labels, in the scene's order (EXR layer and folder names).
     pub labels: Vec<String>,
     /// Whether any object can shadow any point (more than one object, or a
-    /// torus, which shadows itself). Spheres and planes alone cast no shadow
-    /// rays.
+    /// torus, mesh or patch set, which shadow themselves). Spheres and planes
+    /// alone cast no shadow rays.
     pub casts_shadows: bool,
     /// The eye is at infinity (orthographic): E is the same for every pixel.
     pub eye_at_infinity: bool,
@@ -39,13 +38,12 @@ impl SequencePlan {
                     .collect::<Result<Vec<_>, _>>()
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let self_shadowing = |shape: &Shape| matches!(shape, Shape::Torus { .. });
         Ok(SequencePlan {
             basis: scene.camera.basis(),
             shaders,
             labels: scene.models.iter().map(ModelSpec::label).collect(),
             casts_shadows: scene.objects.len() > 1
-                || scene.objects.iter().any(|o| self_shadowing(&o.shape)),
+                || scene.objects.iter().any(|o| o.shape.self_shadowing()),
             eye_at_infinity: matches!(scene.camera.projection, Projection::Orthographic { .. }),
         })
     }

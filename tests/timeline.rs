@@ -522,7 +522,7 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "unknown-object-type.json",
         "objects[0].type",
-        "unknown object type `cube` (valid: sphere, plane, torus)",
+        "unknown object type `cube` (valid: sphere, plane, torus, mesh, bezier)",
     ),
     ("nothing-to-write.json", "output", "nothing to write"),
     (

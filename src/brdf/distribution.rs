@@ -50,13 +50,30 @@ pub fn trowbridge_reitz(n_dot_h: f32, sin2_alpha: f32, c3: f32) -> f32 {
 /// Texture-mapped D3 (Blinn 1977, Figure 8): the eccentricity c3 varies over
 /// the surface but the normalisation uses its minimum `c_min`, constant over
 /// the object: D3 = (c_min² / (sin²α + c3²·cos²α))², ≤ 1 for c3 ≥ c_min.
+/// Both are raised to [`C3_FLOOR`] first (and c3 to at least c_min), so
+/// that c3 = c_min = 0 at the peak is 1, not 0/0.
 #[inline]
 pub fn trowbridge_reitz_textured(n_dot_h: f32, sin2_alpha: f32, c3: f32, c_min: f32) -> f32 {
     if n_dot_h <= 0.0 {
         return 0.0;
     }
+    let c_min = c_min.max(C3_FLOOR);
+    let c3 = c3.max(c_min);
     let ratio = (c_min * c_min) / (sin2_alpha + c3 * c3 * (n_dot_h * n_dot_h));
     ratio * ratio
+}
+
+/// The least c3 D3 is evaluated with (the lower end of its range): with
+/// c3 = 1e-4 the denominator sin²α + c3²·cos²α stays ≥ 1e-8, far from f32's
+/// underflow, and the highlight is already narrower than any pixel.
+pub const C3_FLOOR: f32 = 1e-4;
+
+/// The texture-mapped eccentricity c3 = c_min + (1 − c_min)·t (Blinn 1977,
+/// Figure 8) for a texel t, clamped into [0, 1], and c3 kept ≥ [`C3_FLOOR`].
+#[inline]
+pub fn textured_c3(c_min: f32, t: f32) -> f32 {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    (c_min + (1.0 - c_min) * t).max(C3_FLOOR)
 }
 
 /// Which facet distribution a Torrance-Sparrow model uses.
@@ -129,6 +146,13 @@ pub enum Facets {
         /// The facets' eccentricity.
         c3: f32,
     },
+    /// Texture-mapped D3 = (c_min² / (cos²α·(c3² − 1) + 1))² (Figure 8).
+    D3Textured {
+        /// The eccentricity at this point.
+        c3: f32,
+        /// The least eccentricity over the object (the normalisation).
+        c_min: f32,
+    },
 }
 
 impl Facets {
@@ -139,6 +163,9 @@ impl Facets {
             Facets::D1 { c1 } => phong_distribution(n_dot_h, sin2_alpha, c1),
             Facets::D2 { c2 } => gaussian(n_dot_h, sin2_alpha, c2),
             Facets::D3 { c3 } => trowbridge_reitz(n_dot_h, sin2_alpha, c3),
+            Facets::D3Textured { c3, c_min } => {
+                trowbridge_reitz_textured(n_dot_h, sin2_alpha, c3, c_min)
+            }
         }
     }
 
@@ -147,7 +174,7 @@ impl Facets {
         match self {
             Facets::D1 { .. } => Distribution::D1,
             Facets::D2 { .. } => Distribution::D2,
-            Facets::D3 { .. } => Distribution::D3,
+            Facets::D3 { .. } | Facets::D3Textured { .. } => Distribution::D3,
         }
     }
 }
@@ -212,6 +239,37 @@ mod tests {
             for alpha in [0.0, 1.0, 10.0, 45.0, 89.0] {
                 let (cos, sin2) = at(alpha);
                 assert!(trowbridge_reitz_textured(cos, sin2, c3, 0.3) <= 1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn textured_d3_with_a_zero_minimum_and_a_zero_texel_is_finite() {
+        // c_min = 0 and t = 0: c3 = 0 would make the peak 0/0.
+        let c3 = textured_c3(0.0, 0.0);
+        assert_eq!(c3, C3_FLOOR);
+        for alpha in [0.0, 1e-6, 0.01, 1.0, 45.0, 89.9] {
+            let (cos, sin2) = at(alpha);
+            for (c3, c_min) in [(c3, 0.0), (0.0, 0.0), (0.5, 0.0)] {
+                let d = trowbridge_reitz_textured(cos, sin2, c3, c_min);
+                assert!(d.is_finite() && (0.0..=1.0).contains(&d), "α {alpha}: {d}");
+            }
+        }
+        assert_eq!(trowbridge_reitz_textured(1.0, 0.0, 0.0, 0.0), 1.0);
+        assert_eq!(textured_c3(0.3, f32::NAN), 0.3);
+        assert_eq!(textured_c3(0.3, 2.0), 1.0);
+    }
+
+    #[test]
+    fn textured_d3_with_t_zero_everywhere_is_plain_d3() {
+        for c3 in [1e-4, 0.05, 0.35, 0.8, 1.0] {
+            for alpha in [0.0, 0.5, 5.0, 20.0, 60.0, 89.0] {
+                let (cos, sin2) = at(alpha);
+                let textured = Facets::D3Textured {
+                    c3: textured_c3(c3, 0.0),
+                    c_min: c3,
+                };
+                assert_eq!(textured.eval(cos, sin2), trowbridge_reitz(cos, sin2, c3));
             }
         }
     }

@@ -28,7 +28,8 @@ pub use attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use blinn_phong::blinn_phong;
 pub use combine::{Shader, intensity};
 pub use distribution::{
-    Distribution, Facets, gaussian, phong_distribution, trowbridge_reitz, trowbridge_reitz_textured,
+    C3_FLOOR, Distribution, Facets, gaussian, phong_distribution, textured_c3, trowbridge_reitz,
+    trowbridge_reitz_textured,
 };
 pub use fresnel::{
     Fresnel, FresnelKind, fresnel_dielectric, fresnel_schlick, normal_incidence_reflectance,

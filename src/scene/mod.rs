@@ -29,6 +29,7 @@ pub const DEFAULT_TIMELINE: &str = include_str!("../../sequences/default.json");
 
 use crate::brdf::{Material, ModelSpec};
 use crate::trace::shapes::Shape;
+use crate::trace::texture::Texture;
 use glam::Vec3;
 use std::path::PathBuf;
 
@@ -122,6 +123,8 @@ pub struct Object {
     pub shape: Shape,
     /// The surface; its `pa` is the timeline's `ambient` unless it set its own.
     pub material: Material,
+    /// Texture-mapped shininess: t(u, v) drives the material's D3 (Figure 8).
+    pub roughness_texture: Option<Texture>,
 }
 
 /// How a light is placed.

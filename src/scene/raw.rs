@@ -57,7 +57,7 @@
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
-//! | `type` | string | `sphere`, `plane` or `torus` | | required |
+//! | `type` | string | `sphere`, `plane`, `torus`, `mesh` or `bezier` | | required |
 //! | `center` | vector | sphere, torus: the centre | | required |
 //! | `radius` | number | sphere: the radius | > 0 | required |
 //! | `point` | vector | plane: a point on the plane | | required |
@@ -65,7 +65,28 @@
 //! | `axis` | vector | torus: the axis of revolution (normalised here) | non-zero | required |
 //! | `major_radius` | number | torus: centre to tube centre | > 0 | required |
 //! | `minor_radius` | number | torus: tube radius | > 0 | required |
+//! | `file` | string | mesh: an OBJ file; bezier: a BPT patch file (relative to the working directory) | | mesh: required |
+//! | `builtin` | string | bezier: `teapot` (Newell's 32 patches, z up), instead of `file` | | |
+//! | `transform` | object | see Transform | | none |
 //! | `material` | string or object | a preset name (`aluminum`, `mgo`) or a Material object | | required |
+//!
+//! A mesh is shaded with its file's smooth normals (computed, area-weighted,
+//! when it has none) and uvs (or each triangle's barycentrics); a bezier
+//! object by its exact patches (point, normal and uv of the surface itself).
+//! Both are seen from either side.
+//!
+//! ## Transform
+//!
+//! Scale, then rotate, then translate. A sphere or torus needs a uniform
+//! scale (its parameters are transformed: it stays exact).
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `translate` | vector | added last | | [0, 0, 0] |
+//! | `rotate` | vector | degrees about the world x, then y, then z axis | | [0, 0, 0] |
+//! | `axis` | vector | rotation axis, instead of `rotate` (with `angle`) | non-zero | |
+//! | `angle` | number | degrees about `axis` (right-handed) | | required with `axis` |
+//! | `scale` | number or vector | per-axis factors | non-zero | 1 |
 //!
 //! ## Material (object form)
 //!
@@ -85,11 +106,27 @@
 //! | `beta` | number | shininess as the half-falloff angle, degrees | (0, 90) | preset's, or 10 |
 //! | `color` | colour | scales the ambient and diffuse parts | each ≥ 0 | [1, 1, 1] |
 //! | `specular_color` | colour | scales the specular part | each ≥ 0 | [1, 1, 1] |
+//! | `roughness_texture` | object | see Roughness texture | | none |
 //!
 //! At most one of `c1`, `c2`, `c3`, `beta` may be given. Every model of the
 //! timeline must be able to use the shininess: c3 ≥ 0.841 has no half-falloff
 //! angle, so only Lambert and Torrance-Sparrow with D3 accept it, and Phong
 //! needs beta < 45°.
+//!
+//! ## Roughness texture
+//!
+//! Texture-mapped shininess (Blinn 1977, Figure 8): a pattern t(u, v) in
+//! [0, 1] sets c3 = c_min + (1 − c_min)·t at every point, with c_min the
+//! material's c3 (its shininess as c3), and
+//! D3 = (c_min² / (cos²α·(c3² − 1) + 1))², whose normalisation stays
+//! constant over the object. c3 is kept at least 1e-4. The texture drives Torrance-Sparrow with `d3` only; the other
+//! models use the material's shininess unchanged.
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `pattern` | string | `checker`, `stripes` (along u), `rings` (about uv (0.5, 0.5)), `noise` (value noise) or `image` | | required |
+//! | `scale` | number | repeats per unit of u and v | > 0 | 8 (`image`: 1) |
+//! | `file` | string | image only: a picture whose luminance is t, wrapped, filtered bilinearly | | required for `image` |
 //!
 //! ## Lights
 //!
@@ -220,6 +257,12 @@ pub struct RawObject {
     pub major_radius: Option<f32>,
     /// `minor_radius` (torus).
     pub minor_radius: Option<f32>,
+    /// `file` (mesh, bezier).
+    pub file: Option<String>,
+    /// `builtin` (bezier).
+    pub builtin: Option<String>,
+    /// `transform`.
+    pub transform: Option<RawTransform>,
     /// `material`.
     pub material: Option<NameOr<RawMaterial>>,
 }
@@ -250,6 +293,46 @@ pub struct RawMaterial {
     pub color: Option<RawVec3>,
     /// `specular_color`.
     pub specular_color: Option<RawVec3>,
+    /// `roughness_texture`.
+    pub roughness_texture: Option<RawTexture>,
+}
+
+/// An object's `transform`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTransform {
+    /// `translate`.
+    pub translate: Option<RawVec3>,
+    /// `rotate`, Euler degrees (x, then y, then z).
+    pub rotate: Option<RawVec3>,
+    /// `axis`.
+    pub axis: Option<RawVec3>,
+    /// `angle`, degrees.
+    pub angle: Option<f32>,
+    /// `scale`.
+    pub scale: Option<RawScale>,
+}
+
+/// `scale`: one factor or one per axis.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub enum RawScale {
+    /// The same on every axis.
+    Uniform(f32),
+    /// x, y, z.
+    PerAxis(RawVec3),
+}
+
+/// A material's `roughness_texture`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTexture {
+    /// `pattern`.
+    pub pattern: String,
+    /// `scale`.
+    pub scale: Option<f32>,
+    /// `file` (image).
+    pub file: Option<String>,
 }
 
 /// An entry of `lights`.

@@ -6,7 +6,10 @@ use super::{
     Projection, Scene,
 };
 use crate::brdf::{Material, ModelKind, ModelSpec, Shininess};
+use crate::trace::bezier::PatchSource;
 use crate::trace::shapes::Shape;
+use crate::trace::texture::{Pattern, Texture};
+use crate::trace::transform::{Rotation, Transform};
 use glam::Vec3;
 use serde_json::{Value, json};
 
@@ -104,8 +107,53 @@ fn object(object: &Object) -> Value {
             "type": "torus", "center": vector(center), "axis": vector(axis),
             "major_radius": number(major_radius), "minor_radius": number(minor_radius),
         }),
+        Shape::Mesh {
+            ref file,
+            ref transform,
+            ..
+        } => json!({
+            "type": "mesh", "file": file.to_string_lossy(), "transform": transform_json(transform),
+        }),
+        Shape::Bezier {
+            ref source,
+            ref transform,
+            ..
+        } => {
+            let mut value = json!({"type": "bezier", "transform": transform_json(transform)});
+            match source {
+                PatchSource::Teapot => value["builtin"] = json!("teapot"),
+                PatchSource::File(file) => value["file"] = json!(file.to_string_lossy()),
+            }
+            value
+        }
     };
     value["material"] = material(&object.material);
+    if let Some(texture) = &object.roughness_texture {
+        value["material"]["roughness_texture"] = texture_json(texture);
+    }
+    value
+}
+
+/// A transform as written (quadrics have theirs baked in and write none).
+fn transform_json(transform: &Transform) -> Value {
+    let mut value = json!({
+        "translate": vector(transform.translate), "scale": vector(transform.scale),
+    });
+    match transform.rotate {
+        Rotation::Euler(degrees) => value["rotate"] = vector(degrees),
+        Rotation::AxisAngle { axis, angle_deg } => {
+            value["axis"] = vector(axis);
+            value["angle"] = number(angle_deg);
+        }
+    }
+    value
+}
+
+fn texture_json(texture: &Texture) -> Value {
+    let mut value = json!({"pattern": texture.pattern.name(), "scale": number(texture.scale)});
+    if let Pattern::Image { file, .. } = &texture.pattern {
+        value["file"] = json!(file.to_string_lossy());
+    }
     value
 }
 

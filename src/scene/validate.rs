@@ -7,6 +7,7 @@
 mod checker;
 mod lights;
 mod objects;
+mod surfaces;
 
 use super::error::TimelineError;
 use super::raw::{NameOr, RawCamera, RawExr, RawModel, RawOutput, RawTimeline};

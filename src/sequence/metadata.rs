@@ -34,7 +34,7 @@ fn shader(label: &str, shader: &Shader) -> Value {
             let (name, c) = match facets {
                 Facets::D1 { c1 } => ("c1", c1),
                 Facets::D2 { c2 } => ("c2", c2),
-                Facets::D3 { c3 } => ("c3", c3),
+                Facets::D3 { c3 } | Facets::D3Textured { c_min: c3, .. } => ("c3", c3),
             };
             let fresnel = match fresnel {
                 Fresnel::Exact { .. } => "exact",

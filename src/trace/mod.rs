@@ -1,9 +1,15 @@
 //! The CPU ray tracer: camera rays, intersections, shading of every model
 //! from one hit.
 
+pub mod bezier;
+pub mod bvh;
 pub mod camera;
+pub mod mesh;
 pub mod ray;
 pub mod render;
 pub mod sampling;
 pub mod shapes;
+pub mod texture;
+pub mod transform;
+pub mod triangle;
 pub mod world;

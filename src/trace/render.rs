@@ -5,6 +5,7 @@ use super::camera::RayGenerator;
 use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
 use super::shapes::Shape;
+use super::texture::textured_lobe;
 use super::world::{World, WorldHit};
 use crate::brdf::{Geometry, lambert};
 use crate::film::Framebuffers;
@@ -34,12 +35,9 @@ pub struct Renderer<'s> {
 impl<'s> Renderer<'s> {
     /// Prepare `scene` for rendering.
     pub fn new(scene: &'s Scene, plan: SequencePlan) -> Renderer<'s> {
-        let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape).collect();
+        let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape.clone()).collect();
         Renderer {
-            two_sided: shapes
-                .iter()
-                .map(|s| matches!(s, Shape::Plane { .. }))
-                .collect(),
+            two_sided: shapes.iter().map(Shape::two_sided).collect(),
             world: World::new(shapes),
             rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
             scene,
@@ -107,12 +105,15 @@ impl<'s> Renderer<'s> {
         let e = -ray.dir;
         let mut n = hit.hit.normal;
         if self.two_sided[hit.object] && n.dot(e) < 0.0 {
-            // A plane is seen from either side; closed shapes keep their outward normal.
+            // Planes, meshes and patches are seen from either side; closed shapes keep their outward normal.
             n = -n;
         }
         for (out, shader) in out.iter_mut().zip(shaders) {
             *out += shader.ambient();
         }
+        // Texture-mapped shininess (Figure 8): this hit's texel, if any.
+        let texel = (self.scene.objects[hit.object].roughness_texture.as_ref())
+            .map(|texture| texture.value(hit.hit.uv));
         for light in &frame.lights {
             let Some((l, radiance)) = self.incident(light, hit.hit.point, n) else {
                 continue;
@@ -124,7 +125,8 @@ impl<'s> Renderer<'s> {
                     Some(table) => table[hit.object][m],
                     None => shader.lobe.fresnel(&geometry),
                 };
-                let s = shader.lobe.specular(&geometry, f);
+                let lobe = texel.map_or(shader.lobe, |t| textured_lobe(shader.lobe, t));
+                let s = lobe.specular(&geometry, f);
                 *out += radiance * shader.reflected(d, s);
             }
         }

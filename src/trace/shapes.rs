@@ -1,5 +1,6 @@
 //! Ray/shape intersection for the primitives scenes are built from: spheres,
-//! planes and tori.
+//! planes and tori, and (delegated to their own modules) triangle meshes and
+//! Bézier patch sets.
 //!
 //! Every routine works in f64 and rounds to f32 only when it builds the
 //! [`Hit`]: the renderer shades very narrow specular highlights from these
@@ -8,12 +9,18 @@
 
 use std::f64::consts::{PI, TAU};
 
+use std::path::PathBuf;
+use std::sync::Arc;
+
 use glam::{DVec3, Vec2, Vec3};
 
+use super::bezier::{PatchSource, PatchSurface};
+use super::mesh::Mesh;
 use super::ray::{Hit, Ray};
+use super::transform::Transform;
 
-/// A primitive surface.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A surface.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// The sphere `|p − center| = radius`.
     ///
@@ -65,6 +72,26 @@ pub enum Shape {
         /// Radius of the tube (> 0).
         minor_radius: f32,
     },
+    /// A triangle mesh read from an OBJ file ([`super::mesh`]), shaded from
+    /// both sides. uv: the file's texture coordinates.
+    Mesh {
+        /// The OBJ file, as the timeline names it.
+        file: PathBuf,
+        /// Applied to the file's vertices and normals.
+        transform: Transform,
+        /// The transformed geometry and its BVH.
+        mesh: Arc<Mesh>,
+    },
+    /// Bicubic Bézier patches ([`super::bezier`]), shaded from both sides.
+    /// uv: each patch's own parameters.
+    Bezier {
+        /// The built-in teapot or a BPT file.
+        source: PatchSource,
+        /// Applied to the control points.
+        transform: Transform,
+        /// The transformed patches and their tessellation.
+        surface: Arc<PatchSurface>,
+    },
 }
 
 impl Shape {
@@ -82,7 +109,27 @@ impl Shape {
                 let torus = TorusFrame::new(center, axis, major_radius, minor_radius)?;
                 intersect_torus(&torus, ray, t_min, t_max)
             }
+            Shape::Mesh { ref mesh, .. } => mesh.intersect(ray, t_min, t_max),
+            Shape::Bezier { ref surface, .. } => surface.intersect(ray, t_min, t_max),
         }
+    }
+
+    /// Whether the surface is seen from both sides (the renderer turns its
+    /// normal towards the eye): planes, meshes and patch sets, which need
+    /// not be closed nor consistently oriented.
+    pub fn two_sided(&self) -> bool {
+        matches!(
+            self,
+            Shape::Plane { .. } | Shape::Mesh { .. } | Shape::Bezier { .. }
+        )
+    }
+
+    /// Whether the shape can shadow itself (a sphere or a plane cannot).
+    pub fn self_shadowing(&self) -> bool {
+        matches!(
+            self,
+            Shape::Torus { .. } | Shape::Mesh { .. } | Shape::Bezier { .. }
+        )
     }
 
     /// Whether any hit exists with t in (t_min, t_max) (shadow rays; may be
@@ -106,6 +153,8 @@ impl Shape {
             } => TorusFrame::new(center, axis, major_radius, minor_radius)
                 .and_then(|torus| torus_candidate(&torus, ray, t_min, t_max))
                 .is_some(),
+            Shape::Mesh { ref mesh, .. } => mesh.occludes(ray, t_min, t_max),
+            Shape::Bezier { ref surface, .. } => surface.occludes(ray, t_min, t_max),
         }
     }
 }
@@ -762,6 +811,7 @@ mod tests {
                 major_radius,
                 minor_radius,
             } => torus_offset(center, axis, major_radius, p).length() - f64::from(minor_radius),
+            Shape::Mesh { .. } | Shape::Bezier { .. } => unreachable!("quadrics only"),
         }
     }
 
@@ -776,6 +826,7 @@ mod tests {
                 major_radius,
                 ..
             } => torus_offset(center, axis, major_radius, p).normalize(),
+            Shape::Mesh { .. } | Shape::Bezier { .. } => unreachable!("quadrics only"),
         }
     }
 
@@ -1324,7 +1375,7 @@ mod tests {
             let shape = random_torus(&mut rng, i % 3 == 0);
             let r = torus_params(&shape.0).2;
             let offset = [1e-5, -1e-5, 1e-6, -1e-6, 1e-7, -1e-7][i % 6] * r;
-            let (ray, n, distance) = grazing_ray(&mut rng, shape, offset);
+            let (ray, n, distance) = grazing_ray(&mut rng, shape.clone(), offset);
             let shape = shape.0;
             let (lo, hi) = (distance - 0.3 * r, distance + 0.3 * r);
             // The truth for the f32 ray, whose rounding moves it by ~1e-6.

@@ -4,12 +4,13 @@
 use super::super::Object;
 use super::super::raw::{NameOr, RawMaterial, RawObject, RawVec3};
 use super::checker::Checker;
+use super::surfaces;
 use crate::brdf::{Material, ModelSpec, PRESETS, ParameterError, Shininess};
 use crate::trace::shapes::Shape;
 use glam::Vec3;
 
 /// The object types.
-pub(crate) const OBJECT_TYPES: [&str; 3] = ["sphere", "plane", "torus"];
+pub(crate) const OBJECT_TYPES: [&str; 5] = ["sphere", "plane", "torus", "mesh", "bezier"];
 
 /// The material of a material object without `preset`: a plain white
 /// dielectric, pd 1, ps 0, n 1.5, β 10°.
@@ -38,22 +39,34 @@ pub(super) fn objects(
     let object = |(index, raw): (usize, &RawObject)| {
         let path = format!("objects[{index}]");
         let shape = shape(c, &path, raw);
-        let material = material(
-            c,
-            &format!("{path}.material"),
-            raw.material.as_ref(),
-            ambient,
-            models,
-        );
-        Object { shape, material }
+        let material_path = format!("{path}.material");
+        let material = material(c, &material_path, raw.material.as_ref(), ambient, models);
+        let roughness_texture = match &raw.material {
+            Some(NameOr::Fields(RawMaterial {
+                roughness_texture: Some(texture),
+                ..
+            })) => surfaces::texture(c, &material_path, texture),
+            _ => None,
+        };
+        Object {
+            shape,
+            material,
+            roughness_texture,
+        }
     };
     raw.iter().enumerate().map(object).collect()
 }
 
 /// Each object type's keys.
-const OBJECT_KEYS: [(&str, &[&str]); 3] = [
-    ("sphere", &["type", "center", "radius", "material"]),
-    ("plane", &["type", "point", "normal", "material"]),
+const OBJECT_KEYS: [(&str, &[&str]); 5] = [
+    (
+        "sphere",
+        &["type", "center", "radius", "transform", "material"],
+    ),
+    (
+        "plane",
+        &["type", "point", "normal", "transform", "material"],
+    ),
     (
         "torus",
         &[
@@ -62,8 +75,14 @@ const OBJECT_KEYS: [(&str, &[&str]); 3] = [
             "axis",
             "major_radius",
             "minor_radius",
+            "transform",
             "material",
         ],
+    ),
+    ("mesh", &["type", "file", "transform", "material"]),
+    (
+        "bezier",
+        &["type", "builtin", "file", "transform", "material"],
     ),
 ];
 
@@ -76,6 +95,8 @@ fn shape(c: &mut Checker, path: &str, raw: &RawObject) -> Shape {
         ("axis", raw.axis.is_some()),
         ("major_radius", raw.major_radius.is_some()),
         ("minor_radius", raw.minor_radius.is_some()),
+        ("file", raw.file.is_some()),
+        ("builtin", raw.builtin.is_some()),
     ];
     let type_path = format!("{path}.type");
     let Some(kind) = c.one_of(&type_path, &raw.kind, "object type", &OBJECT_TYPES) else {
@@ -87,7 +108,19 @@ fn shape(c: &mut Checker, path: &str, raw: &RawObject) -> Shape {
     if let Some((_, own)) = OBJECT_KEYS.iter().find(|(name, _)| *name == kind) {
         c.foreign_keys(path, &format!("a {kind}"), &given, own);
     }
-    build_shape(c, path, kind, raw)
+    let transform = surfaces::transform(c, path, raw.transform.as_ref());
+    let placeholder = || Shape::Sphere {
+        center: Vec3::ZERO,
+        radius: 1.0,
+    };
+    match kind {
+        "mesh" => surfaces::mesh(c, path, raw, transform).unwrap_or_else(placeholder),
+        "bezier" => surfaces::bezier(c, path, raw, transform).unwrap_or_else(placeholder),
+        _ => {
+            let shape = build_shape(c, path, kind, raw);
+            surfaces::bake(c, path, shape, &transform)
+        }
+    }
 }
 
 /// The shape of type `kind` from its keys.

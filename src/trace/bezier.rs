@@ -1,0 +1,413 @@
+//! Bicubic Bézier patches (Blinn 1977 renders such surfaces), among them
+//! the Utah teapot, intersected exactly through a fine tessellation.
+//!
+//! The method: every patch is tessellated into a uniform grid of
+//! triangles (the same grid on every patch of a set, so shared patch edges
+//! give identical vertices and the tessellation has no cracks) held in one
+//! BVH. A ray's triangle hit seeds Newton's iteration on the exact ray–patch
+//! equation `o + t·d = S(u, v)` from the triangle's interpolated (u, v);
+//! the point, the normal `S_u × S_v` and (u, v) of the hit are the patch's,
+//! not the triangle's. The grid is chosen so that the triangles stay within
+//! [`CHORD_TOLERANCE`] of the surface; it only seeds the iteration and
+//! bounds how far the silhouette may shrink. Newton's result is accepted
+//! when it converges inside the patch; otherwise (rare: near a collapsed
+//! edge) the triangle's point is kept, with the patch's normal at its (u, v).
+//!
+//! Collapsed edges (the teapot's lid top and bottom centre, where a whole
+//! row of control points is one point) have S_u × S_v = 0: the normal there
+//! is taken a hair (1e-6 in u and v) inside the patch, where it is defined
+//! and within 1e-4° of its limit.
+//!
+//! Orientation follows S_u × S_v, which a patch set need not keep
+//! consistent: the renderer shades patches from both sides.
+//!
+//! # Patch files (BPT)
+//!
+//! Text: the number of patches, then for each patch its degrees `3 3` and
+//! its 16 control points `x y z`, row by row (4 rows of 4; the row index is
+//! u, the column v). Whitespace and line breaks are free; `#` starts a
+//! comment that runs to the end of the line. `assets/teapot.bpt` is one.
+
+use super::bvh::Aabb;
+use super::ray::{Hit, Ray};
+use super::transform::Transform;
+use super::triangle::{TriangleHit, Triangles};
+use glam::{DVec3, Vec2, Vec3};
+
+/// Newell's 32-patch Utah teapot (1975), z up, in BPT form.
+pub const TEAPOT_BPT: &str = include_str!("../../assets/teapot.bpt");
+
+/// The tessellation keeps within this fraction of the patch set's bounding
+/// diagonal of the surface (a bound from the control net's second
+/// differences).
+pub const CHORD_TOLERANCE: f64 = 2e-4;
+/// Grid cells per patch side, at least and at most.
+pub const GRID_RANGE: (usize, usize) = (4, 64);
+/// Newton iterations at most.
+const NEWTON_STEPS: usize = 8;
+
+/// Where a patch set comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PatchSource {
+    /// The built-in Utah teapot ([`TEAPOT_BPT`]).
+    Teapot,
+    /// A BPT file, as the timeline names it.
+    File(std::path::PathBuf),
+}
+
+impl PatchSource {
+    /// The patches of this source.
+    pub fn patches(&self) -> Result<Vec<Patch>, PatchError> {
+        match self {
+            PatchSource::Teapot => parse_bpt(TEAPOT_BPT),
+            PatchSource::File(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| PatchError(format!("cannot read {}: {e}", path.display())))?;
+                parse_bpt(&text).map_err(|e| PatchError(format!("{}: {}", path.display(), e.0)))
+            }
+        }
+    }
+}
+
+/// One bicubic patch: `points[i][j]`, i along u, j along v.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Patch {
+    /// The 4×4 control points.
+    pub points: [[DVec3; 4]; 4],
+}
+
+/// A patch's point and first derivatives at (u, v).
+#[derive(Clone, Copy, Debug)]
+pub struct PatchPoint {
+    /// S(u, v).
+    pub point: DVec3,
+    /// ∂S/∂u.
+    pub du: DVec3,
+    /// ∂S/∂v.
+    pub dv: DVec3,
+}
+
+/// The cubic Bernstein polynomials and their derivatives at t.
+fn bernstein(t: f64) -> ([f64; 4], [f64; 4]) {
+    let s = 1.0 - t;
+    (
+        [s * s * s, 3.0 * t * s * s, 3.0 * t * t * s, t * t * t],
+        [
+            -3.0 * s * s,
+            3.0 * s * (s - 2.0 * t),
+            3.0 * t * (2.0 * s - t),
+            3.0 * t * t,
+        ],
+    )
+}
+
+impl Patch {
+    /// S, S_u and S_v at (u, v).
+    pub fn eval(&self, u: f64, v: f64) -> PatchPoint {
+        let ((bu, dbu), (bv, dbv)) = (bernstein(u), bernstein(v));
+        let mut out = PatchPoint {
+            point: DVec3::ZERO,
+            du: DVec3::ZERO,
+            dv: DVec3::ZERO,
+        };
+        for (i, row) in self.points.iter().enumerate() {
+            // Sum along v first: on a shared edge (u = 0 or 1) the other
+            // rows get weight exactly 0, so neighbours evaluate bit-identically.
+            let (mut along, mut along_dv) = (DVec3::ZERO, DVec3::ZERO);
+            for (j, p) in row.iter().enumerate() {
+                along += bv[j] * *p;
+                along_dv += dbv[j] * *p;
+            }
+            out.point += bu[i] * along;
+            out.du += dbu[i] * along;
+            out.dv += bu[i] * along_dv;
+        }
+        out
+    }
+
+    /// The unit normal S_u × S_v at (u, v); at a collapsed edge, a hair
+    /// inside the patch. None where the patch has no normal at all.
+    pub fn normal(&self, u: f64, v: f64) -> Option<DVec3> {
+        // |S_u × S_v| is compared with the patch's size squared: on a
+        // collapsed edge a derivative is 0 up to rounding (~1e-16 of the
+        // size), whose cross product would point anywhere.
+        let size = self.size();
+        let at = |u: f64, v: f64| {
+            let s = self.eval(u, v);
+            let n = s.du.cross(s.dv);
+            (n.length() > 1e-10 * size * size).then(|| n.normalize())
+        };
+        let inside = |x: f64| x.clamp(1e-6, 1.0 - 1e-6);
+        at(u, v).or_else(|| at(inside(u), inside(v)))
+    }
+
+    /// The diagonal of the control points' box.
+    fn size(&self) -> f64 {
+        let (lo, hi) = (self.points.iter().flatten())
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
+        (hi - lo).length()
+    }
+
+    /// A bound on the distance between the patch and its uniform grid of
+    /// n×n cells, each split into two triangles: (h²/8)·(M_uu + 2·M_uv + M_vv)
+    /// with h = 1/n and M the bounds on the second derivatives from the
+    /// control net (6·|Δ²|, 9·|ΔuΔv|).
+    fn chord_error(&self, n: usize) -> f64 {
+        let p = &self.points;
+        let (mut uu, mut vv, mut uv) = (0f64, 0f64, 0f64);
+        for k in 0..2 {
+            for (a, row) in p.iter().enumerate() {
+                uu = uu.max((p[k + 2][a] - 2.0 * p[k + 1][a] + p[k][a]).length());
+                vv = vv.max((row[k + 2] - 2.0 * row[k + 1] + row[k]).length());
+            }
+        }
+        for pair in p.windows(2) {
+            for j in 0..3 {
+                let twist = pair[1][j + 1] - pair[1][j] - pair[0][j + 1] + pair[0][j];
+                uv = uv.max(twist.length());
+            }
+        }
+        let h = 1.0 / n as f64;
+        h * h / 8.0 * (6.0 * uu + 18.0 * uv + 6.0 * vv)
+    }
+}
+
+/// Why a patch set could not be read.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("{0}")]
+pub struct PatchError(pub String);
+
+/// Parse a BPT text (see the module doc).
+pub fn parse_bpt(text: &str) -> Result<Vec<Patch>, PatchError> {
+    let mut tokens = text
+        .lines()
+        .map(|line| line.split('#').next().unwrap_or(""))
+        .flat_map(str::split_whitespace);
+    let mut next = |what: &str| {
+        let token = tokens
+            .next()
+            .ok_or_else(|| PatchError(format!("the file ends before {what}")))?;
+        token
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| PatchError(format!("`{token}` is not a finite number ({what})")))
+    };
+    let count = next("the number of patches")?;
+    if count < 1.0 || count.fract() != 0.0 || count > 1e6 {
+        return Err(PatchError(format!(
+            "the number of patches must be a whole number in 1..=1000000, not {count}"
+        )));
+    }
+    let mut patches = Vec::with_capacity(count as usize);
+    for index in 0..count as usize {
+        let degrees = (next(&format!("patch {index}'s degrees"))?, next("")?);
+        if degrees != (3.0, 3.0) {
+            return Err(PatchError(format!(
+                "patch {index} has degrees {} {}: only bicubic patches (3 3) are supported",
+                degrees.0, degrees.1
+            )));
+        }
+        let mut points = [[DVec3::ZERO; 4]; 4];
+        for (k, point) in points.iter_mut().flatten().enumerate() {
+            let what = format!("control point {k} of patch {index}");
+            *point = DVec3::new(next(&what)?, next(&what)?, next(&what)?);
+        }
+        patches.push(Patch { points });
+    }
+    Ok(patches)
+}
+
+/// Which patch a tessellation triangle comes from, and its corners' (u, v).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Facet {
+    patch: u32,
+    uv: [Vec2; 3],
+}
+
+/// A set of patches ready to intersect.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatchSurface {
+    patches: Vec<Patch>,
+    facets: Vec<Facet>,
+    triangles: Triangles,
+    grid: usize,
+}
+
+impl PatchSurface {
+    /// The patches transformed by `transform` (affine maps commute with
+    /// Bézier evaluation, so the control points are transformed) and
+    /// tessellated.
+    pub fn new(patches: &[Patch], transform: &Transform) -> PatchSurface {
+        let matrix = transform.matrix();
+        let patches: Vec<Patch> = (patches.iter())
+            .map(|p| Patch {
+                points: p.points.map(|row| row.map(|q| matrix.transform_point3(q))),
+            })
+            .collect();
+        let diagonal = bounds(&patches).length();
+        let tolerance = CHORD_TOLERANCE * diagonal.max(f64::MIN_POSITIVE);
+        let grid = (GRID_RANGE.0..GRID_RANGE.1)
+            .find(|&n| patches.iter().all(|p| p.chord_error(n) <= tolerance))
+            .unwrap_or(GRID_RANGE.1);
+        let (corners, facets) = tessellate(&patches, grid);
+        PatchSurface {
+            triangles: Triangles::new(&corners),
+            patches,
+            facets,
+            grid,
+        }
+    }
+
+    /// Grid cells per patch side of the tessellation.
+    pub fn grid(&self) -> usize {
+        self.grid
+    }
+
+    /// The patches (transformed).
+    pub fn patches(&self) -> &[Patch] {
+        &self.patches
+    }
+
+    /// How many triangles seed the intersection.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// The box around the tessellation.
+    pub fn bounds(&self) -> Aabb {
+        self.triangles.bounds()
+    }
+
+    /// Nearest hit with t in (t_min, t_max): the patch's point, normal and
+    /// (u, v).
+    pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
+        let mut nearest = None;
+        self.triangles.walk(ray, t_min, t_max, false, |hit, t_max| {
+            let refined = self.refine(ray, &hit, t_min, t_max)?;
+            nearest = Some(refined);
+            Some(refined.t)
+        });
+        nearest
+    }
+
+    /// Whether the surface lies on the ray with t in (t_min, t_max).
+    pub fn occludes(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
+        self.triangles.walk(ray, t_min, t_max, true, |hit, t_max| {
+            self.refine(ray, &hit, t_min, t_max).map(|h| h.t)
+        })
+    }
+
+    /// The patch hit seeded by a triangle hit, if within (t_min, t_max).
+    fn refine(&self, ray: &Ray, hit: &TriangleHit, t_min: f32, t_max: f32) -> Option<Hit> {
+        let facet = &self.facets[hit.id as usize];
+        let patch = &self.patches[facet.patch as usize];
+        let [a, b, c] = facet.uv;
+        let seed = ((1.0 - hit.b1 - hit.b2) * a + hit.b1 * b + hit.b2 * c).as_dvec2();
+        let (t, u, v) = newton(patch, ray, f64::from(hit.t), seed.x, seed.y).unwrap_or((
+            f64::from(hit.t),
+            seed.x.clamp(0.0, 1.0),
+            seed.y.clamp(0.0, 1.0),
+        ));
+        let t32 = t as f32;
+        if !(t32 > t_min && t32 < t_max) {
+            return None;
+        }
+        let point = patch.eval(u, v).point;
+        let normal = patch
+            .normal(u, v)
+            .unwrap_or_else(|| triangle_normal(patch, facet));
+        Some(Hit {
+            t: t32,
+            point: point.as_vec3(),
+            normal: normal.as_vec3(),
+            uv: Vec2::new(u as f32, v as f32),
+        })
+    }
+}
+
+/// The box of every control point (the convex hull property: it holds the surface).
+fn bounds(patches: &[Patch]) -> DVec3 {
+    let points: Vec<Vec3> = patches
+        .iter()
+        .flat_map(|p| p.points.iter().flatten().map(|q| q.as_vec3()))
+        .collect();
+    let b = Aabb::of(&points);
+    (b.max - b.min).as_dvec3()
+}
+
+/// The flat normal of a facet's patch corners (where the patch has none).
+fn triangle_normal(patch: &Patch, facet: &Facet) -> DVec3 {
+    let [a, b, c] = facet
+        .uv
+        .map(|uv| patch.eval(uv.x.into(), uv.y.into()).point);
+    (b - a).cross(c - a).normalize_or(DVec3::Z)
+}
+
+/// Solve o + t·d = S(u, v) by Newton's method from (t, u, v), in f64:
+/// Some((t, u, v)) once the residual is below 1e-12 of the point's size with
+/// (u, v) in the patch, None if it does not converge there.
+fn newton(patch: &Patch, ray: &Ray, mut t: f64, mut u: f64, mut v: f64) -> Option<(f64, f64, f64)> {
+    let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
+    for _ in 0..NEWTON_STEPS {
+        let s = patch.eval(u, v);
+        let residual = o + t * d - s.point;
+        if residual.length() <= 1e-12 * (1.0 + s.point.length()) {
+            let inside = |x: f64| (-1e-9..=1.0 + 1e-9).contains(&x);
+            return (inside(u) && inside(v)).then(|| (t, u.clamp(0.0, 1.0), v.clamp(0.0, 1.0)));
+        }
+        // J·(Δt, Δu, Δv) = −residual with J = [d, −S_u, −S_v], by Cramer's rule.
+        let (c1, c2, rhs) = (-s.du, -s.dv, -residual);
+        let det = d.dot(c1.cross(c2));
+        if det.abs() <= 1e-300 {
+            return None;
+        }
+        t += rhs.dot(c1.cross(c2)) / det;
+        u += d.dot(rhs.cross(c2)) / det;
+        v += d.dot(c1.cross(rhs)) / det;
+        if !(u.is_finite()
+            && v.is_finite()
+            && (-0.5..=1.5).contains(&u)
+            && (-0.5..=1.5).contains(&v))
+        {
+            return None;
+        }
+    }
+    None
+}
+
+/// The uniform grid of `n`×`n` cells on every patch, two triangles a cell,
+/// and which patch and (u, v) each triangle's corners have.
+fn tessellate(patches: &[Patch], n: usize) -> (Vec<[Vec3; 3]>, Vec<Facet>) {
+    let mut corners = Vec::with_capacity(patches.len() * n * n * 2);
+    let mut facets = Vec::with_capacity(corners.capacity());
+    for (index, patch) in patches.iter().enumerate() {
+        let param = |k: usize| k as f64 / n as f64;
+        let grid: Vec<Vec3> = (0..=n)
+            .flat_map(|i| (0..=n).map(move |j| (i, j)))
+            .map(|(i, j)| patch.eval(param(i), param(j)).point.as_vec3())
+            .collect();
+        let at = |i: usize, j: usize| grid[i * (n + 1) + j];
+        let uv = |i: usize, j: usize| Vec2::new(param(i) as f32, param(j) as f32);
+        for i in 0..n {
+            for j in 0..n {
+                for tri in [
+                    [(i, j), (i + 1, j), (i + 1, j + 1)],
+                    [(i, j), (i + 1, j + 1), (i, j + 1)],
+                ] {
+                    corners.push(tri.map(|(a, b)| at(a, b)));
+                    facets.push(Facet {
+                        patch: index as u32,
+                        uv: tri.map(|(a, b)| uv(a, b)),
+                    });
+                }
+            }
+        }
+    }
+    (corners, facets)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,196 @@
+use super::*;
+
+fn teapot() -> PatchSurface {
+    PatchSurface::new(&parse_bpt(TEAPOT_BPT).unwrap(), &Transform::default())
+}
+
+/// Angle between unit vectors in degrees, sign-blind (orientation is free).
+fn angle_deg(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b).abs()).to_degrees()
+}
+
+/// (u, v) on a 9×9 grid strictly inside the patch.
+fn samples() -> impl Iterator<Item = (f64, f64)> {
+    (1..10).flat_map(|i| (1..10).map(move |j| (i as f64 / 10.0, j as f64 / 10.0)))
+}
+
+#[test]
+fn the_teapot_has_32_patches_and_a_fine_enough_grid() {
+    let surface = teapot();
+    assert_eq!(surface.patches().len(), 32);
+    assert!(
+        (GRID_RANGE.0..GRID_RANGE.1).contains(&surface.grid()),
+        "{}",
+        surface.grid()
+    );
+    assert_eq!(surface.triangle_count(), 32 * 2 * surface.grid().pow(2));
+}
+
+#[test]
+fn bernstein_derivatives_match_finite_differences() {
+    let patch = teapot().patches()[5];
+    let (u, v, h) = (0.3, 0.7, 1e-6);
+    let s = patch.eval(u, v);
+    let du = (patch.eval(u + h, v).point - patch.eval(u - h, v).point) / (2.0 * h);
+    let dv = (patch.eval(u, v + h).point - patch.eval(u, v - h).point) / (2.0 * h);
+    assert!((s.du - du).length() < 1e-7 && (s.dv - dv).length() < 1e-7);
+}
+
+/// Rays aimed at known points of every patch (along the normal, from just
+/// outside) recover the point's (u, v) and normal: the patch's, to < 1e-3°,
+/// where the flat tessellation alone would be off by up to a few degrees.
+#[test]
+fn rays_at_known_points_recover_uv_and_normal() {
+    let surface = teapot();
+    let (mut worst_uv, mut worst_deg, mut checked) = (0f64, 0f64, 0);
+    for (index, patch) in surface.patches().iter().enumerate() {
+        for (u, v) in samples() {
+            let Some(n) = patch.normal(u, v) else {
+                continue;
+            };
+            let p = patch.eval(u, v).point;
+            let ray = Ray {
+                origin: (p + 1e-3 * n).as_vec3(),
+                dir: (-n).as_vec3(),
+            };
+            let hit = surface
+                .intersect(&ray, 0.0, f32::INFINITY)
+                .expect("the ray hits");
+            if (hit.point.as_dvec3() - p).length() > 1e-4 {
+                continue; // another part of the teapot is in the way (there is none this close)
+            }
+            let uv = DVec3::new(hit.uv.x.into(), hit.uv.y.into(), 0.0);
+            worst_uv = worst_uv.max((uv - DVec3::new(u, v, 0.0)).length());
+            worst_deg = worst_deg.max(angle_deg(hit.normal.as_dvec3(), n));
+            checked += 1;
+            assert!(hit.uv.x >= 0.0 && hit.uv.x <= 1.0, "patch {index}");
+        }
+    }
+    assert!(checked > 32 * 70, "only {checked} points checked");
+    assert!(worst_uv < 2e-5, "uv off by {worst_uv}");
+    assert!(worst_deg < 1e-3, "normal off by {worst_deg}°");
+}
+
+/// (u, v) at 41 points along each edge of a patch, and across its middle.
+fn edge_samples(k: usize) -> [(f64, f64); 5] {
+    let s = k as f64 / 40.0;
+    [(s, 0.0), (s, 1.0), (0.0, s), (1.0, s), (s, 0.5)]
+}
+
+/// Rays aimed at points sampled on every seam between patches and across
+/// every patch, along the normal and from alternating sides, all hit
+/// something at or before the point: the tessellation has no cracks. (The
+/// teapot's open boundaries, its opening, the lid's rim, the spout's tip
+/// and the handle's ends, are left out: an f32 ray aimed at an open edge
+/// may pass it on the outside.)
+#[test]
+fn rays_aimed_at_every_seam_all_hit() {
+    let surface = teapot();
+    let patches = surface.patches();
+    let edge_points: Vec<(usize, DVec3)> = (patches.iter().enumerate())
+        .flat_map(|(i, patch)| {
+            (0..=40).flat_map(move |k| {
+                edge_samples(k)[..4]
+                    .iter()
+                    .map(move |&(u, v)| (i, patch.eval(u, v).point))
+                    .collect::<Vec<_>>()
+            })
+        })
+        .collect();
+    let on_seam = |index: usize, p: DVec3| {
+        edge_points
+            .iter()
+            .any(|&(j, q)| j != index && (p - q).length() < 1e-9)
+    };
+    let (mut missed, mut aimed) = (Vec::new(), 0);
+    for (index, patch) in patches.iter().enumerate() {
+        for k in 0..=40 {
+            for (side, (u, v)) in edge_samples(k).into_iter().enumerate() {
+                let p = patch.eval(u, v).point;
+                if side < 4 && !on_seam(index, p) {
+                    continue;
+                }
+                aimed += 1;
+                let n = patch.normal(u, v).unwrap();
+                let sign = if (k + side) % 2 == 0 { 1.0 } else { -1.0 };
+                let dir = -sign * n;
+                let origin = p - 2.0 * dir;
+                let ray = Ray {
+                    origin: origin.as_vec3(),
+                    dir: dir.as_vec3(),
+                };
+                if surface.intersect(&ray, 0.0, 2.0 + 1e-3).is_none() {
+                    missed.push((index, u, v));
+                }
+            }
+        }
+    }
+    assert!(aimed > 4000, "only {aimed} rays aimed");
+    assert!(
+        missed.is_empty(),
+        "{} rays missed: {:?}",
+        missed.len(),
+        &missed[..missed.len().min(10)]
+    );
+}
+
+#[test]
+fn collapsed_edges_have_finite_normals() {
+    let surface = teapot();
+    for patch in surface.patches() {
+        for k in 0..=10 {
+            let s = k as f64 / 10.0;
+            for (u, v) in [(0.0, s), (1.0, s), (s, 0.0), (s, 1.0)] {
+                let n = patch.normal(u, v).expect("every teapot edge has a normal");
+                assert!(n.is_finite() && (n.length() - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+    // Straight down onto the lid's knob and up into the bottom's centre.
+    for (origin, dir) in [
+        (Vec3::new(0.0, 0.0, 5.0), -Vec3::Z),
+        (Vec3::new(0.0, 0.0, -5.0), Vec3::Z),
+    ] {
+        let hit = surface
+            .intersect(&Ray { origin, dir }, 0.0, f32::INFINITY)
+            .unwrap();
+        assert!(
+            hit.normal.is_finite() && hit.normal.z.abs() > 0.999,
+            "{hit:?}"
+        );
+    }
+}
+
+#[test]
+fn shadow_rays_leaving_the_surface_are_not_blocked_by_it() {
+    let surface = teapot();
+    let mut blocked = 0;
+    for patch in &surface.patches()[4..12] {
+        for (u, v) in samples() {
+            let Some(n) = patch.normal(u, v) else {
+                continue;
+            };
+            let p = patch.eval(u, v).point;
+            // The body is convex-ish outward; leave along the normal, tilted.
+            let out = if p.dot(n) > 0.0 { n } else { -n };
+            let ray = Ray {
+                origin: (p + 1e-4 * out).as_vec3(),
+                dir: out.as_vec3(),
+            };
+            // Only the surface it leaves could block it this close (the handle
+            // and spout join the body further than 1e-3 away from any sample).
+            blocked += usize::from(surface.occludes(&ray, 0.0, 1e-3));
+        }
+    }
+    assert_eq!(blocked, 0);
+}
+
+#[test]
+fn bpt_errors_name_the_problem() {
+    let err = |text: &str| parse_bpt(text).unwrap_err().0;
+    assert!(err("").contains("ends before the number"));
+    assert!(err("1\n2 3").contains("only bicubic"));
+    assert!(err("1\n3 3\n0 0 0").contains("control point 1 of patch 0"));
+    assert!(err("1\n3 3\n0 0 x").contains("`x`"));
+    assert!(err("0").contains("whole number"));
+}

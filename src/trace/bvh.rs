@@ -1,0 +1,367 @@
+//! A bounding volume hierarchy over primitives given by their boxes, built
+//! with the binned surface area heuristic and flattened into one array.
+//!
+//! Build: at each node the primitives' centroids are binned into
+//! [`BINS`] slabs along the widest centroid axis; the split between bins
+//! with the lowest SAH cost `1 + (A_l·N_l + A_r·N_r)/A` wins if it beats a
+//! leaf's cost `N` (below [`MAX_LEAF`] primitives). Nodes are stored
+//! depth first: a node's left child follows it, the right child's index is
+//! stored. Traversal visits the nearer child first and stops descending
+//! into boxes beyond the nearest hit so far.
+
+use super::ray::Ray;
+use glam::Vec3;
+
+/// Centroid bins per split search.
+pub const BINS: usize = 16;
+/// A node with more primitives than this is always split (if its centroids differ).
+pub const MAX_LEAF: usize = 8;
+
+/// An axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Least corner.
+    pub min: Vec3,
+    /// Greatest corner.
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// The empty box (the identity of [`Aabb::union`]).
+    pub const EMPTY: Aabb = Aabb {
+        min: Vec3::INFINITY,
+        max: Vec3::NEG_INFINITY,
+    };
+
+    /// The box of these points.
+    pub fn of(points: &[Vec3]) -> Aabb {
+        points.iter().fold(Aabb::EMPTY, |b, &p| Aabb {
+            min: b.min.min(p),
+            max: b.max.max(p),
+        })
+    }
+
+    /// The smallest box holding both.
+    pub fn union(self, other: Aabb) -> Aabb {
+        Aabb {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
+    }
+
+    /// Half the surface area (the SAH only compares areas); 0 when empty.
+    pub fn half_area(self) -> f32 {
+        let d = (self.max - self.min).max(Vec3::ZERO);
+        d.x * d.y + d.y * d.z + d.z * d.x
+    }
+
+    /// The centre.
+    pub fn centroid(self) -> Vec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// Entry distance of the ray into the box within (t_min, t_max), if it
+    /// enters (slabs; `inv_dir` = 1/dir, infinite components are fine).
+    #[inline]
+    fn entry(&self, origin: Vec3, inv_dir: Vec3, t_min: f32, t_max: f32) -> Option<f32> {
+        let t0 = (self.min - origin) * inv_dir;
+        let t1 = (self.max - origin) * inv_dir;
+        // 0·∞ = NaN: the ray is parallel to that slab and starts on one of
+        // its planes, so it is inside the slab all along.
+        let on_plane = t0.is_nan_mask() | t1.is_nan_mask();
+        let near = Vec3::select(on_plane, Vec3::NEG_INFINITY, t0.min(t1));
+        let far = Vec3::select(on_plane, Vec3::INFINITY, t0.max(t1));
+        let near = near.max_element().max(t_min);
+        let far = far.min_element().min(t_max);
+        (near <= far).then_some(near)
+    }
+}
+
+/// One node: its box, and either its primitives (`count > 0`: the range
+/// `first..first + count` of [`Bvh::order`]) or its right child (`count == 0`,
+/// the left child is the next node).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Node {
+    bounds: Aabb,
+    first_or_right: u32,
+    count: u32,
+}
+
+/// The flattened hierarchy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    /// Primitive indices in leaf order: a leaf's primitives are contiguous here.
+    pub order: Vec<u32>,
+}
+
+/// A primitive during the build.
+#[derive(Clone, Copy)]
+struct Item {
+    bounds: Aabb,
+    centroid: Vec3,
+    index: u32,
+}
+
+impl Bvh {
+    /// The hierarchy over primitives with these boxes (index = position).
+    pub fn build(boxes: &[Aabb]) -> Bvh {
+        let mut items: Vec<Item> = (boxes.iter().enumerate())
+            .map(|(i, &bounds)| Item {
+                bounds,
+                centroid: bounds.centroid(),
+                index: i as u32,
+            })
+            .collect();
+        let mut nodes = Vec::with_capacity(2 * boxes.len());
+        if !items.is_empty() {
+            build_node(&mut nodes, &mut items, 0, 0);
+        }
+        Bvh {
+            nodes,
+            order: items.iter().map(|item| item.index).collect(),
+        }
+    }
+
+    /// The box of everything (empty for no primitives).
+    pub fn bounds(&self) -> Aabb {
+        self.nodes.first().map_or(Aabb::EMPTY, |n| n.bounds)
+    }
+
+    /// Visit the primitives whose boxes the ray enters before the nearest
+    /// hit so far: `visit(position, t_max)`, with `position` the primitive's
+    /// index in [`Bvh::order`] (so that primitive data stored in that order
+    /// is read contiguously), returns the t of a hit it found
+    /// below `t_max`, which then becomes the bound. With `any`, stops at the
+    /// first hit. Returns whether anything was hit.
+    #[inline]
+    pub fn traverse(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        mut t_max: f32,
+        any: bool,
+        mut visit: impl FnMut(u32, f32) -> Option<f32>,
+    ) -> bool {
+        let Some(root) = self.nodes.first() else {
+            return false;
+        };
+        let inv_dir = ray.dir.recip();
+        if root
+            .bounds
+            .entry(ray.origin, inv_dir, t_min, t_max)
+            .is_none()
+        {
+            return false;
+        }
+        let mut hit = false;
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            if node.count > 0 {
+                let first = node.first_or_right as usize;
+                for position in first..first + node.count as usize {
+                    if let Some(t) = visit(position as u32, t_max) {
+                        hit = true;
+                        t_max = t;
+                        if any {
+                            return true;
+                        }
+                    }
+                }
+                continue;
+            }
+            let left = stack[top] + 1;
+            let right = node.first_or_right;
+            let enter = |i: u32| {
+                let bounds = self.nodes[i as usize].bounds;
+                bounds.entry(ray.origin, inv_dir, t_min, t_max)
+            };
+            match (enter(left), enter(right)) {
+                (Some(l), Some(r)) => {
+                    // Push the farther child first, so the nearer is visited first.
+                    let (near, far) = if l <= r { (left, right) } else { (right, left) };
+                    stack[top] = far;
+                    stack[top + 1] = near;
+                    top += 2;
+                }
+                (Some(_), None) => {
+                    stack[top] = left;
+                    top += 1;
+                }
+                (None, Some(_)) => {
+                    stack[top] = right;
+                    top += 1;
+                }
+                (None, None) => {}
+            }
+        }
+        hit
+    }
+}
+
+/// Build the node of `items` (which starts at `offset` in the final order)
+/// and its subtree; returns its index.
+fn build_node(nodes: &mut Vec<Node>, items: &mut [Item], offset: usize, depth: usize) -> u32 {
+    let index = nodes.len() as u32;
+    let bounds = items.iter().fold(Aabb::EMPTY, |b, i| b.union(i.bounds));
+    nodes.push(Node {
+        bounds,
+        first_or_right: offset as u32,
+        count: items.len() as u32,
+    });
+    let split = if depth < SAH_DEPTH {
+        choose_split(items, bounds)
+    } else {
+        median_split(items)
+    };
+    let Some(split) = split else {
+        return index;
+    };
+    let (left, right) = items.split_at_mut(split);
+    build_node(nodes, left, offset, depth + 1);
+    let right_index = build_node(nodes, right, offset + split, depth + 1);
+    nodes[index as usize].first_or_right = right_index;
+    nodes[index as usize].count = 0;
+    index
+}
+
+/// Below this depth the SAH chooses the splits; deeper, the object median
+/// does, which halves the count at every level: the depth stays below
+/// `SAH_DEPTH + log2(n)`, within the traversal stack's 64 for n < 2²⁴.
+const SAH_DEPTH: usize = 36;
+
+/// Split at the median centroid along the widest centroid axis (None for a
+/// leaf when there are few primitives).
+fn median_split(items: &mut [Item]) -> Option<usize> {
+    if items.len() <= MAX_LEAF {
+        return None;
+    }
+    let centroids = items.iter().fold(Aabb::EMPTY, |b, i| Aabb {
+        min: b.min.min(i.centroid),
+        max: b.max.max(i.centroid),
+    });
+    let axis = (centroids.max - centroids.min).max_position();
+    let mid = items.len() / 2;
+    items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+    Some(mid)
+}
+
+/// Partition `items` at the best binned-SAH split and return the size of the
+/// left part, or None to make a leaf. Every split leaves both sides
+/// non-empty; a leaf of more than [`MAX_LEAF`] is made only when the
+/// centroids coincide.
+fn choose_split(items: &mut [Item], bounds: Aabb) -> Option<usize> {
+    let n = items.len();
+    if n <= 2 {
+        return None;
+    }
+    let centroids = items.iter().fold(Aabb::EMPTY, |b, i| Aabb {
+        min: b.min.min(i.centroid),
+        max: b.max.max(i.centroid),
+    });
+    let extent = centroids.max - centroids.min;
+    let axis = extent.max_position();
+    if extent[axis] <= 0.0 {
+        return None;
+    }
+    let bin_of = |item: &Item| {
+        let x = (item.centroid[axis] - centroids.min[axis]) / extent[axis];
+        ((x * BINS as f32) as usize).min(BINS - 1)
+    };
+    let mut bins = [(Aabb::EMPTY, 0usize); BINS];
+    for item in items.iter() {
+        let bin = &mut bins[bin_of(item)];
+        *bin = (bin.0.union(item.bounds), bin.1 + 1);
+    }
+    // Costs of splitting after bin k: sweep areas and counts from both ends.
+    let mut right_area = [0f32; BINS];
+    let (mut acc, mut count) = (Aabb::EMPTY, 0);
+    let mut right_count = [0usize; BINS];
+    for k in (1..BINS).rev() {
+        acc = acc.union(bins[k].0);
+        count += bins[k].1;
+        right_area[k] = acc.half_area();
+        right_count[k] = count;
+    }
+    let (mut acc, mut count) = (Aabb::EMPTY, 0);
+    let mut best = (f32::INFINITY, 0);
+    for k in 0..BINS - 1 {
+        acc = acc.union(bins[k].0);
+        count += bins[k].1;
+        let (nl, nr) = (count, right_count[k + 1]);
+        if nl == 0 || nr == 0 {
+            continue;
+        }
+        let cost = acc.half_area() * nl as f32 + right_area[k + 1] * nr as f32;
+        if cost < best.0 {
+            best = (cost, k);
+        }
+    }
+    let area = bounds.half_area().max(f32::MIN_POSITIVE);
+    let split_cost = 1.0 + best.0 / area;
+    if best.0.is_infinite() || (n <= MAX_LEAF && split_cost >= n as f32) {
+        return None;
+    }
+    let mut left = 0;
+    for i in 0..n {
+        if bin_of(&items[i]) <= best.1 {
+            items.swap(i, left);
+            left += 1;
+        }
+    }
+    Some(left)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit_box(center: Vec3) -> Aabb {
+        Aabb {
+            min: center - 0.25,
+            max: center + 0.25,
+        }
+    }
+
+    #[test]
+    fn every_primitive_is_in_exactly_one_leaf() {
+        let boxes: Vec<Aabb> = (0..1000)
+            .map(|i| {
+                unit_box(Vec3::new(
+                    (i % 10) as f32,
+                    (i / 10 % 10) as f32,
+                    (i / 100) as f32,
+                ))
+            })
+            .collect();
+        let bvh = Bvh::build(&boxes);
+        let mut seen = bvh.order.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..1000).collect::<Vec<u32>>());
+        assert!(bvh.nodes.iter().all(|n| n.count as usize <= MAX_LEAF));
+    }
+
+    #[test]
+    fn identical_boxes_make_one_leaf() {
+        let bvh = Bvh::build(&[unit_box(Vec3::ZERO); 20]);
+        assert_eq!(bvh.nodes.len(), 1);
+        assert_eq!(bvh.nodes[0].count, 20);
+    }
+
+    #[test]
+    fn a_ray_parallel_to_a_slab_is_handled() {
+        let b = unit_box(Vec3::ZERO);
+        let inv = Vec3::new(1.0, 0.0, 0.0).recip();
+        assert!(
+            b.entry(Vec3::new(-5.0, 0.0, 0.0), inv, 0.0, f32::INFINITY)
+                .is_some()
+        );
+        assert!(
+            b.entry(Vec3::new(-5.0, 1.0, 0.0), inv, 0.0, f32::INFINITY)
+                .is_none()
+        );
+    }
+}
