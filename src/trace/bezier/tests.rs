@@ -66,6 +66,7 @@ fn rays_at_known_points_recover_uv_and_normal() {
             assert!(hit.uv.x >= 0.0 && hit.uv.x <= 1.0, "patch {index}");
         }
     }
+    eprintln!("{checked} points: uv within {worst_uv:.1e}, normal within {worst_deg:.1e}°");
     assert!(checked > 32 * 70, "only {checked} points checked");
     assert!(worst_uv < 2e-5, "uv off by {worst_uv}");
     assert!(worst_deg < 1e-3, "normal off by {worst_deg}°");

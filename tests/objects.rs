@@ -1,0 +1,191 @@
+//! The paper's objects end to end: the teapot's silhouette has no holes,
+//! meshes and transforms load from a timeline and round-trip, and textured
+//! shininess renders without NaN or black dots.
+
+use hilight::plan::SequencePlan;
+use hilight::scene::{self, Scene};
+use hilight::trace::render::Renderer;
+use std::io::Write;
+
+fn timeline(objects: &str, resolution: u32) -> String {
+    format!(
+        r#"{{"name": "objects", "frames": 2, "resolution": [{resolution}, {resolution}], "samples": 1,
+  "camera": {{"type": "orthographic", "eye": [0, 2.5, 5], "target": [0, 0, 0], "height": 4.4}},
+  "objects": [{objects}],
+  "lights": [{{"keys": [{{"frame": 1, "azimuth": 30, "elevation": 30}}]}}],
+  "models": ["lambert", "torrance-sparrow"], "output": {{"png": true, "exr": false}}}}"#
+    )
+}
+
+const TEAPOT: &str = r#"{"type": "bezier", "builtin": "teapot",
+  "transform": {"rotate": [-90, 0, 0], "scale": 0.6, "translate": [-0.16, -1.15, 0]},
+  "material": "aluminum"}"#;
+
+fn render(scene: &Scene) -> (Vec<f32>, Vec<glam::Vec3>) {
+    let plan = SequencePlan::new(scene).unwrap();
+    let renderer = Renderer::new(scene, plan);
+    let frame = renderer.plan().frame(scene, 1);
+    let film = renderer.render(&frame);
+    (film.alpha, film.color)
+}
+
+/// Background regions not connected to the image's border (4-connected),
+/// by size: pinholes and closed cracks inside the object's mask.
+fn enclosed_regions(mask: &[bool], side: usize) -> Vec<usize> {
+    let mut label = vec![usize::MAX; mask.len()];
+    let mut sizes = Vec::new();
+    for start in 0..mask.len() {
+        if mask[start] || label[start] != usize::MAX {
+            continue;
+        }
+        let (mut stack, mut size, mut touches_border) = (vec![start], 0, false);
+        label[start] = sizes.len();
+        while let Some(i) = stack.pop() {
+            size += 1;
+            let (x, y) = (i % side, i / side);
+            touches_border |= x == 0 || y == 0 || x == side - 1 || y == side - 1;
+            let neighbours = [
+                (x > 0, i.wrapping_sub(1)),
+                (x + 1 < side, i + 1),
+                (y > 0, i.wrapping_sub(side)),
+                (y + 1 < side, i + side),
+            ];
+            for (ok, j) in neighbours {
+                if ok && !mask[j] && label[j] == usize::MAX {
+                    label[j] = sizes.len();
+                    stack.push(j);
+                }
+            }
+        }
+        sizes.push(if touches_border { 0 } else { size });
+    }
+    sizes.into_iter().filter(|&s| s > 0).collect()
+}
+
+#[test]
+fn the_teapot_silhouette_has_no_holes_and_no_nan() {
+    // 200² pixels, one sample each: a crack at a patch seam would let pixel
+    // centres through, as background pixels enclosed by the teapot.
+    let side = 200;
+    let scene = scene::parse(&timeline(TEAPOT, side as u32), "teapot.json").unwrap();
+    let (alpha, color) = render(&scene);
+    let mask: Vec<bool> = alpha.iter().map(|&a| a > 0.0).collect();
+    let covered = mask.iter().filter(|&&m| m).count();
+    assert!(
+        covered > side * side / 5,
+        "the teapot covers only {covered} pixels"
+    );
+    // The handle's opening is the one large enclosed region; anything
+    // small would be a pinhole or a crack at a patch seam.
+    let mut regions = enclosed_regions(&mask, side);
+    regions.sort_unstable();
+    assert!(
+        regions.last().is_some_and(|&s| s > 200),
+        "the handle's opening is missing: {regions:?}"
+    );
+    assert_eq!(
+        regions.len(),
+        1,
+        "holes inside the teapot (pixels per region): {regions:?}"
+    );
+    assert!(color.iter().all(|c| c.is_finite()));
+}
+
+#[test]
+fn a_mesh_with_a_transform_loads_renders_and_round_trips() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("quad.obj");
+    let mut file = std::fs::File::create(&obj).unwrap();
+    file.write_all(b"v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n").unwrap();
+    let object = format!(
+        r#"{{"type": "mesh", "file": "{}", "transform": {{"axis": [1, 0, 0], "angle": -30, "scale": [1.5, 1, 1]}},
+           "material": {{"preset": "mgo", "roughness_texture": {{"pattern": "checker", "scale": 4}}}}}}"#,
+        obj.display()
+    );
+    let scene = scene::parse(&timeline(&object, 64), "mesh.json").unwrap();
+    let text = serde_json::to_string(&scene.resolved_json()).unwrap();
+    assert_eq!(
+        scene::parse(&text, "resolved.json").unwrap(),
+        scene,
+        "{text}"
+    );
+    let (alpha, color) = render(&scene);
+    assert!(alpha.iter().filter(|&&a| a > 0.0).count() > 500);
+    assert!(color.iter().all(|c| c.is_finite()));
+}
+
+#[test]
+fn a_zero_minimum_shininess_texture_renders_without_nan_or_black_dots() {
+    // c3 = 1e-4 (the least allowed) with a texture that is 0 on half the squares.
+    let sphere = r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+        "material": {"preset": "aluminum", "c3": 0.0001, "roughness_texture": {"pattern": "checker", "scale": 8}}}"#;
+    let scene = scene::parse(&timeline(sphere, 64), "c3.json").unwrap();
+    let (alpha, color) = render(&scene);
+    for (pixel, a) in alpha.iter().enumerate() {
+        let (lambert, torrance_sparrow) = (color[2 * pixel], color[2 * pixel + 1]);
+        assert!(
+            torrance_sparrow.is_finite(),
+            "pixel {pixel}: {torrance_sparrow}"
+        );
+        // The same diffuse part plus a specular part ≥ 0: a NaN turned to 0,
+        // or a negative D, would be a black dot darker than Lambert.
+        if *a == 1.0 {
+            assert!(torrance_sparrow.x >= lambert.x - 1e-6, "pixel {pixel}");
+        }
+    }
+}
+
+#[test]
+fn bad_object_keys_name_their_path() {
+    let cases = [
+        (
+            r#"{"type": "mesh", "material": "mgo"}"#,
+            "objects[0].file",
+            "needs `file`",
+        ),
+        (
+            r#"{"type": "mesh", "file": "/no/such.obj", "material": "mgo"}"#,
+            "objects[0].file",
+            "cannot read",
+        ),
+        (
+            r#"{"type": "bezier", "builtin": "kettle", "material": "mgo"}"#,
+            "objects[0].builtin",
+            "kettle",
+        ),
+        (
+            r#"{"type": "bezier", "material": "mgo"}"#,
+            "objects[0]",
+            "`builtin`",
+        ),
+        (
+            r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1, "transform": {"scale": [1, 2, 1]}, "material": "mgo"}"#,
+            "objects[0].transform.scale",
+            "same scale",
+        ),
+        (
+            r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1, "transform": {"rotate": [1, 0, 0], "axis": [0, 1, 0], "angle": 3}, "material": "mgo"}"#,
+            "objects[0].transform.axis",
+            "not both",
+        ),
+        (
+            r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"roughness_texture": {"pattern": "plaid"}}}"#,
+            "objects[0].material.roughness_texture.pattern",
+            "plaid",
+        ),
+        (
+            r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"roughness_texture": {"pattern": "image"}}}"#,
+            "objects[0].material.roughness_texture.file",
+            "needs `file`",
+        ),
+    ];
+    for (object, path, message) in cases {
+        let error = scene::parse(&timeline(object, 8), "bad.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains(path) && error.contains(message),
+            "{object}\n→ {error}"
+        );
+    }
+}
