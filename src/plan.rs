@@ -17,8 +17,8 @@ pub struct SequencePlan {
     /// The model labels, in the scene's order (EXR layer and folder names).
     pub labels: Vec<String>,
     /// Whether any object can shadow any point (more than one object, or a
-    /// torus, which shadows itself). Spheres and planes alone cast no shadow
-    /// rays.
+    /// torus, mesh or patch set, which shadow themselves). Spheres and planes
+    /// alone cast no shadow rays.
     pub casts_shadows: bool,
     /// The eye is at infinity (orthographic): E is the same for every pixel.
     pub eye_at_infinity: bool,
@@ -60,17 +60,20 @@ impl SequencePlan {
                     .collect::<Result<Vec<_>, _>>()
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let self_shadowing = |shape: &Shape| matches!(shape, Shape::Torus { .. });
         let eye_at_infinity = matches!(scene.camera.projection, Projection::Orthographic { .. });
         let lights_at_infinity = scene
             .lights
             .iter()
             .all(|l| l.kind == LightKind::Directional);
         let kernel = match scene.objects.as_slice() {
-            [only] if eye_at_infinity && lights_at_infinity => match only.shape {
-                Shape::Sphere { center, radius } => Kernel::OrthographicSphere { center, radius },
-                _ => Kernel::General,
-            },
+            [only] if eye_at_infinity && lights_at_infinity && only.roughness_texture.is_none() => {
+                match only.shape {
+                    Shape::Sphere { center, radius } => {
+                        Kernel::OrthographicSphere { center, radius }
+                    }
+                    _ => Kernel::General,
+                }
+            }
             _ => Kernel::General,
         };
         Ok(SequencePlan {
@@ -78,7 +81,7 @@ impl SequencePlan {
             shaders,
             labels: scene.models.iter().map(ModelSpec::label).collect(),
             casts_shadows: scene.objects.len() > 1
-                || scene.objects.iter().any(|o| self_shadowing(&o.shape)),
+                || scene.objects.iter().any(|o| o.shape.self_shadowing()),
             eye_at_infinity,
             kernel,
         })
@@ -88,7 +91,7 @@ impl SequencePlan {
     pub fn explain(&self) -> Vec<String> {
         let mut lines = vec![match self.kernel {
             Kernel::General => "kernel: general (several objects, a perspective camera, a point \
-                                light or a shape other than a sphere)"
+                                light, a texture or a shape other than a sphere)"
                 .to_string(),
             Kernel::OrthographicSphere { .. } => {
                 "kernel: orthographic-sphere (one sphere, eye and \

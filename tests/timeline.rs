@@ -522,13 +522,18 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "unknown-object-type.json",
         "objects[0].type",
-        "unknown object type `cube` (valid: sphere, plane, torus)",
+        "unknown object type `cube` (valid: sphere, plane, torus, mesh, bezier)",
     ),
     ("nothing-to-write.json", "output", "nothing to write"),
     (
         "radius-overflow.json",
         "objects[0].radius",
         "inf is not a finite number",
+    ),
+    (
+        "light-overflow.json",
+        "lights[0].intensity",
+        "× color overflows f32",
     ),
     (
         "duplicate-models.json",

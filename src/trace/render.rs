@@ -5,6 +5,7 @@ use super::camera::RayGenerator;
 use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
 use super::shapes::{Shape, sphere_candidate};
+use super::texture::textured_lobe;
 use super::world::{World, WorldHit};
 use crate::brdf::{Geometry, HalfVector, Shader, lambert};
 use crate::film::Framebuffers;
@@ -34,12 +35,9 @@ pub struct Renderer<'s> {
 impl<'s> Renderer<'s> {
     /// Prepare `scene` for rendering.
     pub fn new(scene: &'s Scene, plan: SequencePlan) -> Renderer<'s> {
-        let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape).collect();
+        let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape.clone()).collect();
         Renderer {
-            two_sided: shapes
-                .iter()
-                .map(|s| matches!(s, Shape::Plane { .. }))
-                .collect(),
+            two_sided: shapes.iter().map(Shape::two_sided).collect(),
             world: World::new(shapes),
             rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
             scene,
@@ -136,10 +134,13 @@ impl<'s> Renderer<'s> {
         let e = -ray.dir;
         let mut n = hit.hit.normal;
         if self.two_sided[hit.object] && n.dot(e) < 0.0 {
-            // A plane is seen from either side; closed shapes keep their outward normal.
+            // Planes, meshes and patches are seen from either side; closed shapes keep their outward normal.
             n = -n;
         }
         add_ambient(shaders, out);
+        // Texture-mapped shininess (Figure 8): this hit's texel, if any.
+        let texel = (self.scene.objects[hit.object].roughness_texture.as_ref())
+            .map(|texture| texture.value(hit.hit.uv));
         for light in &frame.lights {
             let Some((l, radiance)) = self.incident(light, hit.hit.point, n) else {
                 continue;
@@ -149,7 +150,7 @@ impl<'s> Renderer<'s> {
                 .as_ref()
                 .map(|table| table[hit.object].as_slice());
             let geometry = Geometry::from_unit(n, l, e, &HalfVector::new(l, e));
-            add_light(&geometry, shaders, fresnel, radiance, out);
+            add_light(&geometry, shaders, fresnel, texel, radiance, out);
         }
     }
 
@@ -193,12 +194,14 @@ fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
 }
 
 /// Add every model's diffuse and specular parts for one light into `out`;
-/// `fresnel[model]` where F is constant over the frame.
+/// `fresnel[model]` where F is constant over the frame, `texel` where a
+/// roughness texture drives the shininess.
 #[inline]
 fn add_light(
     geometry: &Geometry,
     shaders: &[Shader],
     fresnel: Option<&[f32]>,
+    texel: Option<f32>,
     radiance: Vec3,
     out: &mut [Vec3],
 ) {
@@ -208,7 +211,8 @@ fn add_light(
             Some(row) => row[m],
             None => shader.lobe.fresnel(geometry),
         };
-        *out += radiance * shader.reflected(d, shader.lobe.specular(geometry, f));
+        let lobe = texel.map_or(shader.lobe, |t| textured_lobe(shader.lobe, t));
+        *out += radiance * shader.reflected(d, lobe.specular(geometry, f));
     }
 }
 
@@ -261,7 +265,7 @@ impl<'r> OrthographicSphere<'r> {
                     let (l, radiance) = (*l, *radiance);
                     if n.dot(l) > 0.0 {
                         let geometry = Geometry::from_unit(n, l, self.eye, half);
-                        add_light(&geometry, shaders, Some(fresnel), radiance, out);
+                        add_light(&geometry, shaders, Some(fresnel), None, radiance, out);
                     }
                 }
                 Some(())
