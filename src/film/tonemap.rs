@@ -1,25 +1,83 @@
-//! Linear values to 8-bit sRGB for PNG frames.
+//! Linear values to 8-bit sRGB for PNG frames and movies.
+//!
+//! Edge-lit Torrance-Sparrow highlights reach several times 1.0 (about 2.7
+//! for MgO at azimuth 160°), so a plain clip flattens exactly what a
+//! comparison is for. [`Curve::Filmic`] keeps the values below a knee as
+//! they are and rolls the rest off towards 1 without ever reaching it, so
+//! that brighter is always brighter on screen. The EXR frames keep the
+//! linear values; only display images go through a [`ToneMap`].
 
 use glam::Vec3;
 
-/// How linear values become display values.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Linear values up to this one pass through [`Curve::Filmic`] unchanged.
+pub const FILMIC_KNEE: f32 = 0.6;
+
+/// How exposed linear values are brought into [0, 1].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Curve {
+    /// Clip to [0, 1]: exact below 1, every brighter value white.
+    #[default]
+    Clip,
+    /// Identity up to [`FILMIC_KNEE`], then a Reinhard-style shoulder
+    /// k + (1 − k)·t/(1 + t), t = (x − k)/(1 − k): continuous with slope 1 at
+    /// the knee, strictly increasing, below 1 for every finite x.
+    Filmic,
+}
+
+impl Curve {
+    /// Every curve, in the order of [`Curve::name`]s in the documentation.
+    pub const ALL: [Curve; 2] = [Curve::Clip, Curve::Filmic];
+
+    /// The timeline's name of the curve (`output.tonemap`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Curve::Clip => "clip",
+            Curve::Filmic => "filmic",
+        }
+    }
+
+    /// The curve called `name`.
+    pub fn from_name(name: &str) -> Option<Curve> {
+        Curve::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// One exposed linear value mapped into [0, 1]; NaN and negatives give 0.
+    #[inline]
+    pub fn apply(self, x: f32) -> f32 {
+        if x.is_nan() || x <= 0.0 {
+            return 0.0;
+        }
+        match self {
+            Curve::Clip => x.min(1.0),
+            Curve::Filmic if x <= FILMIC_KNEE => x,
+            Curve::Filmic => {
+                let k = FILMIC_KNEE;
+                // t is ∞ for x = ∞; t/(1 + t) is then NaN, and the limit is 1.
+                let t = (x - k) / (1.0 - k);
+                let shoulder = if t.is_finite() { t / (1.0 + t) } else { 1.0 };
+                k + (1.0 - k) * shoulder
+            }
+        }
+    }
+}
+
+/// How linear values become display values: the same for every cell of a
+/// comparison grid, so that cells compare.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ToneMap {
     /// Exposure in stops: values are multiplied by 2^exposure.
     pub exposure: f32,
+    /// The curve applied after the exposure.
+    pub curve: Curve,
 }
 
 impl ToneMap {
-    /// Exposed, clipped to [0, 1] and sRGB-encoded to 8 bits.
+    /// Exposed, brought into [0, 1] by the curve and sRGB-encoded to 8 bits.
     #[inline]
     pub fn apply(&self, linear: Vec3) -> [u8; 3] {
         let scale = self.exposure.exp2();
         let rgb = linear * scale;
-        [
-            encode_srgb8(rgb.x),
-            encode_srgb8(rgb.y),
-            encode_srgb8(rgb.z),
-        ]
+        [rgb.x, rgb.y, rgb.z].map(|v| encode_srgb8(self.curve.apply(v)))
     }
 }
 
@@ -59,10 +117,68 @@ mod tests {
 
     #[test]
     fn exposure_is_in_stops() {
-        let one_stop_up = ToneMap { exposure: 1.0 }.apply(Vec3::splat(0.25));
-        assert_eq!(
-            one_stop_up,
-            ToneMap { exposure: 0.0 }.apply(Vec3::splat(0.5))
-        );
+        for curve in Curve::ALL {
+            let up = ToneMap {
+                exposure: 1.0,
+                curve,
+            };
+            let level = ToneMap {
+                exposure: 0.0,
+                curve,
+            };
+            assert_eq!(up.apply(Vec3::splat(0.25)), level.apply(Vec3::splat(0.5)));
+        }
+    }
+
+    #[test]
+    fn filmic_hand_values() {
+        let f = |x| Curve::Filmic.apply(x);
+        // Below the knee: unchanged.
+        assert_eq!(f(0.3), 0.3);
+        assert_eq!(f(FILMIC_KNEE), FILMIC_KNEE);
+        // x = 1.2: t = 0.6/0.4 = 1.5, 0.6 + 0.4·1.5/2.5 = 0.84.
+        assert!((f(1.2) - 0.84).abs() < 1e-6);
+        // x = 2.7 (MgO edge-lit): t = 5.25, 0.6 + 0.4·5.25/6.25 = 0.936.
+        assert!((f(2.7) - 0.936).abs() < 1e-6);
+        // The extremes: never NaN, never above 1.
+        assert_eq!(f(f32::INFINITY), 1.0);
+        assert_eq!(f(f32::NAN), 0.0);
+        assert_eq!(f(-3.0), 0.0);
+        assert!(f(f32::MAX) <= 1.0);
+    }
+
+    #[test]
+    fn filmic_is_increasing_and_smooth_at_the_knee() {
+        let mut previous = 0.0;
+        for i in 1..2000 {
+            let x = i as f32 * 0.005;
+            let y = Curve::Filmic.apply(x);
+            assert!(y > previous && y < 1.0, "{x} → {y}");
+            previous = y;
+        }
+        // Slope 1 on both sides of the knee.
+        let h = 1e-3;
+        let right = (Curve::Filmic.apply(FILMIC_KNEE + h) - FILMIC_KNEE) / h;
+        assert!((right - 1.0).abs() < 5e-3, "{right}");
+    }
+
+    #[test]
+    fn filmic_keeps_edge_lit_highlights_apart_where_clip_does_not() {
+        let clip = ToneMap::default();
+        let filmic = ToneMap {
+            curve: Curve::Filmic,
+            ..ToneMap::default()
+        };
+        let (bright, brighter) = (Vec3::splat(1.2), Vec3::splat(2.7));
+        assert_eq!(clip.apply(bright), clip.apply(brighter));
+        assert!(filmic.apply(bright)[0] < filmic.apply(brighter)[0]);
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for curve in Curve::ALL {
+            assert_eq!(Curve::from_name(curve.name()), Some(curve));
+        }
+        assert_eq!(Curve::from_name("reinhard"), None);
     }
 }

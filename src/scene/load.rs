@@ -3,7 +3,7 @@
 
 use super::error::TimelineError;
 use super::raw::RawTimeline;
-use super::{Scene, validate};
+use super::{Scene, validate, variants};
 use std::path::Path;
 
 /// Read, parse and validate the timeline at `path`.
@@ -19,9 +19,12 @@ pub fn load(path: &Path) -> Result<Scene, TimelineError> {
     parse(&json, &origin)
 }
 
-/// Parse and validate a timeline; `origin` (a file name) prefixes the messages.
+/// Parse and validate a timeline; `origin` (a file name) prefixes the
+/// messages. Its variants are merged into it and validated each in turn.
 pub fn parse(json: &str, origin: &str) -> Result<Scene, TimelineError> {
-    validate::validate(&parse_raw(json, origin)?, origin)
+    let raw = parse_raw(json, origin)?;
+    let scene = validate::validate(&raw, origin)?;
+    variants::expand(json, &raw, scene, origin)
 }
 
 /// Parse a timeline without validating it.

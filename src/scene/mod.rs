@@ -18,16 +18,19 @@ pub mod resolved;
 mod summary;
 pub mod track;
 pub mod validate;
+pub mod variants;
 
 pub use error::TimelineError;
 pub use load::{load, parse, parse_raw};
 pub use summary::{EDGE_LIT_DEG, FRONT_LIT_DEG};
+pub use variants::{Compare, CompareRows, Difference, Variant};
 
 /// The default sequence, built into the binary: `hilight` with no arguments
 /// renders it.
 pub const DEFAULT_TIMELINE: &str = include_str!("../../sequences/default.json");
 
 use crate::brdf::{Material, ModelSpec};
+use crate::film::{Curve, ToneMap};
 use crate::trace::shapes::Shape;
 use glam::Vec3;
 use std::path::PathBuf;
@@ -61,6 +64,11 @@ pub struct Scene {
     pub models: Vec<ModelSpec>,
     /// Where and how frames are written.
     pub output: Output,
+    /// Named variants of this scene (empty: the scene itself is rendered);
+    /// each variant's scene has no variants and no `compare` of its own.
+    pub variants: Vec<Variant>,
+    /// The comparison grid, when the timeline asks for one or has variants.
+    pub compare: Option<Compare>,
 }
 
 /// The camera's projection.
@@ -204,6 +212,22 @@ pub struct Output {
     pub exr: Option<ExrPrecision>,
     /// PNG frames.
     pub png: bool,
-    /// Exposure in stops applied to PNG frames.
+    /// Exposure in stops applied to PNG frames and movies.
     pub exposure: f32,
+    /// The tone curve of PNG frames and movies.
+    pub tonemap: Curve,
+    /// Encode the comparison frames as a movie.
+    pub movie: bool,
+    /// Also encode one movie per model (and variant).
+    pub movie_per_model: bool,
+}
+
+impl Output {
+    /// The tone map of the PNG frames and movies.
+    pub fn tone_map(&self) -> ToneMap {
+        ToneMap {
+            exposure: self.exposure,
+            curve: self.tonemap,
+        }
+    }
 }

@@ -41,6 +41,8 @@
 //! | `lights` | array | see Lights | at least 1 | required |
 //! | `models` | array | see Models; labels must be unique | at least 1 | the four models |
 //! | `output` | object | see Output | | see Output |
+//! | `variants` | array | see Variants | at least 1 | none |
+//! | `compare` | object | see Compare | | rows = variants, when `variants` is given |
 //!
 //! ## Camera
 //!
@@ -138,7 +140,41 @@
 //! | `dir` | string | the output directory | | `out/NAME` |
 //! | `exr` | string or bool | EXR frames: `"half"`, `"float"`, or `false` for none (`true` = `"half"`) | | `"half"` |
 //! | `png` | bool | PNG frames | not `false` together with `exr: false` | true |
-//! | `exposure` | number | exposure of the PNG frames, stops | | 0 |
+//! | `exposure` | number | exposure of the PNG frames and movies, stops | | 0 |
+//! | `tonemap` | string | `clip` (to [0, 1]) or `filmic` (unchanged up to 0.6, then a shoulder that keeps highlights above 1 apart) | | `filmic` |
+//! | `movie` | bool | encode the comparison frames as `DIR/NAME-compare.mp4` (GIF without ffmpeg) | | true |
+//! | `movie_per_model` | bool | also one movie per model (and variant): `DIR/NAME[-VARIANT]-MODEL.mp4` | | false |
+//!
+//! ## Variants
+//!
+//! Each entry is `{"name": "edge lit", "override": {...}}`: the override is
+//! merged into the timeline as a JSON merge patch (RFC 7386: objects merge
+//! key by key, any other value, arrays included, replaces; `null` removes a
+//! key), and the result is validated as a whole; its errors name the
+//! variant. Each variant is rendered with every model into
+//! `DIR/variants/VARIANT/` (the name in lower case, other characters than
+//! letters and digits as `-`), and the variants together make the
+//! comparison frames. An override may not change `name`, `frames`, `fps`,
+//! `resolution`, `models` or `output`, which the variants share.
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `name` | string | the variant's label | not empty; unique in lower case | required |
+//! | `override` | object | the merge patch | | required |
+//!
+//! ## Compare
+//!
+//! With `compare` or `variants`, each frame is also written as a labelled
+//! grid, `DIR/png/compare/NAME.####.png`, with a title bar (name, frame,
+//! light angles), and a movie of them; with `contact_frames`, a contact sheet
+//! `DIR/NAME-contact.png`.
+//!
+//! | key | type | meaning | range | default |
+//! |---|---|---|---|---|
+//! | `rows` | string | `variants` or `models` (the columns are the other) | | `variants` |
+//! | `difference` | [a, b] | two model labels: adds \|a − b\| (the largest of R, G, B) in false colour, with a scale bar | two different labels of `models` | none |
+//! | `difference_scale` | number | the linear difference shown at the top of the colour map | > 0 | 1 |
+//! | `contact_frames` | integer | frames, evenly spaced, in a row per variant and model of the contact sheet; 0 for none | 0..=64 | 6 |
 
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
@@ -178,6 +214,35 @@ pub struct RawTimeline {
     pub models: Option<Vec<NameOr<RawModel>>>,
     /// `output`.
     pub output: Option<RawOutput>,
+    /// `variants`.
+    pub variants: Option<Vec<RawVariant>>,
+    /// `compare`.
+    pub compare: Option<RawCompare>,
+}
+
+/// An entry of `variants`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawVariant {
+    /// `name`.
+    pub name: String,
+    /// `override`: a JSON merge patch of the timeline.
+    #[serde(rename = "override")]
+    pub patch: serde_json::Value,
+}
+
+/// `compare`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCompare {
+    /// `rows`.
+    pub rows: Option<String>,
+    /// `difference`: two model labels.
+    pub difference: Option<[String; 2]>,
+    /// `difference_scale`.
+    pub difference_scale: Option<f32>,
+    /// `contact_frames`.
+    pub contact_frames: Option<u32>,
 }
 
 /// `camera`.
@@ -309,6 +374,12 @@ pub struct RawOutput {
     pub png: Option<bool>,
     /// `exposure`, stops.
     pub exposure: Option<f32>,
+    /// `tonemap`.
+    pub tonemap: Option<String>,
+    /// `movie`.
+    pub movie: Option<bool>,
+    /// `movie_per_model`.
+    pub movie_per_model: Option<bool>,
 }
 
 /// `exr`: a precision name or a boolean.

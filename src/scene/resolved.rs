@@ -2,8 +2,8 @@
 //! in full, angles back in degrees. It parses back to an equal [`Scene`].
 
 use super::{
-    Camera, DirectionKey, ExrPrecision, Interpolation, Light, LightKind, Object, Output,
-    Projection, Scene,
+    Camera, Compare, DirectionKey, ExrPrecision, Interpolation, Light, LightKind, Object, Output,
+    Projection, Scene, variants,
 };
 use crate::brdf::{Material, ModelKind, ModelSpec, Shininess};
 use crate::trace::shapes::Shape;
@@ -17,6 +17,39 @@ impl Scene {
     /// that they read back to the same f32: the result parses back to an
     /// equal [`Scene`].
     pub fn resolved_json(&self) -> Value {
+        let mut value = self.resolved_base();
+        let Value::Object(map) = &mut value else {
+            return value;
+        };
+        if !self.variants.is_empty() {
+            let variants = self.variants.iter().map(|v| {
+                let patch = variants::diff(&self.resolved_base(), &v.scene.resolved_base());
+                json!({"name": v.name, "override": patch})
+            });
+            map.insert("variants".into(), variants.collect());
+        }
+        if let Some(compare) = &self.compare {
+            map.insert("compare".into(), self.compare_json(compare));
+        }
+        value
+    }
+
+    /// The `compare` object, the difference's models by label.
+    fn compare_json(&self, compare: &Compare) -> Value {
+        let mut value = json!({
+            "rows": compare.rows.name(),
+            "contact_frames": compare.contact_frames,
+        });
+        if let (Some(d), Value::Object(map)) = (compare.difference, &mut value) {
+            let label = |i: usize| self.models.get(i).map(ModelSpec::label);
+            map.insert("difference".into(), json!([label(d.a), label(d.b)]));
+            map.insert("difference_scale".into(), number(d.scale));
+        }
+        value
+    }
+
+    /// Everything but the variants and the grid.
+    fn resolved_base(&self) -> Value {
         json!({
             "name": self.name,
             "frames": self.frames,
@@ -174,5 +207,8 @@ fn output(output: &Output) -> Value {
         "exr": exr,
         "png": output.png,
         "exposure": number(output.exposure),
+        "tonemap": output.tonemap.name(),
+        "movie": output.movie,
+        "movie_per_model": output.movie_per_model,
     })
 }

@@ -4,14 +4,15 @@
 //! Every error is recorded with its JSON path and validation goes on, so
 //! that one run reports all of a timeline's semantic errors.
 
-mod checker;
+pub(super) mod checker;
 mod lights;
 mod objects;
 
 use super::error::TimelineError;
 use super::raw::{NameOr, RawCamera, RawExr, RawModel, RawOutput, RawTimeline};
-use super::{Camera, ExrPrecision, Output, Projection, Scene};
+use super::{Camera, ExrPrecision, Output, Projection, Scene, variants};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
+use crate::film::Curve;
 use checker::Checker;
 use glam::Vec3;
 use std::path::PathBuf;
@@ -53,8 +54,12 @@ pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError>
         lights,
         models,
         output: output(&mut c, raw.output.as_ref(), &raw.name),
+        // Filled in by `variants::expand`, which needs the timeline's JSON.
+        variants: Vec::new(),
+        compare: None,
     };
-    c.finish(scene)
+    let compare = variants::compare(&mut c, raw, &scene.models);
+    c.finish(Scene { compare, ..scene })
 }
 
 /// An integer in `range` (`default` when absent or out of range).
@@ -260,5 +265,21 @@ fn output(c: &mut Checker, raw: Option<&RawOutput>, name: &str) -> Output {
         exr,
         png,
         exposure: c.number("output.exposure", raw.exposure, 0.0, |_| true, "finite"),
+        tonemap: match &raw.tonemap {
+            None => Curve::Filmic,
+            Some(name) => {
+                let valid = Curve::ALL.map(Curve::name);
+                c.named(
+                    "output.tonemap",
+                    name,
+                    "tone curve",
+                    &valid,
+                    Curve::from_name,
+                )
+                .unwrap_or(Curve::Filmic)
+            }
+        },
+        movie: raw.movie.unwrap_or(true),
+        movie_per_model: raw.movie_per_model.unwrap_or(false),
     }
 }

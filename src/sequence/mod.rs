@@ -4,7 +4,7 @@
 mod metadata;
 
 use crate::error::{Error, Result};
-use crate::film::{Framebuffers, ToneMap};
+use crate::film::Framebuffers;
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::Scene;
@@ -163,9 +163,7 @@ fn write_frame(
         files.push(path);
     }
     if scene.output.png {
-        let tone = ToneMap {
-            exposure: scene.output.exposure,
-        };
+        let tone = scene.output.tone_map();
         for (model, label) in plan.labels.iter().enumerate() {
             let path = layout.png(label, frame.frame);
             let rgb = output::png::model_rgb8(film, model, tone);
