@@ -11,6 +11,7 @@
 
 pub mod brdf;
 pub mod cli;
+pub mod compare;
 pub mod error;
 pub mod film;
 pub mod inspect;

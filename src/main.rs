@@ -71,7 +71,13 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
             summary.saturated
         );
     }
+    if let Some(note) = &summary.note {
+        eprintln!("note: {note}");
+    }
     if !args.quiet {
+        for movie in &summary.movies {
+            println!("wrote {}", movie.display());
+        }
         println!(
             "{} frames × {} models in {:.2} s ({:.0} Mpixel/s) → {}",
             summary.frames,

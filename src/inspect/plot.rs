@@ -27,7 +27,7 @@ pub const PANEL_SIZE: (u32, u32) = (900, 500);
 pub const SUPERSAMPLING: u32 = 2;
 
 const FONT: &str = "sans-serif";
-const FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+use crate::compare::text::FONT_BYTES;
 const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),

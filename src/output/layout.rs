@@ -4,11 +4,19 @@
 //! DIR/exr/NAME.####.exr          one multi-layer EXR per frame
 //! DIR/png/MODEL/NAME.####.png    one PNG sequence per model
 //! DIR/manifest.json              the resolved timeline, frames, files, timings
+//! DIR/png/compare/NAME.####.png  the comparison grid of each frame
+//! DIR/NAME-compare.mp4           the comparison movie (.gif without ffmpeg)
+//! DIR/NAME-contact.png           the contact sheet
+//! DIR/variants/VARIANT/...       each variant's exr/, png/ and manifest
 //! ```
 //! Frame numbers are zero-padded to at least 4 digits, and to as many as the
 //! last frame needs.
 
 use std::path::{Path, PathBuf};
+
+/// The folder of the comparison frames under `png/` (`compare` is not a
+/// model label, so it never collides with a model's folder).
+pub const COMPARE_FOLDER: &str = "compare";
 
 /// The file names of one sequence.
 #[derive(Clone, Debug, PartialEq)]
@@ -56,6 +64,22 @@ impl Layout {
             .join(self.frame_file(frame, "png"))
     }
 
+    /// The pattern of `MODEL`'s PNG frames for ffmpeg: `DIR/png/MODEL/NAME.%0Nd.png`.
+    pub fn png_pattern(&self, model: &str) -> PathBuf {
+        let file = format!("{}.%0{}d.png", self.name, self.digits);
+        self.dir.join("png").join(model).join(file)
+    }
+
+    /// `DIR/png/compare/NAME.####.png`, the comparison frames.
+    pub fn compare_png(&self, frame: u32) -> PathBuf {
+        self.png(COMPARE_FOLDER, frame)
+    }
+
+    /// `DIR/NAME-SUFFIX.EXTENSION`: movies and the contact sheet.
+    pub fn beside(&self, suffix: &str, extension: &str) -> PathBuf {
+        self.dir.join(format!("{}-{suffix}.{extension}", self.name))
+    }
+
     /// `DIR/manifest.json`.
     pub fn manifest(&self) -> PathBuf {
         self.dir.join("manifest.json")
@@ -77,5 +101,21 @@ mod tests {
         let long = Layout::new(Path::new("o"), "s", 123_456);
         assert_eq!(long.exr(12), Path::new("o/exr/s.000012.exr"));
         assert_eq!(long.manifest(), Path::new("o/manifest.json"));
+        assert_eq!(
+            short.compare_png(3),
+            Path::new("out/x/png/compare/orbit.0003.png")
+        );
+        assert_eq!(
+            short.png_pattern("compare"),
+            Path::new("out/x/png/compare/orbit.%04d.png")
+        );
+        assert_eq!(
+            long.png_pattern("phong"),
+            Path::new("o/png/phong/s.%06d.png")
+        );
+        assert_eq!(
+            short.beside("compare", "mp4"),
+            Path::new("out/x/orbit-compare.mp4")
+        );
     }
 }

@@ -6,6 +6,7 @@
 
 pub mod exr;
 pub mod layout;
+pub mod movie;
 pub mod png;
 
 use std::fs;

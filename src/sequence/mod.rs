@@ -1,8 +1,10 @@
 //! Rendering a whole sequence: frames traced and written in parallel, a
 //! progress bar, the manifest.
 
+mod compare;
 mod metadata;
 
+use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
 use crate::film::Framebuffers;
 use crate::output::{self, layout::Layout};
@@ -42,12 +44,19 @@ pub struct RenderSummary {
     pub mpixels_per_s: f64,
     /// Half-float samples clamped at 65504.
     pub saturated: usize,
+    /// Movies and contact sheets written.
+    pub movies: Vec<PathBuf>,
+    /// Something the user should know (a GIF written for want of ffmpeg).
+    pub note: Option<String>,
 }
 
 /// Render every frame (or `options.frames`) of `scene` and write its files.
 /// Frames already written stay on disk if a later one fails; the manifest
 /// lists what was written.
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
+    if let Some(grid) = ComparePlan::new(scene) {
+        return compare::render_compare(scene, &grid, options);
+    }
     let start = Instant::now();
     let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
         context: scene.name.clone(),
@@ -66,7 +75,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         .map(|&frame| {
             let record = render_frame(scene, &renderer, &layout, frame);
             progress.inc(1);
-            record
+            record.map(|(record, _)| record)
         })
         .collect();
     progress.finish_and_clear();
@@ -86,6 +95,8 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         wall,
         mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
         saturated: records.iter().map(|r| r.saturated).sum(),
+        movies: Vec::new(),
+        note: None,
     })
 }
 
@@ -122,20 +133,21 @@ fn render_frame(
     renderer: &Renderer,
     layout: &Layout,
     frame: u32,
-) -> Result<FrameRecord> {
+) -> Result<(FrameRecord, Framebuffers)> {
     let started = Instant::now();
     let plan = renderer.plan().frame(scene, frame);
     let film = renderer.render(&plan);
     let rendered = Instant::now();
     let (files, saturated) = write_frame(scene, renderer.plan(), layout, &plan, &film)?;
-    Ok(FrameRecord {
+    let record = FrameRecord {
         frame,
         lights: metadata::lights(&plan),
         files: files.iter().map(|f| relative(f, layout.dir())).collect(),
         render_ms: (rendered - started).as_secs_f64() * 1e3,
         write_ms: rendered.elapsed().as_secs_f64() * 1e3,
         saturated,
-    })
+    };
+    Ok((record, film))
 }
 
 fn write_frame(

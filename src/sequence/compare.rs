@@ -1,0 +1,295 @@
+//! Rendering a timeline with a comparison grid: every variant traced once
+//! per sample and shaded with every model (as any sequence), its own files
+//! written, then the grid of each frame, the movies and the contact sheet.
+
+use super::metadata::FrameRecord;
+use super::{
+    RenderOptions, RenderSummary, frame_list, progress_bar, relative, render_frame, with_path,
+    write_manifest,
+};
+use crate::compare::{ComparePlan, frame_title};
+use crate::error::{Error, Result};
+use crate::film::Framebuffers;
+use crate::output::layout::{COMPARE_FOLDER, Layout};
+use crate::output::movie::{self, FrameSequence, NO_FFMPEG_NOTE};
+use crate::output::{self};
+use crate::plan::SequencePlan;
+use crate::scene::Scene;
+use crate::trace::render::Renderer;
+use image::RgbImage;
+use rayon::prelude::*;
+use serde_json::{Map, Value};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One row source of the grid: a variant (or the scene itself) with its
+/// renderer and file names.
+struct Track<'s> {
+    name: String,
+    slug: String,
+    scene: &'s Scene,
+    renderer: Renderer<'s>,
+    layout: Layout,
+}
+
+/// What one frame of the grid left.
+struct CompareFrame {
+    top: FrameRecord,
+    variants: Vec<FrameRecord>,
+    contact: Option<(u32, Vec<Vec<RgbImage>>)>,
+}
+
+/// The variants (or the scene alone) ready to render into `dir`.
+fn tracks<'s>(scene: &'s Scene, dir: &Path) -> Result<Vec<Track<'s>>> {
+    let mut list: Vec<(String, String, &Scene, PathBuf)> = scene
+        .variants
+        .iter()
+        .map(|v| {
+            let slug = v.slug();
+            let vdir = dir.join("variants").join(&slug);
+            (v.name.clone(), slug, &v.scene, vdir)
+        })
+        .collect();
+    if list.is_empty() {
+        list.push((String::new(), String::new(), scene, dir.to_path_buf()));
+    }
+    list.into_iter()
+        .map(|(name, slug, scene, vdir)| {
+            let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
+                context: if name.is_empty() {
+                    scene.name.clone()
+                } else {
+                    format!("variant \"{name}\"")
+                },
+                source,
+            })?;
+            Ok(Track {
+                layout: Layout::new(&vdir, &scene.name, scene.frames),
+                renderer: Renderer::new(scene, plan),
+                name,
+                slug,
+                scene,
+            })
+        })
+        .collect()
+}
+
+/// `count` frames of `frames`, evenly spaced, first and last included.
+pub(super) fn contact_frames(frames: &[u32], count: u32) -> Vec<u32> {
+    let (n, k) = (frames.len(), count as usize);
+    match (n, k) {
+        (0, _) | (_, 0) => Vec::new(),
+        _ if k >= n => frames.to_vec(),
+        (_, 1) => vec![frames[0]],
+        _ => (0..k)
+            .map(|i| frames[(i * (n - 1) + (k - 1) / 2) / (k - 1)])
+            .collect(),
+    }
+}
+
+/// Render the variants of `scene`, their grids, movies and contact sheet.
+pub(super) fn render_compare(
+    scene: &Scene,
+    grid: &ComparePlan,
+    options: &RenderOptions,
+) -> Result<RenderSummary> {
+    let start = Instant::now();
+    let dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| scene.output.dir.clone());
+    let top = Layout::new(&dir, &scene.name, scene.frames);
+    let tracks = tracks(scene, &dir)?;
+    let frames = frame_list(scene, options.frames)?;
+    let contact = contact_frames(&frames, scene.compare.map_or(0, |c| c.contact_frames));
+    let progress = progress_bar(frames.len() as u64, options.quiet);
+    let results: Vec<Result<CompareFrame>> = frames
+        .par_iter()
+        .map(|&frame| {
+            let keep = contact.contains(&frame);
+            let result = compare_frame(scene, &tracks, grid, &top, frame, keep);
+            progress.inc(1);
+            result
+        })
+        .collect();
+    progress.finish_and_clear();
+    let wall = start.elapsed();
+    let (done, errors): (Vec<_>, Vec<_>) = results.into_iter().partition(Result::is_ok);
+    let mut done: Vec<CompareFrame> = done.into_iter().filter_map(Result::ok).collect();
+    done.sort_by_key(|f| f.top.frame);
+    if !scene.variants.is_empty() {
+        for (index, track) in tracks.iter().enumerate() {
+            let records: Vec<FrameRecord> =
+                done.iter().map(|f| f.variants[index].clone()).collect();
+            write_manifest(
+                track.scene,
+                track.renderer.plan(),
+                &track.layout,
+                &records,
+                wall,
+            )?;
+        }
+    }
+    let records: Vec<FrameRecord> = done.iter().map(|f| f.top.clone()).collect();
+    let plan = tracks.first().map(|t| t.renderer.plan());
+    if let Some(plan) = plan {
+        write_manifest(scene, plan, &top, &records, wall)?;
+    }
+    if let Some(Err(error)) = errors.into_iter().next() {
+        return Err(error);
+    }
+    let (mut movies, note) = write_movies(scene, &tracks, &top, &frames)?;
+    let sheets: Vec<(u32, Vec<Vec<RgbImage>>)> =
+        done.into_iter().filter_map(|f| f.contact).collect();
+    if !sheets.is_empty() {
+        let title = format!("{}   contact sheet", scene.name);
+        let sheet = grid.contact_sheet(&sheets, &title);
+        let path = top.beside("contact", "png");
+        write_png(&path, &sheet)?;
+        movies.push(path);
+    }
+    let shaded = records.len() as f64
+        * f64::from(scene.width * scene.height)
+        * (scene.models.len() * tracks.len()) as f64;
+    Ok(RenderSummary {
+        dir,
+        frames: records.len(),
+        models: scene.models.len(),
+        wall,
+        mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
+        saturated: records.iter().map(|r| r.saturated).sum(),
+        movies,
+        note,
+    })
+}
+
+/// Render frame `frame` of every track, write its files and its grid.
+fn compare_frame(
+    scene: &Scene,
+    tracks: &[Track<'_>],
+    grid: &ComparePlan,
+    top: &Layout,
+    frame: u32,
+    keep: bool,
+) -> Result<CompareFrame> {
+    let mut films: Vec<Framebuffers> = Vec::with_capacity(tracks.len());
+    let mut variants = Vec::with_capacity(tracks.len());
+    let mut lights = Vec::with_capacity(tracks.len());
+    let mut files = Vec::new();
+    let mut by_variant = Map::new();
+    for track in tracks {
+        let (record, film) = render_frame(track.scene, &track.renderer, &track.layout, frame)?;
+        let plan = track.renderer.plan().frame(track.scene, frame);
+        if let Some(light) = plan.lights.first() {
+            let (azimuth, elevation) = (light.azimuth.to_degrees(), light.elevation.to_degrees());
+            lights.push((track.name.clone(), azimuth, elevation));
+        }
+        let prefix = relative(track.layout.dir(), top.dir());
+        files.extend(record.files.iter().map(|f| match prefix.as_str() {
+            "" => f.clone(),
+            prefix => format!("{prefix}/{f}"),
+        }));
+        by_variant.insert(track.slug.clone(), record.lights.clone());
+        films.push(film);
+        variants.push(record);
+    }
+    let rendered = Instant::now();
+    let images = grid.cell_images(&films);
+    let title = frame_title(&scene.name, frame, scene.frames, &lights);
+    let composed = grid.compose(&images, &title);
+    let path = top.compare_png(frame);
+    write_png(&path, &composed)?;
+    files.push(relative(&path, top.dir()));
+    let lights = match (scene.variants.is_empty(), variants.first()) {
+        (true, Some(record)) => record.lights.clone(),
+        _ => Value::Object(by_variant),
+    };
+    let top_record = FrameRecord {
+        frame,
+        lights,
+        files,
+        render_ms: variants.iter().map(|r| r.render_ms).sum(),
+        write_ms: variants.iter().map(|r| r.write_ms).sum::<f64>()
+            + rendered.elapsed().as_secs_f64() * 1e3,
+        saturated: variants.iter().map(|r| r.saturated).sum(),
+    };
+    Ok(CompareFrame {
+        top: top_record,
+        variants,
+        contact: keep.then_some((frame, images)),
+    })
+}
+
+fn write_png(path: &Path, image: &RgbImage) -> Result<()> {
+    output::write_atomically(path, |temporary| {
+        output::png::write_rgb8(temporary, image.width(), image.height(), image.as_raw()).map_err(
+            |source| Error::Image {
+                path: path.to_path_buf(),
+                source,
+            },
+        )
+    })
+    .map_err(|e| with_path(e, path))
+}
+
+/// The comparison movie (and one per model and variant on request): MP4
+/// through ffmpeg, or GIF with a note when ffmpeg is not on PATH.
+fn write_movies(
+    scene: &Scene,
+    tracks: &[Track<'_>],
+    top: &Layout,
+    frames: &[u32],
+) -> Result<(Vec<PathBuf>, Option<String>)> {
+    let (Some(&first), Some(&last)) = (frames.first(), frames.last()) else {
+        return Ok((Vec::new(), None));
+    };
+    if !scene.output.movie {
+        return Ok((Vec::new(), None));
+    }
+    let ffmpeg = movie::find_program("ffmpeg");
+    let sequence = |pattern: PathBuf| FrameSequence {
+        pattern,
+        first,
+        last,
+        fps: scene.fps,
+    };
+    let mut jobs = vec![(
+        top.png_pattern(COMPARE_FOLDER),
+        top.beside("compare", "mp4"),
+    )];
+    if scene.output.movie_per_model && scene.output.png {
+        for track in tracks {
+            for label in &track.renderer.plan().labels {
+                let suffix = match track.slug.as_str() {
+                    "" => label.clone(),
+                    slug => format!("{slug}-{label}"),
+                };
+                jobs.push((track.layout.png_pattern(label), top.beside(&suffix, "mp4")));
+            }
+        }
+    }
+    let written = jobs
+        .into_iter()
+        .map(|(pattern, stem)| {
+            movie::encode(&sequence(pattern), ffmpeg.as_deref(), &stem)
+                .map_err(|source| Error::Io { path: stem, source })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((written, ffmpeg.is_none().then(|| NO_FFMPEG_NOTE.to_owned())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_frames_are_evenly_spaced() {
+        let frames: Vec<u32> = (1..=48).collect();
+        assert_eq!(contact_frames(&frames, 6), vec![1, 10, 20, 29, 39, 48]);
+        assert_eq!(contact_frames(&frames, 2), vec![1, 48]);
+        assert_eq!(contact_frames(&frames, 1), vec![1]);
+        assert_eq!(contact_frames(&frames, 0), Vec::<u32>::new());
+        assert_eq!(contact_frames(&[3, 4], 6), vec![3, 4]);
+        assert_eq!(contact_frames(&[], 6), Vec::<u32>::new());
+    }
+}
