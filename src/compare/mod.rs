@@ -342,7 +342,7 @@ fn draw_scale_bar(
     scale: f32,
     caption: &str,
 ) {
-    let bar_width = footer.width.saturating_sub(80).min(512).max(2);
+    let bar_width = footer.width.saturating_sub(80).clamp(2, 512);
     let x0 = footer.x + (footer.width - bar_width) / 2;
     text::draw(
         canvas,
