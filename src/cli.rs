@@ -325,6 +325,42 @@ pub struct LobeArgs {
     /// Draw the polar plot into FILE (PNG, one panel per incidence).
     #[arg(long, value_name = "FILE")]
     pub png: Option<PathBuf>,
+    /// Sweep the incidence over whole degrees A to B (in [0, 90]): one plot
+    /// per degree, into DIR/png/lobe/ and the movie
+    /// DIR/lobe-sweep.mp4 (an animated GIF without ffmpeg on PATH).
+    #[arg(long, value_name = "A-B", value_parser = parse_sweep, conflicts_with_all = ["incidence", "csv", "png"])]
+    pub sweep: Option<(u32, u32)>,
+    /// The sweep's output directory.
+    #[arg(
+        long,
+        value_name = "DIR",
+        default_value = "out/lobe",
+        requires = "sweep"
+    )]
+    pub out: PathBuf,
+    /// The sweep movie's frames per second.
+    #[arg(long, value_name = "FPS", default_value = "24", requires = "sweep", value_parser = parse_fps)]
+    pub fps: f32,
+}
+
+/// Parse a sweep of incidences `A-B`, whole degrees with 0 ≤ A ≤ B ≤ 90.
+pub fn parse_sweep(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("`{text}` is not a sweep A-B of whole degrees with 0 ≤ A ≤ B ≤ 90");
+    let (first, last) = text.split_once('-').ok_or_else(bad)?;
+    let first: u32 = first.trim().parse().map_err(|_| bad())?;
+    let last: u32 = last.trim().parse().map_err(|_| bad())?;
+    if first > last || last > 90 {
+        return Err(bad());
+    }
+    Ok((first, last))
+}
+
+/// Parse a frame rate: a finite number > 0.
+pub fn parse_fps(text: &str) -> Result<f32, String> {
+    match text.trim().parse::<f32>() {
+        Ok(fps) if fps.is_finite() && fps > 0.0 => Ok(fps),
+        _ => Err(format!("`{text}` is not a frame rate > 0")),
+    }
 }
 
 impl LobeArgs {
@@ -407,6 +443,16 @@ mod tests {
         for bad in ["0-3", "5-2", "a-b", "", "3-"] {
             assert!(parse_frame_range(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn sweeps_parse() {
+        assert_eq!(parse_sweep("0-89"), Ok((0, 89)));
+        assert_eq!(parse_sweep("30-30"), Ok((30, 30)));
+        for bad in ["5-2", "0-91", "-3", "a-b", "30"] {
+            assert!(parse_sweep(bad).is_err(), "{bad}");
+        }
+        assert!(parse_fps("0").is_err() && parse_fps("nan").is_err());
     }
 
     #[test]

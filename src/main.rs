@@ -4,7 +4,7 @@
 
 use clap::Parser;
 use hilight::cli::{CheckArgs, Cli, Command, EvalArgs, LobeArgs, RenderArgs, exit_code};
-use hilight::inspect::{eval, lobe};
+use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
 use hilight::sequence::render_sequence;
 use std::path::Path;
@@ -45,6 +45,14 @@ fn run_eval(args: &EvalArgs) -> anyhow::Result<()> {
 }
 
 fn run_lobe(args: &LobeArgs) -> anyhow::Result<()> {
+    if let Some(range) = args.sweep {
+        let report = sweep::run(&args.request()?, range, &args.out, args.fps)?;
+        if !report.ffmpeg {
+            eprintln!("note: {}", hilight::output::movie::NO_FFMPEG_NOTE);
+        }
+        println!("{} frames → {}", report.frames, report.movie.display());
+        return Ok(());
+    }
     if let Some(csv) = lobe::run(&args.request()?)? {
         print!("{csv}");
     }

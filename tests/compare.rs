@@ -260,3 +260,50 @@ fn the_difference_of_two_models_that_agree_is_zero() {
     }
     assert!(!dir.path().join("cmp-contact.png").exists());
 }
+
+/// Frames of a movie: ffprobe's count for an MP4, the image crate's for a GIF.
+fn movie_frames(path: &Path) -> usize {
+    if path.extension().is_some_and(|e| e == "gif") {
+        return gif_frames(path);
+    }
+    let Some(ffprobe) = movie::find_program("ffprobe") else {
+        eprintln!("skipping the frame count of {}: no ffprobe", path.display());
+        return 0;
+    };
+    let out = Command::new(ffprobe)
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args(["-show_entries", "stream=nb_read_frames", "-of", "csv=p=0"])
+        .arg(path)
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout).trim().parse().unwrap()
+}
+
+#[test]
+fn a_lobe_sweep_is_one_frame_per_degree() {
+    use hilight::brdf::{Material, ModelKind, ModelSpec};
+    use hilight::inspect::lobe::{LobeRequest, LobeSpec};
+    let dir = tempfile::tempdir().unwrap();
+    let request = LobeRequest {
+        spec: LobeSpec {
+            material: Material::preset("mgo").unwrap(),
+            models: vec![ModelSpec::new(ModelKind::TorranceSparrow)],
+            incidences_deg: Vec::new(),
+            step_deg: 5.0,
+        },
+        title: "mgo".into(),
+        csv: None,
+        png: None,
+    };
+    let report = hilight::inspect::sweep::run(&request, (87, 89), dir.path(), 12.0).unwrap();
+    assert_eq!(report.frames, 3);
+    for frame in 1..=3 {
+        assert!(
+            dir.path()
+                .join(format!("png/lobe/lobe.{frame:04}.png"))
+                .is_file()
+        );
+    }
+    let frames = movie_frames(&report.movie);
+    assert!(frames == 3 || (frames == 0 && report.ffmpeg), "{frames}");
+}

@@ -9,6 +9,7 @@
 pub mod eval;
 pub mod lobe;
 pub mod plot;
+pub mod sweep;
 
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use thiserror::Error;

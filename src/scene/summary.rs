@@ -40,6 +40,17 @@ impl Scene {
         for (index, light) in self.lights.iter().enumerate() {
             let _ = writeln!(text, "lights[{index}]: {}", self.light_text(light));
         }
+        for variant in &self.variants {
+            let lights: Vec<String> = (variant.scene.lights.iter())
+                .map(|light| variant.scene.light_text(light))
+                .collect();
+            let _ = writeln!(
+                text,
+                "variant \"{}\": lights {}",
+                variant.name,
+                lights.join("; ")
+            );
+        }
         let _ = write!(text, "output: {}", output_text(self));
         text
     }
@@ -183,8 +194,9 @@ fn output_text(scene: &Scene) -> String {
     }
     let exposure = output.exposure;
     format!(
-        "{} ({}), exposure {exposure} stops",
+        "{} ({}), exposure {exposure} stops, tone curve {}",
         output.dir.display(),
-        formats.join(" + ")
+        formats.join(" + "),
+        output.tonemap.name()
     )
 }
