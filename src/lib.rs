@@ -13,6 +13,7 @@
 pub mod bench;
 pub mod brdf;
 pub mod cli;
+pub mod compare;
 pub mod error;
 pub mod film;
 pub mod inspect;

@@ -8,7 +8,7 @@ use hilight::cli::{
     BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, RenderArgs, VerifyArgs,
     exit_code,
 };
-use hilight::inspect::{eval, lobe};
+use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
 use hilight::sequence::{interrupt, render_sequence, shard};
 use std::path::Path;
@@ -71,6 +71,14 @@ fn run_eval(args: &EvalArgs) -> anyhow::Result<()> {
 }
 
 fn run_lobe(args: &LobeArgs) -> anyhow::Result<()> {
+    if let Some(range) = args.sweep {
+        let report = sweep::run(&args.request()?, range, &args.out, args.fps)?;
+        if !report.ffmpeg {
+            eprintln!("note: {}", hilight::output::movie::NO_FFMPEG_NOTE);
+        }
+        println!("{} frames → {}", report.frames, report.movie.display());
+        return Ok(());
+    }
     if let Some(csv) = lobe::run(&args.request()?)? {
         print!("{csv}");
     }
@@ -102,9 +110,15 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
             summary.saturated
         );
     }
+    if let Some(note) = &summary.note {
+        eprintln!("note: {note}");
+    }
     if !args.quiet {
         if summary.skipped > 0 {
             println!("{} frames were already done (--resume)", summary.skipped);
+        }
+        for movie in &summary.movies {
+            println!("wrote {}", movie.display());
         }
         println!(
             "{} frames × {} models in {:.2} s ({:.0} Mpixel/s) → {}",

@@ -1,14 +1,16 @@
 //! Rendering a whole sequence: frames traced and written in parallel, a
 //! progress bar, the manifest.
 
+mod compare;
 pub mod frames;
 pub mod interrupt;
 mod metadata;
 pub mod resume;
 pub mod shard;
 
+use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
-use crate::film::{Framebuffers, ToneMap};
+use crate::film::Framebuffers;
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::Scene;
@@ -55,6 +57,10 @@ pub struct RenderSummary {
     pub mpixels_per_s: f64,
     /// Half-float samples clamped at 65504.
     pub saturated: usize,
+    /// Movies and contact sheets written.
+    pub movies: Vec<PathBuf>,
+    /// Something the user should know (a GIF written for want of ffmpeg).
+    pub note: Option<String>,
 }
 
 /// Render every frame (or `options.frames`, or a shard of them) of `scene`
@@ -63,6 +69,18 @@ pub struct RenderSummary {
 /// failure no new frame is started. The manifest lists every frame of this
 /// timeline complete on disk (of the shard's frames, for a shard).
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
+    if let Some(grid) = ComparePlan::new(scene) {
+        if options.resume || options.shard.is_some() {
+            // The grid needs every variant of a frame at once, and the movie
+            // every frame: neither is resumable or shardable yet.
+            return Err(Error::Input(format!(
+                "{}: --resume and --shard do not apply to a timeline with `variants` or \
+                 `compare` yet; render it whole",
+                scene.name
+            )));
+        }
+        return compare::render_compare(scene, &grid, options);
+    }
     let start = Instant::now();
     let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
         context: scene.name.clone(),
@@ -110,7 +128,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
             let record = render_frame(&context, frame);
             failed.fetch_or(record.is_err(), Ordering::SeqCst);
             progress.inc(1);
-            Some(record)
+            Some(record.map(|(record, _)| record))
         })
         .collect();
     progress.finish_and_clear();
@@ -150,6 +168,8 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         wall,
         mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
         saturated: records.iter().map(|r| r.saturated).sum(),
+        movies: Vec::new(),
+        note: None,
     })
 }
 
@@ -233,7 +253,7 @@ struct FrameContext<'a> {
     hash: &'a str,
 }
 
-fn render_frame(context: &FrameContext, frame: u32) -> Result<FrameRecord> {
+fn render_frame(context: &FrameContext, frame: u32) -> Result<(FrameRecord, Framebuffers)> {
     let FrameContext {
         scene,
         renderer,
@@ -245,7 +265,7 @@ fn render_frame(context: &FrameContext, frame: u32) -> Result<FrameRecord> {
     let film = renderer.render(&plan);
     let rendered = Instant::now();
     let (files, saturated) = write_frame(scene, renderer.plan(), layout, &plan, &film, hash)?;
-    Ok(FrameRecord {
+    let record = FrameRecord {
         frame,
         lights: metadata::lights(&plan),
         files: files.iter().map(|f| relative(f, layout.dir())).collect(),
@@ -253,7 +273,8 @@ fn render_frame(context: &FrameContext, frame: u32) -> Result<FrameRecord> {
         write_ms: rendered.elapsed().as_secs_f64() * 1e3,
         saturated,
         resumed: false,
-    })
+    };
+    Ok((record, film))
 }
 
 fn write_frame(
@@ -282,9 +303,7 @@ fn write_frame(
         files.push(path);
     }
     if scene.output.png {
-        let tone = ToneMap {
-            exposure: scene.output.exposure,
-        };
+        let tone = scene.output.tone_map();
         for (model, label) in plan.labels.iter().enumerate() {
             let path = layout.png(label, frame.frame);
             let rgb = output::png::model_rgb8(film, model, tone);
