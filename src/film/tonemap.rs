@@ -92,21 +92,49 @@ fn srgb_decode(encoded: f64) -> f64 {
     }
 }
 
-/// `THRESHOLDS[k − 1]` is the least linear value that encodes to k or more:
-/// where sRGB(v)·255 + ½ reaches k. A pixel then costs a binary search of
-/// 255 floats (8 comparisons) instead of a `powf`.
-fn thresholds() -> &'static [f32; 255] {
-    static THRESHOLDS: OnceLock<[f32; 255]> = OnceLock::new();
-    THRESHOLDS.get_or_init(|| std::array::from_fn(|k| srgb_decode((k as f64 + 0.5) / 255.0) as f32))
+/// Buckets of the linear range [0, 1] in [`Srgb8Table::codes`]: finer than
+/// the closest two thresholds (1/3295 apart, where sRGB is steepest, at 0),
+/// so that a bucket holds at most one threshold.
+const BUCKETS: usize = 4096;
+
+/// The exact 8-bit sRGB codes, found fast.
+struct Srgb8Table {
+    /// `thresholds[k − 1]` is the least linear value that encodes to k or
+    /// more: where sRGB(v)·255 + ½ reaches k.
+    thresholds: [f32; 255],
+    /// The code of each bucket's lower end.
+    codes: [u8; BUCKETS],
+}
+
+fn table() -> &'static Srgb8Table {
+    static TABLE: OnceLock<Srgb8Table> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let thresholds = std::array::from_fn(|k| srgb_decode((k as f64 + 0.5) / 255.0) as f32);
+        let code = |v: f32| thresholds.partition_point(|&t| t <= v) as u8;
+        let codes = std::array::from_fn(|b| code(b as f32 / (BUCKETS - 1) as f32));
+        Srgb8Table { thresholds, codes }
+    })
 }
 
 /// A linear value clipped to [0, 1], sRGB-encoded and rounded to 8 bits.
-/// NaN encodes as 0.
+/// NaN encodes as 0. Exact: the bucket's code is corrected by at most one
+/// threshold either way (the bucket index itself may round across a bucket
+/// edge), so a pixel costs a table read and two comparisons, not a `powf`.
 #[inline]
 pub fn encode_srgb8(linear: f32) -> u8 {
-    // The count of thresholds at or below the value is its 8-bit code; NaN
-    // compares false everywhere and counts none.
-    thresholds().partition_point(|&t| t <= linear) as u8
+    let v = if linear.is_nan() {
+        0.0
+    } else {
+        linear.clamp(0.0, 1.0)
+    };
+    let table = table();
+    let mut code = table.codes[(v * (BUCKETS - 1) as f32) as usize];
+    if code > 0 && v < table.thresholds[usize::from(code) - 1] {
+        code -= 1;
+    } else if code < 255 && v >= table.thresholds[usize::from(code)] {
+        code += 1;
+    }
+    code
 }
 
 #[cfg(test)]
@@ -144,6 +172,26 @@ mod tests {
             if (exact - exact.round()).abs() > 1e-4 {
                 assert_eq!(f64::from(code), exact.floor(), "at {linear}");
             }
+        }
+    }
+
+    #[test]
+    fn the_fast_lookup_is_the_binary_search_for_every_float_near_a_threshold() {
+        let table = table();
+        let search = |v: f32| table.thresholds.partition_point(|&t| t <= v) as u8;
+        for &t in &table.thresholds {
+            let mut v = t;
+            for _ in 0..3 {
+                v = v.next_down();
+            }
+            for _ in 0..7 {
+                assert_eq!(encode_srgb8(v), search(v), "at {v}");
+                v = v.next_up();
+            }
+        }
+        for i in 0..=20_000 {
+            let v = i as f32 / 20_000.0;
+            assert_eq!(encode_srgb8(v), search(v), "at {v}");
         }
     }
 
