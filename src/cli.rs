@@ -73,6 +73,10 @@ pub struct RenderArgs {
     /// replacing them.
     #[arg(long)]
     pub force: bool,
+    /// Print which specialisations the scene got (kernel, shadow rays,
+    /// hoisted terms) and why, before rendering.
+    #[arg(long)]
+    pub explain: bool,
 }
 
 impl RenderArgs {

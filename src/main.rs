@@ -97,6 +97,11 @@ fn load(timeline: Option<&Path>) -> anyhow::Result<Scene> {
 
 fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     let scene = load(args.timeline.as_deref())?;
+    if args.explain {
+        for line in hilight::plan::SequencePlan::new(&scene)?.explain() {
+            println!("{line}");
+        }
+    }
     // Without the handler Ctrl-C still stops the render at once, and no file
     // is left half-written: only the manifest of the frames done is lost.
     if let Err(error) = interrupt::install() {

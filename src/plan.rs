@@ -87,6 +87,15 @@ impl SequencePlan {
         })
     }
 
+    /// The plan with the general kernel whatever the scene: the reference
+    /// the specialised kernels are tested and measured against.
+    pub fn general(scene: &Scene) -> Result<SequencePlan, ParameterError> {
+        Ok(SequencePlan {
+            kernel: Kernel::General,
+            ..SequencePlan::new(scene)?
+        })
+    }
+
     /// What this plan specialised and why, one line each (`render --explain`).
     pub fn explain(&self) -> Vec<String> {
         let mut lines = vec![match self.kernel {

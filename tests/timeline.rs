@@ -833,29 +833,52 @@ fn read(relative: &str) -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(relative)).unwrap()
 }
 
+/// The README's timeline-format section: between its markers.
+fn readme_timeline_section() -> String {
+    let readme = read("README.md");
+    let begin = readme.find("<!-- timeline-format:begin").unwrap();
+    let begin = begin + readme[begin..].find('\n').unwrap() + 1;
+    let end = readme.find("<!-- timeline-format:end -->").unwrap();
+    readme[begin..end].to_string()
+}
+
 #[test]
-fn docs_timeline_md_is_the_raw_module_doc() {
+fn the_readme_documents_the_format_of_the_raw_module() {
     let source = read("src/scene/raw.rs");
-    let doc: Vec<&str> = source
+    let doc: Vec<String> = source
         .lines()
         .map_while(|line| line.strip_prefix("//!"))
-        .map(|line| line.strip_prefix(' ').unwrap_or(line))
+        .map(|line| line.strip_prefix(' ').unwrap_or(line).to_string())
         .collect();
     let doc = doc.join("\n");
     let format = &doc[doc.find("# The timeline format").unwrap()..];
+    // The README nests the module's headings one level deeper (outside code).
+    let mut fence = false;
+    let nested: Vec<String> = format
+        .lines()
+        .map(|line| {
+            fence ^= line.starts_with("```");
+            let heading = !fence && line.starts_with('#');
+            if heading {
+                format!("#{line}")
+            } else {
+                line.to_string()
+            }
+        })
+        .collect();
     assert_eq!(
-        read("docs/timeline.md").trim_end(),
-        format.trim_end(),
-        "regenerate docs/timeline.md"
+        readme_timeline_section().trim_end(),
+        nested.join("\n").trim_end(),
+        "regenerate the README's timeline section from src/scene/raw.rs"
     );
 }
 
 #[test]
 fn the_documentation_example_loads() {
-    let doc = read("docs/timeline.md");
+    let doc = readme_timeline_section();
     let start = doc.find("```json\n").unwrap() + "```json\n".len();
     let end = start + doc[start..].find("```").unwrap();
-    let scene = parse(&doc[start..end], "docs/timeline.md").unwrap_or_else(|e| panic!("{e}"));
+    let scene = parse(&doc[start..end], "README.md").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.name, "orbit");
 }
 
