@@ -138,6 +138,23 @@ pub struct BenchArgs {
     pub runs: usize,
 }
 
+/// `hilight tradeoff`.
+#[derive(Debug, Args)]
+pub struct TradeoffArgs {
+    /// The timeline (JSON), e.g. sequences/bench-orbit.json.
+    pub timeline: PathBuf,
+    /// The frame to measure (1-based); the middle frame by default.
+    #[arg(long, value_name = "N")]
+    pub frame: Option<u32>,
+    /// Write tradeoff.md, tradeoff.csv and tradeoff.png into DIR instead of
+    /// out/tradeoff/NAME.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// How many times to render each configuration (the median is reported).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    pub runs: u32,
+}
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -148,6 +165,10 @@ pub enum Command {
     Check(CheckArgs),
     /// Measure the trace+shade core on a timeline, output off.
     Bench(BenchArgs),
+    /// Measure speed against accuracy on one frame: a 256-sample reference,
+    /// then fewer samples, Schlick's F, D1 and D2, and the general kernel,
+    /// each timed and compared with the reference (PSNR, max error, ꟻLIP).
+    Tradeoff(TradeoffArgs),
     /// Evaluate one model at one geometry and print its terms as JSON.
     ///
     /// Prints {"model", "diffuse", "specular", "d", "g", "f", "intensity"}:

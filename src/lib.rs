@@ -22,6 +22,7 @@ pub mod plan;
 pub mod scene;
 pub mod sequence;
 pub mod trace;
+pub mod tradeoff;
 pub mod verify;
 
 pub use error::{Error, Result};

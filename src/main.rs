@@ -5,8 +5,8 @@
 
 use clap::Parser;
 use hilight::cli::{
-    BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, RenderArgs, VerifyArgs,
-    exit_code,
+    BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, RenderArgs,
+    TradeoffArgs, VerifyArgs, exit_code,
 };
 use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
@@ -28,6 +28,7 @@ fn main() -> ExitCode {
         Some(Command::Render(args)) => run_render(&args),
         Some(Command::Check(args)) => run_check(&args),
         Some(Command::Bench(args)) => run_bench(&args),
+        Some(Command::Tradeoff(args)) => run_tradeoff(&args),
         Some(Command::Eval(args)) => run_eval(&args),
         Some(Command::Lobe(args)) => run_lobe(&args),
         Some(Command::Verify(args)) => run_verify(&args),
@@ -158,6 +159,16 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
             .map(|s| format!("{s:.3}"))
             .collect::<Vec<_>>()
     );
+    Ok(())
+}
+
+fn run_tradeoff(args: &TradeoffArgs) -> anyhow::Result<()> {
+    let scene = load(Some(&args.timeline))?;
+    let tradeoff = hilight::tradeoff::measure(&scene, args.frame, args.runs as usize)?;
+    let dir = (args.out.clone()).unwrap_or_else(|| Path::new("out/tradeoff").join(&scene.name));
+    hilight::tradeoff::write(&tradeoff, &dir)?;
+    print!("{}", hilight::tradeoff::markdown(&tradeoff));
+    println!("wrote {}/tradeoff.{{md,csv,png}}", dir.display());
     Ok(())
 }
 

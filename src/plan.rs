@@ -87,6 +87,16 @@ impl SequencePlan {
         })
     }
 
+    /// The plan of [`SequencePlan::new`] with the general kernel forced:
+    /// the reference the specialised kernels are measured against (`hilight
+    /// tradeoff`). Everything else (shadow rays, hoisted F) is as `new` plans it.
+    pub fn general(scene: &Scene) -> Result<SequencePlan, ParameterError> {
+        Ok(SequencePlan {
+            kernel: Kernel::General,
+            ..SequencePlan::new(scene)?
+        })
+    }
+
     /// What this plan specialised and why, one line each (`render --explain`).
     pub fn explain(&self) -> Vec<String> {
         let mut lines = vec![match self.kernel {

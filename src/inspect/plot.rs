@@ -26,7 +26,7 @@ pub const PANEL_SIZE: (u32, u32) = (900, 500);
 /// The panels are drawn this many times larger and filtered down.
 pub const SUPERSAMPLING: u32 = 2;
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 use crate::compare::text::FONT_BYTES;
 const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
@@ -44,7 +44,7 @@ type Chart<'a, 'b> =
 type Area<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
 
 /// Register the embedded DejaVu Sans as plotters' `sans-serif` (once).
-fn register_font() -> anyhow::Result<()> {
+pub(crate) fn register_font() -> anyhow::Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()

@@ -1,0 +1,201 @@
+//! The trade as a picture: ꟻLIP error against milliseconds per frame (log
+//! scale), every configuration a labelled point, the Pareto front joined
+//! and drawn in colour.
+
+use super::Tradeoff;
+use crate::inspect::plot::{FONT, SUPERSAMPLING, register_font};
+use anyhow::anyhow;
+use image::RgbImage;
+use image::imageops::{self, FilterType};
+use plotters::prelude::*;
+
+/// The plot's size in pixels.
+pub const SIZE: (u32, u32) = (1000, 640);
+
+const FRONT: RGBColor = RGBColor(214, 39, 40);
+const OTHER: RGBColor = RGBColor(110, 110, 110);
+
+/// A size in final-image pixels, in the supersampled drawing's pixels.
+const fn px(pixels: u32) -> u32 {
+    pixels * SUPERSAMPLING
+}
+
+/// The plot of `tradeoff`, drawn at [`SUPERSAMPLING`] times [`SIZE`] and
+/// filtered down (plotters' bitmap lines are not anti-aliased).
+pub fn render(tradeoff: &Tradeoff) -> anyhow::Result<RgbImage> {
+    register_font()?;
+    let (width, height) = (px(SIZE.0), px(SIZE.1));
+    let mut buffer = vec![255u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (width, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(&root, tradeoff)?;
+        root.present()?;
+    }
+    let big = RgbImage::from_raw(width, height, buffer)
+        .ok_or_else(|| anyhow!("the plot buffer is too small"))?;
+    Ok(imageops::resize(&big, SIZE.0, SIZE.1, FilterType::Triangle))
+}
+
+/// The x range (ms, log scale) and y range (ꟻLIP) holding every point with
+/// room for the labels: half a decade either side, 15 % above.
+fn ranges(points: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
+    let fold = |f: fn(&(f64, f64)) -> f64, start: f64, pick: fn(f64, f64) -> f64| {
+        points.iter().map(f).fold(start, pick)
+    };
+    let low = fold(|p| p.0, f64::INFINITY, f64::min).max(1e-3);
+    let high = fold(|p| p.0, 0.0, f64::max).max(low * 10.0);
+    let top = fold(|p| p.1, 0.0, f64::max).max(1e-3);
+    ((low / 2.0, high * 2.0), (0.0, top * 1.15))
+}
+
+fn draw(
+    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    tradeoff: &Tradeoff,
+) -> anyhow::Result<()> {
+    let points: Vec<(f64, f64)> = tradeoff.rows.iter().map(|r| (r.ms, r.error.flip)).collect();
+    let ((x0, x1), (y0, y1)) = ranges(&points);
+    let title = format!(
+        "{} frame {}: error against time (Torrance-Sparrow, {}×{})",
+        tradeoff.scene, tradeoff.frame, tradeoff.size.0, tradeoff.size.1
+    );
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, px(24)))
+        .margin(px(20))
+        .x_label_area_size(px(55))
+        .y_label_area_size(px(80))
+        .build_cartesian_2d((x0..x1).log_scale(), y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc("milliseconds per frame (log scale, median)")
+        .y_desc("mean ꟻLIP error against the reference")
+        .label_style((FONT, px(16)))
+        .axis_desc_style((FONT, px(18)))
+        .x_label_formatter(&|v| format!("{v}"))
+        .y_label_formatter(&|v| format!("{v:.3}"))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    let mut front: Vec<(f64, f64)> = (tradeoff.rows.iter().zip(&points))
+        .filter(|(row, _)| row.pareto)
+        .map(|(_, &p)| p)
+        .collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    chart
+        .draw_series(LineSeries::new(front, FRONT.stroke_width(px(2))))?
+        .label("Pareto front")
+        .legend(|(x, y)| {
+            PathElement::new([(x, y), (x + px(20) as i32, y)], FRONT.stroke_width(px(2)))
+        });
+    let font = (FONT, px(15)).into_text_style(root);
+    let pixels: Vec<(i32, i32)> = points.iter().map(|&p| chart.backend_coord(&p)).collect();
+    let mut placed: Vec<Rect> = pixels.iter().map(|&(x, y)| dot(x, y)).collect();
+    let right_edge = chart.plotting_area().get_pixel_range().0.end;
+    for ((row, &point), &(x, y)) in tradeoff.rows.iter().zip(&points).zip(&pixels) {
+        let colour = if row.pareto { FRONT } else { OTHER };
+        let label = format!("{} ({:.1} ms)", row.configuration.name, row.ms);
+        let (w, h) = root.estimate_text_size(&label, &font)?;
+        let offset = place((x, y), (w as i32, h as i32), right_edge, &placed);
+        placed.push(Rect {
+            x0: x + offset.0,
+            y0: y + offset.1,
+            x1: x + offset.0 + w as i32,
+            y1: y + offset.1 + h as i32,
+        });
+        chart.draw_series(std::iter::once(
+            EmptyElement::at(point)
+                + Circle::new((0, 0), px(6), colour.filled())
+                + Text::new(label, offset, font.color(&colour)),
+        ))?;
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, px(16)))
+        .border_style(OTHER)
+        .background_style(WHITE)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}
+
+/// A label's or a point's box in drawing pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Rect {
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
+}
+
+impl Rect {
+    fn overlaps(&self, other: &Rect) -> bool {
+        self.x0 < other.x1 && other.x0 < self.x1 && self.y0 < other.y1 && other.y0 < self.y1
+    }
+}
+
+/// The box a point's dot covers.
+fn dot(x: i32, y: i32) -> Rect {
+    let r = px(7) as i32;
+    Rect {
+        x0: x - r,
+        y0: y - r,
+        x1: x + r,
+        y1: y + r,
+    }
+}
+
+/// Where a label of `size` goes relative to its point at `at`: the first of
+/// above-right, below-right, above-left, below-left (further out each round)
+/// that overlaps no box already `placed` and stays left of `right_edge`.
+fn place(at: (i32, i32), size: (i32, i32), right_edge: i32, placed: &[Rect]) -> (i32, i32) {
+    let gap = px(8) as i32;
+    let candidates = (0..4).flat_map(|round| {
+        let lift = round * size.1;
+        [
+            (gap, -size.1 - gap - lift),
+            (gap, gap + lift),
+            (-size.0 - gap, -size.1 - gap - lift),
+            (-size.0 - gap, gap + lift),
+        ]
+    });
+    let fits = |&(dx, dy): &(i32, i32)| {
+        let rect = Rect {
+            x0: at.0 + dx,
+            y0: at.1 + dy,
+            x1: at.0 + dx + size.0,
+            y1: at.1 + dy + size.1,
+        };
+        rect.x1 <= right_edge && !placed.iter().any(|p| p.overlaps(&rect))
+    };
+    let candidates: Vec<(i32, i32)> = candidates.collect();
+    // Where every spot is taken, above-right, overlapping.
+    candidates
+        .iter()
+        .copied()
+        .find(fits)
+        .unwrap_or((gap, -size.1 - gap))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_avoid_each_other_and_the_right_edge() {
+        let size = (100, 20);
+        // Nothing in the way: above and to the right.
+        let free = place((500, 500), size, 1000, &[]);
+        assert!(free.0 > 0 && free.1 < 0);
+        // The right-hand spots taken: to the left.
+        let taken = [Rect {
+            x0: 500,
+            y0: 400,
+            x1: 700,
+            y1: 600,
+        }];
+        let left = place((500, 500), size, 1000, &taken);
+        assert!(left.0 < 0, "{left:?}");
+        // Near the right edge: to the left.
+        let edge = place((950, 500), size, 1000, &[]);
+        assert!(edge.0 < 0, "{edge:?}");
+    }
+}
