@@ -39,7 +39,7 @@ const HEADER: [&str; 10] = [
     "ms/frame",
     "speed-up",
     "PSNR dB",
-    "max |Δ| (of 255)",
+    "max \\|Δ\\| (of 255)",
     "ꟻLIP mean",
 ];
 
