@@ -87,8 +87,9 @@ impl SequencePlan {
         })
     }
 
-    /// The plan with the general kernel whatever the scene: the reference
-    /// the specialised kernels are tested and measured against.
+    /// The plan of [`SequencePlan::new`] with the general kernel forced:
+    /// the reference the specialised kernels are measured against (`hilight
+    /// tradeoff`). Everything else (shadow rays, hoisted F) is as `new` plans it.
     pub fn general(scene: &Scene) -> Result<SequencePlan, ParameterError> {
         Ok(SequencePlan {
             kernel: Kernel::General,
