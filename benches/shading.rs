@@ -196,5 +196,11 @@ fn frame(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, shading, intersection, frame);
+criterion_group! {
+    name = benches;
+    // No plots: the plotters backend needs system fonts this machine lacks,
+    // and the figures are read from the text report.
+    config = Criterion::default().without_plots();
+    targets = shading, intersection, frame
+}
 criterion_main!(benches);
