@@ -38,13 +38,4 @@ impl Framebuffers {
     pub fn pixel(&self, model: usize, x: u32, y: u32) -> Vec3 {
         self.color[(y as usize * self.width as usize + x as usize) * self.models + model]
     }
-
-    /// One channel (0 = R, 1 = G, 2 = B) of one model, row-major.
-    pub fn channel(&self, model: usize, channel: usize) -> impl Iterator<Item = f32> + '_ {
-        self.color
-            .iter()
-            .skip(model)
-            .step_by(self.models)
-            .map(move |rgb| rgb[channel])
-    }
 }

@@ -5,6 +5,7 @@
 use crate::film::Framebuffers;
 use crate::scene::ExrPrecision;
 use exr::prelude::*;
+use half::slice::HalfFloatSliceExt;
 use std::path::Path;
 
 /// The largest finite half float.
@@ -22,24 +23,35 @@ fn text(value: &str) -> Text {
     Text::from_bytes_unchecked(value.as_bytes().into())
 }
 
-fn samples(
-    values: impl Iterator<Item = f32>,
-    precision: ExrPrecision,
-    saturated: &mut usize,
-) -> FlatSamples {
+/// One plane of samples in the file's precision. Half floats are clamped to
+/// [`HALF_MAX`] (the clamped count added to `saturated`) and converted a
+/// slice at a time, which uses the CPU's F16C instructions where it has them.
+fn samples(mut values: Vec<f32>, precision: ExrPrecision, saturated: &mut usize) -> FlatSamples {
     match precision {
-        ExrPrecision::Float => FlatSamples::F32(values.collect()),
-        ExrPrecision::Half => FlatSamples::F16(
-            values
-                .map(|v| {
-                    if v > HALF_MAX {
-                        *saturated += 1;
-                    }
-                    f16::from_f32(v.min(HALF_MAX))
-                })
-                .collect(),
-        ),
+        ExrPrecision::Float => FlatSamples::F32(values),
+        ExrPrecision::Half => {
+            for v in values.iter_mut().filter(|v| **v > HALF_MAX) {
+                *saturated += 1;
+                *v = HALF_MAX;
+            }
+            let mut halves = vec![f16::ZERO; values.len()];
+            halves.convert_from_f32_slice(&values);
+            FlatSamples::F16(halves)
+        }
     }
+}
+
+/// The R, G and B planes of one model, gathered in one pass over the
+/// pixel-major framebuffer.
+fn planes(film: &Framebuffers, model: usize) -> [Vec<f32>; 3] {
+    let pixels = film.width as usize * film.height as usize;
+    let mut planes = [(); 3].map(|_| Vec::with_capacity(pixels));
+    for rgb in film.color.iter().skip(model).step_by(film.models) {
+        for (plane, value) in planes.iter_mut().zip(rgb.to_array()) {
+            plane.push(value);
+        }
+    }
+    planes
 }
 
 /// Write `film` to `path`, one layer per entry of `labels`, with `attributes`
@@ -53,16 +65,20 @@ pub fn write(
 ) -> exr::error::Result<ExrReport> {
     let mut saturated = 0;
     let mut channels = Vec::with_capacity(labels.len() * 4);
+    // Coverage is the same for every model: convert it once, copy it per layer.
+    let alpha = samples(film.alpha.clone(), precision, &mut saturated);
     for (model, label) in labels.iter().enumerate() {
-        for (channel, suffix) in ["R", "G", "B"].into_iter().enumerate() {
-            let values = samples(film.channel(model, channel), precision, &mut saturated);
+        for (plane, suffix) in planes(film, model).into_iter().zip(["R", "G", "B"]) {
+            let values = samples(plane, precision, &mut saturated);
             channels.push(AnyChannel::new(
                 format!("{label}.{suffix}").as_str(),
                 values,
             ));
         }
-        let alpha = samples(film.alpha.iter().copied(), precision, &mut saturated);
-        channels.push(AnyChannel::new(format!("{label}.A").as_str(), alpha));
+        channels.push(AnyChannel::new(
+            format!("{label}.A").as_str(),
+            alpha.clone(),
+        ));
     }
     let size = (film.width as usize, film.height as usize);
     let layer = Layer::new(
