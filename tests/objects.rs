@@ -189,3 +189,43 @@ fn bad_object_keys_name_their_path() {
         );
     }
 }
+
+#[test]
+fn an_image_file_drives_the_shininess() {
+    // A 2×2 checker PNG: black and white texels, read as t = 0 and t = 1.
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("checker.png");
+    image::GrayImage::from_raw(2, 2, vec![0, 255, 255, 0])
+        .unwrap()
+        .save(&png)
+        .unwrap();
+    let sphere = format!(
+        r#"{{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+            "material": {{"preset": "aluminum", "roughness_texture": {{"pattern": "image", "file": "{}"}}}}}}"#,
+        png.display()
+    );
+    let scene = scene::parse(&timeline(&sphere, 48), "image.json").unwrap();
+    let texture = scene.objects[0].roughness_texture.as_ref().unwrap();
+    let centres = [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)];
+    let texels: Vec<f32> = centres
+        .iter()
+        .map(|&(u, v)| texture.value(glam::Vec2::new(u, v)))
+        .collect();
+    assert!(texels.iter().all(|&t| t == 0.0 || t == 1.0), "{texels:?}");
+    assert_eq!(
+        texels.iter().filter(|&&t| t == 1.0).count(),
+        2,
+        "{texels:?}"
+    );
+    // Bilinear between texel centres, and the render stays finite.
+    let between = texture.value(glam::Vec2::new(0.5, 0.25));
+    assert!((between - 0.5).abs() < 1e-6, "{between}");
+    let (_, color) = render(&scene);
+    assert!(color.iter().all(|c| c.is_finite()));
+    // A file that is not there is an error naming it.
+    let missing = sphere.replace("checker.png", "missing.png");
+    let error = scene::parse(&timeline(&missing, 48), "image.json")
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("missing.png"), "{error}");
+}
