@@ -307,3 +307,35 @@ fn a_lobe_sweep_is_one_frame_per_degree() {
     let frames = movie_frames(&report.movie);
     assert!(frames == 3 || (frames == 0 && report.ffmpeg), "{frames}");
 }
+
+#[test]
+fn the_lobe_inset_lies_over_each_rows_first_cell() {
+    // The same grid with and without the inset: only the lower right
+    // quarter of each row's first cell changes, to the plot's light paper.
+    let frame = |compare: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let json =
+            timeline(dir.path(), r#""mgo""#, MODELS, compare).replace("[32, 24]", "[128, 96]");
+        render(&json);
+        image::open(dir.path().join("png/compare/cmp.0002.png"))
+            .unwrap()
+            .to_rgb8()
+    };
+    let plain = frame(r#"{"contact_frames": 0}"#);
+    let inset = frame(r#"{"contact_frames": 0, "lobe_inset": true}"#);
+    assert_eq!(plain.dimensions(), inset.dimensions());
+    let plan =
+        ComparePlan::new(&parse(&timeline(Path::new("x"), r#""mgo""#, MODELS, "{}"))).unwrap();
+    let layout = plan.layout(128, 96);
+    for row in 0..2 {
+        let cell = layout.cell(row, 0);
+        let (x, y) = (cell.x + cell.width - 8, cell.y + cell.height - 4);
+        let paper = inset.get_pixel(x, y);
+        assert!(paper.0.iter().all(|&c| c > 200), "row {row}: {paper:?}");
+        assert_ne!(plain.get_pixel(x, y), paper, "row {row}");
+        // The second cell is untouched.
+        let other = layout.cell(row, 1);
+        let (x, y) = (other.x + other.width - 8, other.y + other.height - 4);
+        assert_eq!(plain.get_pixel(x, y), inset.get_pixel(x, y), "row {row}");
+    }
+}

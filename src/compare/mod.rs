@@ -417,6 +417,18 @@ pub fn frame_title(name: &str, frame: u32, frames: u32, lights: &[(String, f32, 
     )
 }
 
+/// `inset` shrunk to half the width of `cell` and laid over its lower
+/// right corner.
+pub fn overlay_inset(cell: &mut RgbImage, inset: &RgbImage) {
+    let width = (cell.width() / 2).max(1);
+    let height =
+        (u64::from(width) * u64::from(inset.height()) / u64::from(inset.width().max(1))) as u32;
+    let small = imageops::resize(inset, width, height.max(1), imageops::FilterType::Triangle);
+    let x = i64::from(cell.width() - small.width());
+    let y = i64::from(cell.height().saturating_sub(small.height()));
+    imageops::overlay(cell, &small, x, y);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -212,6 +212,7 @@
 //! | `difference` | [a, b] | two model labels: adds \|a − b\| (the largest of R, G, B) in false colour, with a scale bar | two different labels of `models` | none |
 //! | `difference_scale` | number | the linear difference shown at the top of the colour map | > 0 | 1 |
 //! | `contact_frames` | integer | frames, evenly spaced, in a row per variant and model of the contact sheet; 0 for none | 0..=64 | 6 |
+//! | `lobe_inset` | bool | lay over each row's first cell the lobe (Figures 5 and 6) of the grid's models on the first object, at the first light's highlight point (N = H: the incidence is half the angle between the light and the view direction) | | false |
 
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
@@ -280,6 +281,8 @@ pub struct RawCompare {
     pub difference_scale: Option<f32>,
     /// `contact_frames`.
     pub contact_frames: Option<u32>,
+    /// `lobe_inset`.
+    pub lobe_inset: Option<bool>,
 }
 
 /// `camera`.

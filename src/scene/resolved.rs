@@ -42,6 +42,7 @@ impl Scene {
         let mut value = json!({
             "rows": compare.rows.name(),
             "contact_frames": compare.contact_frames,
+            "lobe_inset": compare.lobe_inset,
         });
         if let (Some(d), Value::Object(map)) = (compare.difference, &mut value) {
             let label = |i: usize| self.models.get(i).map(ModelSpec::label);

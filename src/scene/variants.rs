@@ -87,6 +87,8 @@ pub struct Compare {
     pub difference: Option<Difference>,
     /// Frames per row of the contact sheet (0: no contact sheet).
     pub contact_frames: u32,
+    /// Draw the lobe of the current incidence as an inset.
+    pub lobe_inset: bool,
 }
 
 /// A variant's name as a folder name: lower case ASCII letters and digits,
@@ -200,6 +202,7 @@ pub(super) fn compare(c: &mut Checker, raw: &RawTimeline, models: &[ModelSpec]) 
         rows,
         difference,
         contact_frames: contact_frames.min(MAX_CONTACT_FRAMES),
+        lobe_inset: spec.lobe_inset.unwrap_or(false),
     })
 }
 

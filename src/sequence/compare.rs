@@ -7,9 +7,11 @@ use super::{
     FrameContext, ManifestInfo, RenderOptions, RenderSummary, frame_list, progress_bar, relative,
     render_frame, with_path, write_manifest,
 };
-use crate::compare::{ComparePlan, frame_title};
+use crate::brdf::Shader;
+use crate::compare::{CellSource, ComparePlan, frame_title, overlay_inset};
 use crate::error::{Error, Result};
 use crate::film::Framebuffers;
+use crate::inspect::{lobe, plot};
 use crate::output::layout::{COMPARE_FOLDER, Layout};
 use crate::output::movie::{self, FrameSequence, NO_FFMPEG_NOTE};
 use crate::output::{self};
@@ -210,7 +212,10 @@ fn compare_frame(
         variants.push(record);
     }
     let rendered = Instant::now();
-    let images = grid.cell_images(&films);
+    let mut images = grid.cell_images(&films);
+    if scene.compare.as_ref().is_some_and(|c| c.lobe_inset) {
+        add_lobe_insets(tracks, grid, frame, &mut images)?;
+    }
     let title = frame_title(&scene.name, frame, scene.frames, &lights);
     let composed = grid.compose(&images, &title);
     let path = top.compare_png(frame);
@@ -235,6 +240,54 @@ fn compare_frame(
         variants,
         contact: keep.then_some((frame, images)),
     })
+}
+
+/// Lay the lobe of each row's variant over the row's first cell: the
+/// reflected light in the plane of incidence (Figures 5 and 6) of the grid's
+/// models on the first object, at the first light's highlight point, where
+/// N = H and the incidence is half the angle between L and E. (The point
+/// facing the camera would be unlit by an edge-on light, whose lobe is the
+/// one the movie is for.)
+fn add_lobe_insets(
+    tracks: &[Track<'_>],
+    grid: &ComparePlan,
+    frame: u32,
+    images: &mut [Vec<RgbImage>],
+) -> Result<()> {
+    let exits = lobe::exit_angles(1.0).map_err(|e| Error::Input(e.to_string()))?;
+    for (row, cells) in grid.cells.iter().zip(images.iter_mut()) {
+        let (Some(first), Some(image)) = (row.first(), cells.first_mut()) else {
+            continue;
+        };
+        let (CellSource::Model { variant, .. } | CellSource::Difference { variant }) = first.source;
+        let track = &tracks[variant];
+        let plan = track.renderer.plan();
+        let Some(light) = plan
+            .frame(track.scene, frame)
+            .lights
+            .first()
+            .map(|l| l.direction)
+        else {
+            continue;
+        };
+        let incidence = 0.5
+            * light
+                .dot(-plan.basis.forward)
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees();
+        let shaders: Vec<(String, Shader)> = plan
+            .labels
+            .iter()
+            .cloned()
+            .zip(plan.shaders[0].iter().copied())
+            .collect();
+        let lobe = lobe::sample_lobe(&shaders, incidence, &exits);
+        let inset =
+            plot::render(&[lobe], &track.name).map_err(|e| Error::Input(format!("{e:#}")))?;
+        overlay_inset(image, &inset);
+    }
+    Ok(())
 }
 
 fn write_png(path: &Path, image: &RgbImage) -> Result<()> {
