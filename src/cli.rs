@@ -132,6 +132,13 @@ pub struct CheckArgs {
     pub timeline: PathBuf,
 }
 
+/// `hilight movie`.
+#[derive(Debug, Args)]
+pub struct MovieArgs {
+    /// The output directory of a rendered comparison timeline.
+    pub dir: PathBuf,
+}
+
 /// `hilight bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -169,6 +176,9 @@ pub enum Command {
     Check(CheckArgs),
     /// Measure the trace+shade core on a timeline, output off.
     Bench(BenchArgs),
+    /// Make a comparison timeline's movies again from the frames on disk
+    /// (the timeline is read from OUT_DIR/manifest.json).
+    Movie(MovieArgs),
     /// Measure speed against accuracy on one frame: a 256-sample reference,
     /// then fewer samples, Schlick's F, D1 and D2, and the general kernel,
     /// each timed and compared with the reference (PSNR, max error, ꟻLIP).

@@ -5,7 +5,7 @@
 
 use clap::Parser;
 use hilight::cli::{
-    BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, RenderArgs,
+    BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, MovieArgs, RenderArgs,
     TradeoffArgs, VerifyArgs, exit_code,
 };
 use hilight::inspect::{eval, lobe, sweep};
@@ -28,6 +28,7 @@ fn main() -> ExitCode {
         Some(Command::Render(args)) => run_render(&args),
         Some(Command::Check(args)) => run_check(&args),
         Some(Command::Bench(args)) => run_bench(&args),
+        Some(Command::Movie(args)) => run_movie(&args),
         Some(Command::Tradeoff(args)) => run_tradeoff(&args),
         Some(Command::Eval(args)) => run_eval(&args),
         Some(Command::Lobe(args)) => run_lobe(&args),
@@ -220,5 +221,13 @@ fn run_merge(dir: &Path) -> anyhow::Result<()> {
         report.path.display(),
         report.frames
     );
+    Ok(())
+}
+
+fn run_movie(args: &MovieArgs) -> anyhow::Result<()> {
+    let (scene, _) = hilight::verify::recorded_timeline(&args.dir)?;
+    for movie in hilight::sequence::compare::remake_movies(&scene, &args.dir)? {
+        println!("wrote {}", movie.display());
+    }
     Ok(())
 }

@@ -339,3 +339,35 @@ fn the_lobe_inset_lies_over_each_rows_first_cell() {
         assert_eq!(plain.get_pixel(x, y), inset.get_pixel(x, y), "row {row}");
     }
 }
+
+#[test]
+fn the_movie_is_made_again_from_the_frames_on_disk() {
+    let dir = tempfile::tempdir().unwrap();
+    let summary = render(&timeline(dir.path(), r#""mgo""#, MODELS, DIFFERENCE));
+    let movie = summary.movies.first().unwrap().clone();
+    std::fs::remove_file(&movie).unwrap();
+    let hilight = env!("CARGO_BIN_EXE_hilight");
+    let run = Command::new(hilight)
+        .arg("movie")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    if movie_frames(&movie) > 0 {
+        assert_eq!(movie_frames(&movie), 3);
+    }
+    // With a grid frame missing it says which to render, exit 2.
+    std::fs::remove_file(dir.path().join("png/compare/cmp.0002.png")).unwrap();
+    let run = Command::new(hilight)
+        .arg("movie")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--frames 2"), "{stderr}");
+}

@@ -149,7 +149,19 @@ pub(super) fn render_compare(
     if let Some(Err(error)) = errors.into_iter().next() {
         return Err(error);
     }
-    let (mut movies, note) = write_movies(scene, &tracks, &top, &frames)?;
+    // The movies cover every frame of the timeline: after a partial render
+    // (--frames) they are made only when every grid frame is on disk.
+    let all: Vec<u32> = (1..=scene.frames).collect();
+    let complete = all.iter().all(|&f| top.compare_png(f).is_file());
+    let (mut movies, note) = if complete {
+        write_movies(scene, &tracks, &top, &all)?
+    } else {
+        let note = format!(
+            "the movie needs every frame: render the rest, then `hilight movie {}`",
+            dir.display()
+        );
+        (Vec::new(), Some(note))
+    };
     let sheets: Vec<(u32, Vec<Vec<RgbImage>>)> =
         done.into_iter().filter_map(|f| f.contact).collect();
     if !sheets.is_empty() {
@@ -173,6 +185,29 @@ pub(super) fn render_compare(
         movies,
         note,
     })
+}
+
+/// Make the movies of a comparison timeline again from the grid frames on
+/// disk in `dir` alone (after frames were re-rendered with `--frames`, say):
+/// every frame's `png/compare/NAME.####.png` must be there.
+pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<Vec<PathBuf>> {
+    let top = Layout::new(dir, &scene.name, scene.frames);
+    let frames: Vec<u32> = (1..=scene.frames).collect();
+    let missing: Vec<u32> = frames
+        .iter()
+        .copied()
+        .filter(|&f| !top.compare_png(f).is_file())
+        .collect();
+    if !missing.is_empty() {
+        let list = super::frames::FrameRanges::covering(&missing);
+        return Err(Error::Input(format!(
+            "{}: {} comparison frames are missing; render them with --frames {list}",
+            dir.display(),
+            missing.len()
+        )));
+    }
+    let tracks = tracks(scene, dir)?;
+    Ok(write_movies(scene, &tracks, &top, &frames)?.0)
 }
 
 /// Render frame `frame` of every track, write its files and its grid.

@@ -1,7 +1,7 @@
 //! Rendering a whole sequence: frames traced and written in parallel, a
 //! progress bar, the manifest.
 
-mod compare;
+pub mod compare;
 pub mod frames;
 pub mod interrupt;
 mod metadata;
