@@ -24,7 +24,12 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        None => run_render(&RenderArgs::default()),
+        // The embedded default always renders into out/default, replacing
+        // what an older build of hilight left there.
+        None => run_render(&RenderArgs {
+            force: true,
+            ..RenderArgs::default()
+        }),
         Some(Command::Render(args)) => run_render(&args),
         Some(Command::Check(args)) => run_check(&args),
         Some(Command::Bench(args)) => run_bench(&args),
