@@ -165,7 +165,12 @@ fn interrupt_then_resume(signal: &str) {
     for (name, bytes) in &expected {
         assert!(&files[name] == bytes, "{} differs", name.display());
     }
-    let check = run(&["verify", path(&out)]);
+    assert_verified(&out);
+}
+
+/// `hilight verify` finds the sequence in `out` complete.
+fn assert_verified(out: &Path) {
+    let check = run(&["verify", path(out)]);
     assert!(
         check.status.success(),
         "{}",
@@ -296,12 +301,7 @@ fn another_timeline_s_directory_is_refused_without_force() {
     );
     let forced = render(&other, &out, &["--force"]);
     assert!(forced.status.success(), "{}", stderr(&forced));
-    let check = run(&["verify", path(&out)]);
-    assert!(
-        check.status.success(),
-        "{}",
-        String::from_utf8_lossy(&check.stdout)
-    );
+    assert_verified(&out);
 }
 
 #[test]
