@@ -78,5 +78,16 @@ impl Error {
     }
 }
 
+/// An I/O error whose file is not known where it arose (inside
+/// `output::write_atomically`); the caller names it (`sequence::with_path`).
+impl From<std::io::Error> for Error {
+    fn from(source: std::io::Error) -> Error {
+        Error::Io {
+            path: PathBuf::new(),
+            source,
+        }
+    }
+}
+
 /// The crate's result type.
 pub type Result<T> = std::result::Result<T, Error>;

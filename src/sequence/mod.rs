@@ -333,15 +333,6 @@ fn with_path(error: Error, path: &Path) -> Error {
     }
 }
 
-impl From<std::io::Error> for Error {
-    fn from(source: std::io::Error) -> Error {
-        Error::Io {
-            path: PathBuf::new(),
-            source,
-        }
-    }
-}
-
 fn relative(path: &Path, dir: &Path) -> String {
     path.strip_prefix(dir)
         .unwrap_or(path)
