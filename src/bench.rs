@@ -52,10 +52,14 @@ pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
         let start = Instant::now();
         let coverage: f64 = (1..=scene.frames)
             .into_par_iter()
-            .map(|frame| {
-                let film = renderer.render(&renderer.plan().frame(scene, frame));
-                film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>()
-            })
+            .map_init(
+                // As a sequence renders: each worker reuses its framebuffers.
+                || renderer.framebuffers(),
+                |film, frame| {
+                    renderer.render_into(&renderer.plan().frame(scene, frame), film);
+                    film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>()
+                },
+            )
             .sum();
         runs_s.push(start.elapsed().as_secs_f64());
         hits = coverage * f64::from(scene.samples);

@@ -231,7 +231,8 @@ fn compare_frame(
             layout: &track.layout,
             hash: &track.hash,
         };
-        let (record, film) = render_frame(&context, frame)?;
+        let mut film = track.renderer.framebuffers();
+        let record = render_frame(&context, frame, &mut film)?;
         let plan = track.renderer.plan().frame(track.scene, frame);
         if let Some(light) = plan.lights.first() {
             let (azimuth, elevation) = (light.azimuth.to_degrees(), light.elevation.to_degrees());

@@ -121,15 +121,18 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     let failed = AtomicBool::new(false);
     let results: Vec<Option<Result<FrameRecord>>> = todo
         .par_iter()
-        .map(|&frame| {
-            if interrupt::requested() || failed.load(Ordering::SeqCst) {
-                return None;
-            }
-            let record = render_frame(&context, frame);
-            failed.fetch_or(record.is_err(), Ordering::SeqCst);
-            progress.inc(1);
-            Some(record.map(|(record, _)| record))
-        })
+        .map_init(
+            || renderer.framebuffers(),
+            |film, &frame| {
+                if interrupt::requested() || failed.load(Ordering::SeqCst) {
+                    return None;
+                }
+                let record = render_frame(&context, frame, film);
+                failed.fetch_or(record.is_err(), Ordering::SeqCst);
+                progress.inc(1);
+                Some(record)
+            },
+        )
         .collect();
     progress.finish_and_clear();
     let wall = start.elapsed();
@@ -253,7 +256,12 @@ struct FrameContext<'a> {
     hash: &'a str,
 }
 
-fn render_frame(context: &FrameContext, frame: u32) -> Result<(FrameRecord, Framebuffers)> {
+/// Render `frame` over `film` and write its files.
+fn render_frame(
+    context: &FrameContext,
+    frame: u32,
+    film: &mut Framebuffers,
+) -> Result<FrameRecord> {
     let FrameContext {
         scene,
         renderer,
@@ -262,9 +270,9 @@ fn render_frame(context: &FrameContext, frame: u32) -> Result<(FrameRecord, Fram
     } = *context;
     let started = Instant::now();
     let plan = renderer.plan().frame(scene, frame);
-    let film = renderer.render(&plan);
+    renderer.render_into(&plan, film);
     let rendered = Instant::now();
-    let (files, saturated) = write_frame(scene, renderer.plan(), layout, &plan, &film, hash)?;
+    let (files, saturated) = write_frame(scene, renderer.plan(), layout, &plan, film, hash)?;
     let record = FrameRecord {
         frame,
         lights: metadata::lights(&plan),
@@ -274,7 +282,7 @@ fn render_frame(context: &FrameContext, frame: u32) -> Result<(FrameRecord, Fram
         saturated,
         resumed: false,
     };
-    Ok((record, film))
+    Ok(record)
 }
 
 fn write_frame(

@@ -50,24 +50,48 @@ impl<'s> Renderer<'s> {
         &self.plan
     }
 
-    /// Render one frame into framebuffers (one per model), with the kernel
-    /// the plan chose.
+    /// Framebuffers of this scene's size, one per model, for
+    /// [`Renderer::render_into`].
+    pub fn framebuffers(&self) -> Framebuffers {
+        Framebuffers::new(self.scene.width, self.scene.height, self.plan.labels.len())
+    }
+
+    /// Render one frame into new framebuffers (one per model), with the
+    /// kernel the plan chose.
     pub fn render(&self, frame: &FramePlan) -> Framebuffers {
+        let mut film = self.framebuffers();
+        self.render_into(frame, &mut film);
+        film
+    }
+
+    /// Render one frame over `film` (from [`Renderer::framebuffers`]), so
+    /// that a sequence reuses its buffers instead of paging in new ones
+    /// every frame.
+    pub fn render_into(&self, frame: &FramePlan, film: &mut Framebuffers) {
         match self.plan.kernel {
-            Kernel::General => self.render_with(|x, y, out| self.pixel(frame, x, y, out)),
+            Kernel::General => self.render_with(film, |x, y, out| self.pixel(frame, x, y, out)),
             Kernel::OrthographicSphere { center, radius } => {
                 let sphere = OrthographicSphere::new(self, frame, center, radius);
-                self.render_with(|x, y, out| sphere.pixel(x, y, out))
+                self.render_with(film, |x, y, out| sphere.pixel(x, y, out))
             }
         }
     }
 
-    /// Fill framebuffers by calling `pixel(x, y, models' radiance)` for every
-    /// pixel, bands of rows in parallel; `pixel` returns the coverage.
-    fn render_with(&self, pixel: impl Fn(u32, u32, &mut [Vec3]) -> f32 + Sync) -> Framebuffers {
-        let (width, height) = (self.scene.width, self.scene.height);
+    /// Fill `film` by calling `pixel(x, y, models' radiance)` for every
+    /// pixel (its radiance zeroed first), bands of rows in parallel; `pixel`
+    /// returns the coverage.
+    fn render_with(
+        &self,
+        film: &mut Framebuffers,
+        pixel: impl Fn(u32, u32, &mut [Vec3]) -> f32 + Sync,
+    ) {
+        let width = self.scene.width;
         let models = self.plan.labels.len();
-        let mut film = Framebuffers::new(width, height, models);
+        assert_eq!(
+            (film.width, film.height, film.models),
+            (width, self.scene.height, models),
+            "framebuffers of another scene"
+        );
         let row = width as usize * models;
         film.color
             .par_chunks_mut(row * BAND_ROWS)
@@ -78,11 +102,11 @@ impl<'s> Renderer<'s> {
                 for (dy, (color, alpha)) in rows.enumerate() {
                     let y = (band * BAND_ROWS + dy) as u32;
                     for (x, (out, alpha)) in color.chunks_mut(models).zip(alpha).enumerate() {
+                        out.fill(Vec3::ZERO);
                         *alpha = pixel(x as u32, y, out);
                     }
                 }
             });
-        film
     }
 
     /// Trace pixel (x, y) in the general kernel: its models' mean radiance
