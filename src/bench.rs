@@ -6,6 +6,7 @@
 //! evaluated at one sample that hit an object.
 
 use crate::error::{Error, Result};
+use crate::film::Pool;
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
 use crate::trace::render::Renderer;
@@ -47,19 +48,20 @@ pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
     })?;
     let renderer = Renderer::new(scene, plan);
     let mut runs_s = Vec::with_capacity(runs);
+    let pool = Pool::default();
     let mut hits = 0.0;
     for _ in 0..runs.max(1) {
         let start = Instant::now();
         let coverage: f64 = (1..=scene.frames)
             .into_par_iter()
-            .map_init(
-                // As a sequence renders: each worker reuses its framebuffers.
-                || renderer.framebuffers(),
-                |film, frame| {
-                    renderer.render_into(&renderer.plan().frame(scene, frame), film);
-                    film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>()
-                },
-            )
+            .map(|frame| {
+                // As a sequence renders: framebuffers reused from frame to frame.
+                let mut film = pool.take().unwrap_or_else(|| renderer.framebuffers());
+                renderer.render_into(&renderer.plan().frame(scene, frame), &mut film);
+                let coverage = film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>();
+                pool.give(film);
+                coverage
+            })
             .sum();
         runs_s.push(start.elapsed().as_secs_f64());
         hits = coverage * f64::from(scene.samples);

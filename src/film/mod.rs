@@ -5,6 +5,7 @@ mod tonemap;
 pub use tonemap::{Curve, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use glam::Vec3;
+use std::sync::Mutex;
 
 /// One frame's linear radiance for every model, sharing one coverage plane.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,6 +20,35 @@ pub struct Framebuffers {
     pub color: Vec<Vec3>,
     /// Fraction of each pixel's samples that hit an object (alpha).
     pub alpha: Vec<f32>,
+}
+
+/// Framebuffers that frames have finished with, so that a sequence pages in
+/// one set per frame in flight rather than 12 MB (512², 4 models) per frame.
+/// Their old values stay in them: a renderer overwrites every one.
+#[derive(Debug, Default)]
+pub struct Pool {
+    free: Mutex<Vec<Framebuffers>>,
+}
+
+impl Pool {
+    /// Buffers a frame has given back, if any.
+    pub fn take(&self) -> Option<Framebuffers> {
+        // A frame that panicked holding the lock left the list intact.
+        let mut free = self
+            .free
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        free.pop()
+    }
+
+    /// Give `film` back for a later frame.
+    pub fn give(&self, film: Framebuffers) {
+        let mut free = self
+            .free
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        free.push(film);
+    }
 }
 
 impl Framebuffers {

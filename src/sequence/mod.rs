@@ -10,7 +10,7 @@ pub mod shard;
 
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
-use crate::film::Framebuffers;
+use crate::film::{Framebuffers, Pool};
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::Scene;
@@ -119,20 +119,20 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     };
     let progress = progress_bar(todo.len() as u64, options.quiet);
     let failed = AtomicBool::new(false);
+    let pool = Pool::default();
     let results: Vec<Option<Result<FrameRecord>>> = todo
         .par_iter()
-        .map_init(
-            || renderer.framebuffers(),
-            |film, &frame| {
-                if interrupt::requested() || failed.load(Ordering::SeqCst) {
-                    return None;
-                }
-                let record = render_frame(&context, frame, film);
-                failed.fetch_or(record.is_err(), Ordering::SeqCst);
-                progress.inc(1);
-                Some(record)
-            },
-        )
+        .map(|&frame| {
+            if interrupt::requested() || failed.load(Ordering::SeqCst) {
+                return None;
+            }
+            let mut film = pool.take().unwrap_or_else(|| renderer.framebuffers());
+            let record = render_frame(&context, frame, &mut film);
+            pool.give(film);
+            failed.fetch_or(record.is_err(), Ordering::SeqCst);
+            progress.inc(1);
+            Some(record)
+        })
         .collect();
     progress.finish_and_clear();
     let wall = start.elapsed();
