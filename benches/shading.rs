@@ -1,5 +1,6 @@
 //! Criterion benches of the renderer's hot paths: each model's shading kernel
-//! (ns per shade, through the public brdf API), ray–sphere and ray–torus hits
+//! (ns per shade, through the public brdf API, one point at a time in f32
+//! and eight at a time in f32x8 lanes), ray–sphere and ray–torus hits
 //! (ns per ray) and one whole 256² frame of `sequences/bench-orbit.json`
 //! (both kernels). Run with `cargo bench --bench shading`; the figures are
 //! quoted in docs/speed.md.
@@ -14,7 +15,8 @@ use criterion::{
 };
 use glam::Vec3;
 use hilight::brdf::{
-    Distribution, FresnelKind, Geometry, HalfVector, Material, ModelKind, ModelSpec, lambert,
+    Distribution, FresnelKind, Geometry, HalfVector, Material, ModelKind, ModelSpec, Vector3,
+    lambert,
 };
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::trace::ray::Ray;
@@ -23,6 +25,7 @@ use hilight::trace::shapes::{Shape, sphere_candidate};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
+use wide::f32x8;
 
 /// Points per shading bench: enough to defeat branch-pattern learning, few
 /// enough (64 kB of geometry) to stay in L2.
@@ -43,26 +46,39 @@ fn short<'c>(c: &'c mut Criterion, name: &str) -> BenchmarkGroup<'c, WallTime> {
 /// unit sphere seen along −z, lit from azimuth 45°, elevation 10° (the
 /// bench orbit's light); points off the disc are mapped onto its rim, so
 /// every entry is a real surface point, about a third of them unlit.
-fn geometries() -> Vec<Geometry> {
+fn geometries() -> (Vec<Geometry>, Vec<Geometry<f32x8>>) {
     let e = Vec3::Z;
     let (az, el) = (45f32.to_radians(), 10f32.to_radians());
     let l = Vec3::new(el.cos() * az.sin(), el.sin(), el.cos() * az.cos());
-    let half = HalfVector::new(l, e);
     let side = (SHADES as f32).sqrt() as usize;
-    (0..SHADES)
+    let normals: Vec<Vec3> = (0..SHADES)
         .map(|k| {
             let s = |c: usize| 2.0 * (c as f32 + 0.5) / side as f32 - 1.0;
             let (x, y) = (s(k % side), s(k / side));
             let r2 = (x * x + y * y).min(0.999);
             let xy = glam::Vec2::new(x, y).normalize_or_zero() * r2.sqrt();
-            let n = Vec3::new(xy.x, xy.y, (1.0 - r2).sqrt()).normalize();
-            Geometry::from_unit(n, l, e, &half)
+            Vec3::new(xy.x, xy.y, (1.0 - r2).sqrt()).normalize()
         })
-        .collect()
+        .collect();
+    let (l1, e1) = (Vector3::from(l), Vector3::from(e));
+    let half = HalfVector::new(l1, e1);
+    let points = (normals.iter())
+        .map(|&n| Geometry::from_unit(n.into(), l1, e1, &half))
+        .collect();
+    let (l8, e8) = (Vector3::splat(l), Vector3::splat(e));
+    let half = HalfVector::new(l8, e8);
+    let packets = (normals.chunks(8))
+        .map(|n| {
+            let lanes = |c: fn(&Vec3) -> f32| f32x8::new(std::array::from_fn(|i| c(&n[i])));
+            let n = Vector3::new(lanes(|v| v.x), lanes(|v| v.y), lanes(|v| v.z));
+            Geometry::from_unit(n, l8, e8, &half)
+        })
+        .collect();
+    (points, packets)
 }
 
 fn shading(c: &mut Criterion) {
-    let geometries = geometries();
+    let (geometries, packets) = geometries();
     let material = Material::preset("aluminum").expect("aluminum is a preset");
     let mut group = short(c, "shade");
     group.throughput(Throughput::Elements(SHADES as u64));
@@ -99,6 +115,14 @@ fn shading(c: &mut Criterion) {
                     .sum::<f32>()
             })
         });
+        group.bench_function(BenchmarkId::new("per-pixel F, f32x8", spec.label()), |b| {
+            b.iter(|| {
+                black_box(&packets)
+                    .iter()
+                    .map(|g| lobe.specular(g, lobe.fresnel(g)))
+                    .fold(f32x8::ZERO, |sum, s| sum + s)
+            })
+        });
     }
     // F hoisted out (light and eye at infinity: one F per frame).
     let ts = ModelSpec::new(ModelKind::TorranceSparrow)
@@ -111,6 +135,15 @@ fn shading(c: &mut Criterion) {
                 .iter()
                 .map(|g| ts.specular(g, f))
                 .sum::<f32>()
+        })
+    });
+    let f8 = f32x8::splat(f);
+    group.bench_function(BenchmarkId::new("hoisted F, f32x8", "torrance-sparrow"), |b| {
+        b.iter(|| {
+            black_box(&packets)
+                .iter()
+                .map(|g| ts.specular(g, f8))
+                .fold(f32x8::ZERO, |sum, s| sum + s)
         })
     });
     group.finish();

@@ -177,6 +177,7 @@ impl SequencePlan {
     /// frame: F depends on E·H and n only (the paper's first saving).
     fn hoisted_fresnel(&self, light: Vec3, eye: Vec3) -> Vec<Vec<f32>> {
         // E·H = |L + E|/2 does not depend on N: any normal gives the same F.
+        let (light, eye) = (light.into(), eye.into());
         let geometry = Geometry::from_unit(eye, light, eye, &HalfVector::new(light, eye));
         self.shaders
             .iter()

@@ -1,5 +1,5 @@
-//! Every specialised kernel gives the general kernel's pixels, on every
-//! shipped sequence (issue: "plan each scene down to what it requires").
+//! Every specialised kernel gives the general kernel's pixels, to the bit,
+//! on every shipped sequence (issue: "plan each scene down to what it requires").
 
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene;
@@ -27,13 +27,16 @@ fn specialised_kernels_match_the_general_one_on_every_sequence() {
                 "{}: coverage, frame {frame}",
                 path.display()
             );
-            let worst = (a.color.iter().zip(&b.color))
-                .flat_map(|(x, y)| (0..3).map(move |c| (x[c], y[c])))
-                .map(|(x, y)| (x - y).abs() / x.abs().max(y.abs()).max(1e-30))
-                .fold(0f32, f32::max);
-            assert!(
-                worst <= 1e-6,
-                "{}: frame {frame} differs by {worst:e} relative",
+            // The packet kernel repeats the general kernel's arithmetic lane
+            // by lane, so its pixels are the same to the bit (the issue asks
+            // for 1e-6 relative).
+            let differing = (a.color.iter().zip(&b.color))
+                .filter(|(x, y)| x != y)
+                .count();
+            assert_eq!(
+                differing,
+                0,
+                "{}: frame {frame}: {differing} pixel values differ",
                 path.display()
             );
         }
@@ -42,4 +45,48 @@ fn specialised_kernels_match_the_general_one_on_every_sequence() {
         specialised >= 4,
         "the sphere sequences get the specialised kernel"
     );
+}
+
+/// The packet kernel at what the shipped sequences do not reach: a width
+/// that leaves a partial packet, 5 samples, two lights (one grazing, one
+/// behind), very shiny and very dull facets, D1, D2 and Schlick.
+#[test]
+fn packets_match_the_general_kernel_at_the_edges() {
+    for material in [
+        r#""aluminum""#,
+        r#"{"preset": "mgo", "c3": 0.001}"#,
+        r#"{"preset": "mgo", "c3": 0.7}"#,
+    ] {
+        let json = format!(
+            r#"{{
+            "name": "edges", "frames": 2, "resolution": [37, 11], "samples": 5,
+            "camera": {{"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "height": 2.05}},
+            "objects": [{{"type": "sphere", "center": [0.1, 0, 0], "radius": 1, "material": {material}}}],
+            "lights": [
+              {{"type": "directional", "keys": [{{"frame": 1, "azimuth": 89.9, "elevation": 0}}, {{"frame": 2, "azimuth": 60, "elevation": 5}}]}},
+              {{"type": "directional", "intensity": 0.5, "keys": [{{"frame": 1, "azimuth": 180, "elevation": 1}}]}}
+            ],
+            "models": ["lambert", "phong", "blinn-phong", "torrance-sparrow",
+                       {{"model": "torrance-sparrow", "distribution": "d1", "fresnel": "schlick"}},
+                       {{"model": "torrance-sparrow", "distribution": "d2"}}],
+            "output": {{"dir": "out/edges", "exr": "half", "png": false}}
+        }}"#
+        );
+        let scene = scene::parse(&json, "edges.json").unwrap_or_else(|e| panic!("{e}"));
+        let plan = SequencePlan::new(&scene).unwrap();
+        assert_ne!(plan.kernel, Kernel::General, "{material}");
+        let fast = Renderer::new(&scene, plan);
+        let general = Renderer::new(&scene, SequencePlan::general(&scene).unwrap());
+        for frame in 1..=2 {
+            let a = fast.render(&fast.plan().frame(&scene, frame));
+            let b = general.render(&general.plan().frame(&scene, frame));
+            assert_eq!(a.alpha, b.alpha, "{material}: coverage, frame {frame}");
+            assert!(
+                a.alpha.iter().any(|&c| c > 0.0 && c < 1.0),
+                "partly covered pixels"
+            );
+            assert_eq!(a.color, b.color, "{material}: frame {frame}");
+            assert!(a.color.iter().all(|c| c.is_finite()));
+        }
+    }
 }

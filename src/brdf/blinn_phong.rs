@@ -5,17 +5,19 @@
 //! |---|---|---|
 //! | `c1` | exponent: shininess | (0, ∞), paper: 50–60 |
 
-use super::{Geometry, phong_distribution};
+use super::{Geometry, Real, phong_distribution};
 
 /// s = (N·H)^c1 (Blinn 1977, eq. 3): Phong's idea with H in place of R, which
 /// is the distribution D1 on its own, without G, F or 1/(N·E). 0 when the
 /// light or the eye is below the surface.
 #[inline]
-pub fn blinn_phong(geometry: &Geometry, c1: f32) -> f32 {
-    if !geometry.lit_and_seen() {
-        return 0.0;
-    }
-    phong_distribution(geometry.n_dot_h, geometry.sin2_alpha, c1)
+pub fn blinn_phong<R: Real>(geometry: &Geometry<R>, c1: R) -> R {
+    let g = geometry;
+    R::when(
+        g.lit_and_seen(),
+        || phong_distribution(g.n_dot_h, g.sin2_alpha, c1),
+        || R::splat(0.0),
+    )
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! The intensity: ambient, diffuse and specular parts combined.
 
-use super::{Material, ModelSpec, ParameterError, SpecularLobe};
+use super::{Material, ModelSpec, ParameterError, Real, SpecularLobe, Vector3};
 use glam::Vec3;
 
 /// i = pa + pd·d + ps·s (Blinn 1977, eq. 1 with the specular term added).
@@ -38,9 +38,10 @@ impl Shader {
     /// pd·d·colour + ps·s·specular colour. Only the diffuse part takes the
     /// object's colour, so highlights stay white (the paper's rule).
     #[inline]
-    pub fn reflected(&self, d: f32, s: f32) -> Vec3 {
+    pub fn reflected<R: Real>(&self, d: R, s: R) -> Vector3<R> {
         let m = &self.material;
-        (m.pd * d) * m.color + (m.ps * s) * m.specular_color
+        let (diffuse, specular) = (R::splat(m.pd) * d, R::splat(m.ps) * s);
+        Vector3::splat(m.color) * diffuse + Vector3::splat(m.specular_color) * specular
     }
 }
 
@@ -60,7 +61,7 @@ mod tests {
         m.pa = 0.1;
         m.color = Vec3::new(1.0, 0.5, 0.0);
         let shader = Shader::new(ModelSpec::new(ModelKind::BlinnPhong), m).unwrap();
-        let total = shader.ambient() + shader.reflected(0.5, 1.0);
+        let total = shader.ambient() + Vec3::from(shader.reflected(0.5f32, 1.0));
         let white_specular = m.ps;
         assert!((total.z - white_specular).abs() < 1e-7);
         assert!((total.x - intensity(0.1, m.pd, m.ps, 0.5, 1.0)).abs() < 1e-7);

@@ -13,47 +13,44 @@
 //! D3 is the paper's choice and the default; D3 = π·c3²·D_GGX with the GGX
 //! roughness α_g = c3.
 
-use super::pow_one_minus;
 use super::shininess::{ParameterError, Shininess};
+use super::{Real, pow_one_minus};
 use std::fmt;
 
 /// D1 = cos(α)^c1, computed as (1 − sin²α)^(c1/2) so that a large c1 does
 /// not amplify the rounding of cos α near 1. 0 for α ≥ 90°.
 #[inline]
-pub fn phong_distribution(n_dot_h: f32, sin2_alpha: f32, c1: f32) -> f32 {
-    if n_dot_h <= 0.0 {
-        return 0.0;
-    }
+pub fn phong_distribution<R: Real>(n_dot_h: R, sin2_alpha: R, c1: R) -> R {
+    let zero = R::splat(0.0);
     // Far from the peak the stable form is the unstable one: 1 − sin²α = cos²α
     // cancels as α → 90° (at α = 89.999°, sin²α rounds to 1 and D1 came out 0
     // instead of 0.33 for c1 = 0.1), while N·H itself keeps its digits there.
-    if sin2_alpha > 0.5 {
-        return n_dot_h.powf(c1);
-    }
-    pow_one_minus(sin2_alpha, 0.5 * c1)
+    let power = R::when(
+        sin2_alpha.gt(R::splat(0.5)),
+        || n_dot_h.max(R::splat(f32::MIN_POSITIVE)).powf(c1),
+        || pow_one_minus(sin2_alpha, R::splat(0.5) * c1),
+    );
+    R::select(n_dot_h.le(zero), zero, power)
 }
 
 /// D2 = exp(−(c2·α)²), with α = atan2(sin α, cos α), which unlike acos(N·H)
 /// keeps its digits near α = 0. 0 for α ≥ 90°.
 #[inline]
-pub fn gaussian(n_dot_h: f32, sin2_alpha: f32, c2: f32) -> f32 {
-    if n_dot_h <= 0.0 {
-        return 0.0;
-    }
+pub fn gaussian<R: Real>(n_dot_h: R, sin2_alpha: R, c2: R) -> R {
+    let zero = R::splat(0.0);
     let alpha = sin2_alpha.sqrt().atan2(n_dot_h);
     let c2_alpha = c2 * alpha;
-    (-c2_alpha * c2_alpha).exp()
+    R::select(n_dot_h.le(zero), zero, (-c2_alpha * c2_alpha).exp())
 }
 
 /// D3 = (c3² / (cos²α·(c3² − 1) + 1))², computed with the equal denominator
 /// sin²α + c3²·cos²α, which has no cancellation at the peak of a shiny
 /// surface (nor near c3 = 1). 0 for α ≥ 90°.
 #[inline]
-pub fn trowbridge_reitz(n_dot_h: f32, sin2_alpha: f32, c3: f32) -> f32 {
-    if n_dot_h <= 0.0 {
-        return 0.0;
-    }
-    trowbridge_reitz_ratio(n_dot_h, sin2_alpha, c3, c3)
+pub fn trowbridge_reitz<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R) -> R {
+    let zero = R::splat(0.0);
+    let d = trowbridge_reitz_ratio(n_dot_h, sin2_alpha, c3, c3);
+    R::select(n_dot_h.le(zero), zero, d)
 }
 
 /// Texture-mapped D3 (Blinn 1977, Figure 8): the eccentricity c3 varies over
@@ -62,17 +59,16 @@ pub fn trowbridge_reitz(n_dot_h: f32, sin2_alpha: f32, c3: f32) -> f32 {
 /// Both are raised to [`C3_FLOOR`] first (and c3 to at least c_min), so
 /// that c3 = c_min = 0 at the peak is 1, not 0/0.
 #[inline]
-pub fn trowbridge_reitz_textured(n_dot_h: f32, sin2_alpha: f32, c3: f32, c_min: f32) -> f32 {
-    if n_dot_h <= 0.0 {
-        return 0.0;
-    }
-    let c_min = c_min.max(C3_FLOOR);
-    trowbridge_reitz_ratio(n_dot_h, sin2_alpha, c3.max(c_min), c_min)
+pub fn trowbridge_reitz_textured<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R, c_min: R) -> R {
+    let zero = R::splat(0.0);
+    let c_min = c_min.max(R::splat(C3_FLOOR));
+    let d = trowbridge_reitz_ratio(n_dot_h, sin2_alpha, c3.max(c_min), c_min);
+    R::select(n_dot_h.le(zero), zero, d)
 }
 
 /// (c_min² / (sin²α + c3²·cos²α))², the form both D3s share.
 #[inline]
-fn trowbridge_reitz_ratio(n_dot_h: f32, sin2_alpha: f32, c3: f32, c_min: f32) -> f32 {
+fn trowbridge_reitz_ratio<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R, c_min: R) -> R {
     let ratio = (c_min * c_min) / (sin2_alpha + c3 * c3 * (n_dot_h * n_dot_h));
     ratio * ratio
 }
@@ -172,13 +168,13 @@ pub enum Facets {
 impl Facets {
     /// D at the angle α given by cos α = N·H and sin²α.
     #[inline]
-    pub fn eval(self, n_dot_h: f32, sin2_alpha: f32) -> f32 {
+    pub fn eval<R: Real>(self, n_dot_h: R, sin2_alpha: R) -> R {
         match self {
-            Facets::D1 { c1 } => phong_distribution(n_dot_h, sin2_alpha, c1),
-            Facets::D2 { c2 } => gaussian(n_dot_h, sin2_alpha, c2),
-            Facets::D3 { c3 } => trowbridge_reitz(n_dot_h, sin2_alpha, c3),
+            Facets::D1 { c1 } => phong_distribution(n_dot_h, sin2_alpha, R::splat(c1)),
+            Facets::D2 { c2 } => gaussian(n_dot_h, sin2_alpha, R::splat(c2)),
+            Facets::D3 { c3 } => trowbridge_reitz(n_dot_h, sin2_alpha, R::splat(c3)),
             Facets::D3Textured { c3, c_min } => {
-                trowbridge_reitz_textured(n_dot_h, sin2_alpha, c3, c_min)
+                trowbridge_reitz_textured(n_dot_h, sin2_alpha, R::splat(c3), R::splat(c_min))
             }
         }
     }

@@ -6,6 +6,7 @@
 //!
 //! n = 1 is no interface (F = 0); n < 1 is rejected by the materials.
 
+use super::Real;
 use std::fmt;
 
 /// The exact dielectric Fresnel reflectance for unpolarised light:
@@ -15,18 +16,17 @@ use std::fmt;
 /// with c = E·H. g − c is computed as (n² − 1)/(g + c), which keeps its digits
 /// for n near 1, and n² − 1 as (n − 1)(n + 1).
 #[inline]
-pub fn fresnel_dielectric(e_dot_h: f32, ior: f32) -> f32 {
-    let c = e_dot_h.clamp(0.0, 1.0);
-    let n2_minus_1 = (ior - 1.0) * (ior + 1.0);
-    if n2_minus_1 <= 0.0 {
-        // n = 1: no interface, nothing is reflected.
-        return 0.0;
-    }
+pub fn fresnel_dielectric<R: Real>(e_dot_h: R, ior: R) -> R {
+    let one = R::splat(1.0);
+    let c = e_dot_h.max(R::splat(0.0)).min(one);
+    let n2_minus_1 = (ior - one) * (ior + one);
     let g_plus_c = (n2_minus_1 + c * c).sqrt() + c;
     let g_minus_c = n2_minus_1 / g_plus_c;
     let ratio = g_minus_c / g_plus_c;
-    let polarised = (c * g_plus_c - 1.0) / (c * g_minus_c + 1.0);
-    0.5 * ratio * ratio * (1.0 + polarised * polarised)
+    let polarised = (c * g_plus_c - one) / (c * g_minus_c + one);
+    let f = R::splat(0.5) * ratio * ratio * (one + polarised * polarised);
+    // n = 1: no interface, nothing is reflected.
+    R::select(n2_minus_1.le(R::splat(0.0)), R::splat(0.0), f)
 }
 
 /// F₀ = ((n − 1)/(n + 1))², the reflectance at normal incidence.
@@ -38,10 +38,11 @@ pub fn normal_incidence_reflectance(ior: f32) -> f32 {
 
 /// Schlick's approximation F = F₀ + (1 − F₀)(1 − c)⁵.
 #[inline]
-pub fn fresnel_schlick(e_dot_h: f32, f0: f32) -> f32 {
-    let m = 1.0 - e_dot_h.clamp(0.0, 1.0);
+pub fn fresnel_schlick<R: Real>(e_dot_h: R, f0: R) -> R {
+    let one = R::splat(1.0);
+    let m = one - e_dot_h.max(R::splat(0.0)).min(one);
     let m2 = m * m;
-    f0 + (1.0 - f0) * (m2 * m2 * m)
+    f0 + (one - f0) * (m2 * m2 * m)
 }
 
 /// Which Fresnel term a Torrance-Sparrow model uses.
@@ -112,11 +113,11 @@ pub enum Fresnel {
 impl Fresnel {
     /// F at c = E·H.
     #[inline]
-    pub fn eval(self, e_dot_h: f32) -> f32 {
+    pub fn eval<R: Real>(self, e_dot_h: R) -> R {
         match self {
-            Fresnel::Exact { ior } => fresnel_dielectric(e_dot_h, ior),
-            Fresnel::Schlick { f0 } => fresnel_schlick(e_dot_h, f0),
-            Fresnel::One => 1.0,
+            Fresnel::Exact { ior } => fresnel_dielectric(e_dot_h, R::splat(ior)),
+            Fresnel::Schlick { f0 } => fresnel_schlick(e_dot_h, R::splat(f0)),
+            Fresnel::One => R::splat(1.0),
         }
     }
 }
@@ -136,7 +137,7 @@ mod tests {
             assert_eq!(fresnel_schlick(1.0, f0), f0);
         }
         // Glass: 4 %.
-        assert!((fresnel_dielectric(1.0, 1.5) - 0.04).abs() < 1e-6);
+        assert!((fresnel_dielectric(1.0f32, 1.5) - 0.04).abs() < 1e-6);
     }
 
     #[test]
@@ -168,7 +169,7 @@ mod tests {
         }
         // Near grazing the p-polarised part dips (at c = 0.05, (9.0025/10.9975)² = 0.67)
         // before both rise to 1 at c = 0: F ≈ ½·0.999·1.670 = 0.834.
-        assert!((fresnel_dielectric(0.05, 200.0) - 0.834).abs() < 2e-3);
+        assert!((fresnel_dielectric(0.05f32, 200.0) - 0.834).abs() < 2e-3);
     }
 
     #[test]
@@ -178,7 +179,7 @@ mod tests {
         let expected = 0.5
             * ((g - c) / (g + c)).powi(2)
             * (1.0 + ((c * (g + c) - 1.0) / (c * (g - c) + 1.0)).powi(2));
-        assert!((f64::from(fresnel_dielectric(0.5, 1.5)) - expected).abs() < 1e-7);
+        assert!((f64::from(fresnel_dielectric(0.5f32, 1.5)) - expected).abs() < 1e-7);
         // Known value: ≈ 0.0892 for glass at 60°.
         assert!((expected - 0.0892).abs() < 1e-3);
     }

@@ -1,5 +1,6 @@
 //! The angles between N, L, E and H at one shading point.
 
+use super::{Real, Vector3};
 use glam::Vec3;
 use std::fmt;
 
@@ -9,25 +10,26 @@ use std::fmt;
 const OPPOSITE_EPS: f32 = 1e-12;
 
 /// The dot products of N, L, E and H that every model needs, with the
-/// stable forms of the quantities that cancel near a highlight's peak.
+/// stable forms of the quantities that cancel near a highlight's peak: of
+/// one shading point (`f32`, `f64`) or of a packet of them (`f32x8`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Geometry {
+pub struct Geometry<R: Real = f32> {
     /// N·L: cosine of the light's incidence. Negative when the light is behind the surface.
-    pub n_dot_l: f32,
+    pub n_dot_l: R,
     /// N·E: cosine of the eye's angle to the normal.
-    pub n_dot_e: f32,
+    pub n_dot_e: R,
     /// N·H = cos α, α the angle of the facet normal H off N.
-    pub n_dot_h: f32,
+    pub n_dot_h: R,
     /// E·H = L·H: cosine of the incidence on a facet oriented along H (the Fresnel angle).
-    pub e_dot_h: f32,
+    pub e_dot_h: R,
     /// sin²α = |N×H|², exact near α = 0 where 1 − (N·H)² cancels.
-    pub sin2_alpha: f32,
+    pub sin2_alpha: R,
     /// R·E, R = 2(N·L)N − L the mirror direction of L (Phong 1975).
-    pub r_dot_e: f32,
+    pub r_dot_e: R,
     /// 1 − R·E = |R − E|²/2, exact near the mirror direction.
-    pub one_minus_r_dot_e: f32,
+    pub one_minus_r_dot_e: R,
     /// L + E is (nearly) zero: H is undefined and no specular term exists.
-    pub opposite: bool,
+    pub opposite: R::Mask,
 }
 
 /// Why a set of vectors has no geometry.
@@ -69,32 +71,36 @@ fn unit(v: Vec3, name: &'static str) -> Result<Vec3, GeometryError> {
 
 /// H = normalize(L + E) and E·H, which depend on L and E only.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HalfVector {
-    /// H, or None where L and E are (nearly) opposite and H is undefined.
-    /// Then any N sees at most one of L and E above its surface (to within
-    /// 1e-6 rad), so there is no highlight.
-    pub h: Option<Vec3>,
-    /// E·H = L·H (0 where H is undefined).
-    pub e_dot_h: f32,
+pub struct HalfVector<R: Real = f32> {
+    /// H (0 where `opposite`).
+    pub h: Vector3<R>,
+    /// E·H = L·H (0 where `opposite`).
+    pub e_dot_h: R,
+    /// L and E are (nearly) opposite and H is undefined. Then any N sees at
+    /// most one of L and E above its surface (to within 1e-6 rad), so there
+    /// is no highlight.
+    pub opposite: R::Mask,
 }
 
-impl HalfVector {
+impl<R: Real> HalfVector<R> {
     /// H and E·H of unit L and E.
     #[inline]
-    pub fn new(l: Vec3, e: Vec3) -> HalfVector {
+    pub fn new(l: Vector3<R>, e: Vector3<R>) -> HalfVector<R> {
         let l_plus_e = l + e;
         let length2 = l_plus_e.length_squared();
-        if length2 < OPPOSITE_EPS {
-            return HalfVector {
-                h: None,
-                e_dot_h: 0.0,
-            };
-        }
-        let length = length2.sqrt();
-        // E·H = E·(L + E)/|L + E| = (1 + L·E)/|L + E| = |L + E|/2.
+        let opposite = length2.lt(R::splat(OPPOSITE_EPS));
+        let length = R::select(opposite, R::splat(1.0), length2.sqrt());
+        let zero = R::splat(0.0);
+        let h = l_plus_e / length;
         HalfVector {
-            h: Some(l_plus_e / length),
-            e_dot_h: 0.5 * length,
+            h: Vector3::new(
+                R::select(opposite, zero, h.x),
+                R::select(opposite, zero, h.y),
+                R::select(opposite, zero, h.z),
+            ),
+            // E·H = E·(L + E)/|L + E| = (1 + L·E)/|L + E| = |L + E|/2.
+            e_dot_h: R::select(opposite, zero, R::splat(0.5) * length),
+            opposite,
         }
     }
 }
@@ -102,41 +108,52 @@ impl HalfVector {
 impl Geometry {
     /// The geometry of N, L and E given in any length (they are normalised here).
     pub fn new(normal: Vec3, light: Vec3, eye: Vec3) -> Result<Geometry, GeometryError> {
-        let n = unit(normal, "normal")?;
-        let l = unit(light, "light")?;
-        let e = unit(eye, "eye")?;
+        let n = unit(normal, "normal")?.into();
+        let l = unit(light, "light")?.into();
+        let e = unit(eye, "eye")?.into();
         Ok(Geometry::from_unit(n, l, e, &HalfVector::new(l, e)))
     }
+}
 
+impl<R: Real> Geometry<R> {
     /// The geometry of unit N, L and E, with H from [`HalfVector::new`] so that
     /// a renderer whose L and E are constant over a frame computes it once.
     #[inline]
-    pub fn from_unit(n: Vec3, l: Vec3, e: Vec3, half: &HalfVector) -> Geometry {
+    pub fn from_unit(
+        n: Vector3<R>,
+        l: Vector3<R>,
+        e: Vector3<R>,
+        half: &HalfVector<R>,
+    ) -> Geometry<R> {
         let n_dot_l = n.dot(l);
         // R = 2(N·L)N − L; 1 − R·E = |R − E|²/2 for unit R and E.
-        let r = 2.0 * n_dot_l * n - l;
-        let one_minus_r_dot_e = 0.5 * (r - e).length_squared();
-        let (n_dot_h, sin2_alpha) = match half.h {
-            Some(h) => (n.dot(h), n.cross(h).length_squared().min(1.0)),
-            // The models return s = 0 for `opposite`; these are placeholders.
-            None => (0.0, 1.0),
-        };
+        let r = n * (R::splat(2.0) * n_dot_l) - l;
+        let one_minus_r_dot_e = R::splat(0.5) * (r - e).length_squared();
+        // The models return s = 0 where `opposite`; 0 and 1 are placeholders.
+        let opposite = half.opposite;
+        let n_dot_h = R::select(opposite, R::splat(0.0), n.dot(half.h));
+        let sin2_alpha = R::select(
+            opposite,
+            R::splat(1.0),
+            n.cross(half.h).length_squared().min(R::splat(1.0)),
+        );
         Geometry {
             n_dot_l,
             n_dot_e: n.dot(e),
             n_dot_h,
             e_dot_h: half.e_dot_h,
             sin2_alpha,
-            r_dot_e: 1.0 - one_minus_r_dot_e,
+            r_dot_e: R::splat(1.0) - one_minus_r_dot_e,
             one_minus_r_dot_e,
-            opposite: half.h.is_none(),
+            opposite,
         }
     }
 
     /// Both the light and the eye are above the surface, so a highlight can exist.
     #[inline]
-    pub fn lit_and_seen(&self) -> bool {
-        self.n_dot_l > 0.0 && self.n_dot_e > 0.0 && !self.opposite
+    pub fn lit_and_seen(&self) -> R::Mask {
+        let zero = R::splat(0.0);
+        self.n_dot_l.gt(zero) & self.n_dot_e.gt(zero) & !self.opposite
     }
 }
 

@@ -1,10 +1,12 @@
 //! Lambert's law: the diffuse term.
 
+use super::Real;
+
 /// d = max(0, N·L): a perfect diffuser reflects in proportion to the cosine of
 /// the light's incidence (Blinn 1977, eq. 1); a light behind the surface gives 0.
 #[inline]
-pub fn lambert(n_dot_l: f32) -> f32 {
-    n_dot_l.max(0.0)
+pub fn lambert<R: Real>(n_dot_l: R) -> R {
+    n_dot_l.max(R::splat(0.0))
 }
 
 #[cfg(test)]

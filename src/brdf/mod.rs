@@ -21,8 +21,10 @@ mod lambert;
 mod material;
 mod model;
 mod phong;
+mod real;
 mod shininess;
 mod torrance_sparrow;
+mod vector;
 
 pub use attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use blinn_phong::blinn_phong;
@@ -39,18 +41,21 @@ pub use lambert::lambert;
 pub use material::{Material, PRESETS};
 pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};
 pub use phong::phong;
+pub use real::Real;
 pub use shininess::{
     C3_WITH_HALF_FALLOFF, ParameterError, Shininess, beta_from_c1, beta_from_c2, beta_from_c3,
     c1_from_beta, c2_from_beta, c3_from_beta,
 };
 pub use torrance_sparrow::{facet_fresnel, torrance_sparrow};
+pub use vector::Vector3;
 
 /// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)): exact when 1 − x rounds
 /// to 1 in f32, which `powf(1.0 - x, p)` is not (its error grows as p·ε).
 #[inline]
-pub(crate) fn pow_one_minus(x: f32, p: f32) -> f32 {
-    if x >= 1.0 {
-        return 0.0;
-    }
-    (p * (-x.max(0.0)).ln_1p()).exp()
+pub(crate) fn pow_one_minus<R: Real>(x: R, p: R) -> R {
+    R::when(
+        x.ge(R::splat(1.0)),
+        || R::splat(0.0),
+        || (p * (-x.max(R::splat(0.0))).ln_1p()).exp(),
+    )
 }

@@ -1,5 +1,6 @@
 //! The models by name, and a model resolved for one material's parameters.
 
+use super::Real;
 use super::torrance_sparrow::facet_fresnel;
 use super::{
     Distribution, Facets, Fresnel, FresnelKind, Geometry, Material, ParameterError, attenuation,
@@ -150,20 +151,20 @@ impl SpecularLobe {
     /// at infinity it is the same for every pixel of a frame, so a renderer
     /// computes it once and passes it to [`SpecularLobe::specular`].
     #[inline]
-    pub fn fresnel(&self, geometry: &Geometry) -> f32 {
+    pub fn fresnel<R: Real>(&self, geometry: &Geometry<R>) -> R {
         match *self {
             SpecularLobe::TorranceSparrow { fresnel, .. } => facet_fresnel(geometry, fresnel),
-            _ => 1.0,
+            _ => R::splat(1.0),
         }
     }
 
     /// The specular term s, given F from [`SpecularLobe::fresnel`].
     #[inline]
-    pub fn specular(&self, geometry: &Geometry, fresnel: f32) -> f32 {
+    pub fn specular<R: Real>(&self, geometry: &Geometry<R>, fresnel: R) -> R {
         match *self {
-            SpecularLobe::None => 0.0,
-            SpecularLobe::Phong { c1 } => phong(geometry, c1),
-            SpecularLobe::BlinnPhong { c1 } => blinn_phong(geometry, c1),
+            SpecularLobe::None => R::splat(0.0),
+            SpecularLobe::Phong { c1 } => phong(geometry, R::splat(c1)),
+            SpecularLobe::BlinnPhong { c1 } => blinn_phong(geometry, R::splat(c1)),
             SpecularLobe::TorranceSparrow { facets, .. } => {
                 torrance_sparrow(geometry, facets, fresnel)
             }

@@ -9,17 +9,17 @@
 //! and E is about twice the angle between N and H, so the highlight is then
 //! the same size as the N·H models'.
 
-use super::{Geometry, pow_one_minus};
+use super::{Geometry, Real, pow_one_minus};
 
 /// s = max(0, R·E)^c1, R = 2(N·L)N − L (Blinn 1977, eq. 2), computed as
 /// (1 − (1 − R·E))^c1 with 1 − R·E = |R − E|²/2 so that a shiny peak keeps
 /// its digits. 0 when the light or the eye is below the surface.
 #[inline]
-pub fn phong(geometry: &Geometry, c1: f32) -> f32 {
-    if !(geometry.n_dot_l > 0.0 && geometry.n_dot_e > 0.0) || geometry.r_dot_e <= 0.0 {
-        return 0.0;
-    }
-    pow_one_minus(geometry.one_minus_r_dot_e, c1)
+pub fn phong<R: Real>(geometry: &Geometry<R>, c1: R) -> R {
+    let zero = R::splat(0.0);
+    let g = geometry;
+    let lit = g.n_dot_l.gt(zero) & g.n_dot_e.gt(zero) & g.r_dot_e.gt(zero);
+    R::when(lit, || pow_one_minus(g.one_minus_r_dot_e, c1), || zero)
 }
 
 #[cfg(test)]

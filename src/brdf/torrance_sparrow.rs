@@ -6,30 +6,30 @@
 //! | shininess | c1, c2, c3 or β for the chosen D | material's |
 //! | fresnel | exact (index n), Schlick, or one | exact |
 
-use super::{Facets, Fresnel, Geometry, attenuation_over_n_dot_e};
+use super::{Facets, Fresnel, Geometry, Real, attenuation_over_n_dot_e};
 
 /// s = D·G·F/(N·E) (Blinn 1977, eq. 4), with G/(N·E) combined before the
 /// division and F passed in, since with light and eye at infinity it is a
 /// constant of the frame. 0 when the light or the eye is below the surface or
 /// H is undefined.
 #[inline]
-pub fn torrance_sparrow(geometry: &Geometry, facets: Facets, fresnel: f32) -> f32 {
-    if !geometry.lit_and_seen() {
-        return 0.0;
-    }
+pub fn torrance_sparrow<R: Real>(geometry: &Geometry<R>, facets: Facets, fresnel: R) -> R {
     let g = geometry;
-    let d = facets.eval(g.n_dot_h, g.sin2_alpha);
-    d * attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h) * fresnel
+    let s = || {
+        let d = facets.eval(g.n_dot_h, g.sin2_alpha);
+        d * attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h) * fresnel
+    };
+    R::when(g.lit_and_seen(), s, || R::splat(0.0))
 }
 
 /// F for a Torrance-Sparrow evaluation at `geometry` (0 where H is undefined).
 #[inline]
-pub fn facet_fresnel(geometry: &Geometry, fresnel: Fresnel) -> f32 {
-    if geometry.opposite {
-        0.0
-    } else {
-        fresnel.eval(geometry.e_dot_h)
-    }
+pub fn facet_fresnel<R: Real>(geometry: &Geometry<R>, fresnel: Fresnel) -> R {
+    R::select(
+        geometry.opposite,
+        R::splat(0.0),
+        fresnel.eval(geometry.e_dot_h),
+    )
 }
 
 #[cfg(test)]

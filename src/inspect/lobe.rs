@@ -122,9 +122,10 @@ pub fn plane_direction(theta_deg: f32) -> Vec3 {
 /// eye at `exit_deg`, by the renderer's path: [`Geometry::from_unit`],
 /// [`crate::brdf::SpecularLobe::fresnel`] and [`crate::brdf::SpecularLobe::specular`].
 pub fn reflected(shader: &Shader, incidence_deg: f32, exit_deg: f32) -> f32 {
-    let light = plane_direction(-incidence_deg);
-    let eye = plane_direction(exit_deg);
-    let geometry = Geometry::from_unit(Vec3::Z, light, eye, &HalfVector::new(light, eye));
+    let light = plane_direction(-incidence_deg).into();
+    let eye = plane_direction(exit_deg).into();
+    let half = HalfVector::new(light, eye);
+    let geometry = Geometry::from_unit(Vec3::Z.into(), light, eye, &half);
     let s = shader
         .lobe
         .specular(&geometry, shader.lobe.fresnel(&geometry));

@@ -4,15 +4,16 @@
 use super::camera::RayGenerator;
 use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
-use super::shapes::{Shape, sphere_candidate};
+use super::shapes::{Shape, sphere_candidate, sphere_roots};
 use super::texture::textured_lobe;
 use super::world::{World, WorldHit};
-use crate::brdf::{Geometry, HalfVector, Shader, lambert};
+use crate::brdf::{Geometry, HalfVector, Real, Shader, SpecularLobe, Vector3, lambert};
 use crate::film::Framebuffers;
 use crate::plan::{FrameLight, FramePlan, Kernel, SequencePlan};
 use crate::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
+use wide::{f32x8, f64x4};
 
 /// Rows per parallel work item: small enough to balance two cores, large
 /// enough that scheduling costs nothing.
@@ -50,7 +51,7 @@ impl<'s> Renderer<'s> {
         &self.plan
     }
 
-    /// Framebuffers of this scene's size, one per model, for
+    /// New framebuffers of this scene's size, one per model, for
     /// [`Renderer::render_into`].
     pub fn framebuffers(&self) -> Framebuffers {
         Framebuffers::new(self.scene.width, self.scene.height, self.plan.labels.len())
@@ -64,26 +65,38 @@ impl<'s> Renderer<'s> {
         film
     }
 
-    /// Render one frame over `film` (from [`Renderer::framebuffers`]), so
-    /// that a sequence reuses its buffers instead of paging in new ones
-    /// every frame.
+    /// Render one frame over `film` (from [`Renderer::framebuffers`]),
+    /// every value overwritten, so that a sequence reuses its buffers
+    /// ([`crate::film::Pool`]).
     pub fn render_into(&self, frame: &FramePlan, film: &mut Framebuffers) {
+        let models = self.plan.labels.len();
         match self.plan.kernel {
-            Kernel::General => self.render_with(film, |x, y, out| self.pixel(frame, x, y, out)),
+            Kernel::General => self.render_with(film, |y, color, alpha| {
+                for (x, (out, alpha)) in color.chunks_mut(models).zip(alpha).enumerate() {
+                    *alpha = self.pixel(frame, x as u32, y, out);
+                }
+            }),
             Kernel::OrthographicSphere { center, radius } => {
                 let sphere = OrthographicSphere::new(self, frame, center, radius);
-                self.render_with(film, |x, y, out| sphere.pixel(x, y, out))
+                self.render_with(film, |y, color, alpha| {
+                    let mut scratch = Scratch::default();
+                    let packets = color
+                        .chunks_mut(LANES * models)
+                        .zip(alpha.chunks_mut(LANES));
+                    for (p, (out, alpha)) in packets.enumerate() {
+                        sphere.packet((p * LANES) as u32, y, out, alpha, &mut scratch);
+                    }
+                })
             }
         }
     }
 
-    /// Fill `film` by calling `pixel(x, y, models' radiance)` for every
-    /// pixel (its radiance zeroed first), bands of rows in parallel; `pixel`
-    /// returns the coverage.
+    /// Fill `film` by calling `row(y, models' radiance, coverage)` for every
+    /// row, which overwrites the row's values, bands of rows in parallel.
     fn render_with(
         &self,
         film: &mut Framebuffers,
-        pixel: impl Fn(u32, u32, &mut [Vec3]) -> f32 + Sync,
+        row: impl Fn(u32, &mut [Vec3], &mut [f32]) + Sync,
     ) {
         let width = self.scene.width;
         let models = self.plan.labels.len();
@@ -92,26 +105,25 @@ impl<'s> Renderer<'s> {
             (width, self.scene.height, models),
             "framebuffers of another scene"
         );
-        let row = width as usize * models;
+        let row_len = width as usize * models;
         film.color
-            .par_chunks_mut(row * BAND_ROWS)
+            .par_chunks_mut(row_len * BAND_ROWS)
             .zip(film.alpha.par_chunks_mut(width as usize * BAND_ROWS))
             .enumerate()
             .for_each(|(band, (color, alpha))| {
-                let rows = color.chunks_mut(row).zip(alpha.chunks_mut(width as usize));
+                let rows = color
+                    .chunks_mut(row_len)
+                    .zip(alpha.chunks_mut(width as usize));
                 for (dy, (color, alpha)) in rows.enumerate() {
-                    let y = (band * BAND_ROWS + dy) as u32;
-                    for (x, (out, alpha)) in color.chunks_mut(models).zip(alpha).enumerate() {
-                        out.fill(Vec3::ZERO);
-                        *alpha = pixel(x as u32, y, out);
-                    }
+                    row((band * BAND_ROWS + dy) as u32, color, alpha);
                 }
             });
     }
 
     /// Trace pixel (x, y) in the general kernel: its models' mean radiance
-    /// into `out`, its coverage returned.
+    /// written into `out`, its coverage returned.
     pub fn pixel(&self, frame: &FramePlan, x: u32, y: u32, out: &mut [Vec3]) -> f32 {
+        out.fill(Vec3::ZERO);
         self.supersample(frame, x, y, out, |ray, out| {
             let hit = self.world.nearest(ray, 0.0)?;
             self.shade(frame, &hit, ray, out);
@@ -128,28 +140,26 @@ impl<'s> Renderer<'s> {
         x: u32,
         y: u32,
         out: &mut [Vec3],
-        trace: impl Fn(&Ray, &mut [Vec3]) -> Option<()>,
+        mut trace: impl FnMut(&Ray, &mut [Vec3]) -> Option<()>,
     ) -> f32 {
         let samples = self.scene.samples;
         let hash = pixel_hash(frame.seed, x, y);
         let mut hits = 0u32;
         for k in 0..samples {
-            let (dx, dy) = sample_offset(hash, k, samples);
-            let ray = self.rays.ray(
-                x as f32 + dx,
-                y as f32 + dy,
-                self.scene.width,
-                self.scene.height,
-            );
-            if trace(&ray, out).is_some() {
+            if trace(&self.sample_ray(hash, x, y, k), out).is_some() {
                 hits += 1;
             }
         }
-        if samples > 1 {
-            let weight = 1.0 / samples as f32;
-            out.iter_mut().for_each(|v| *v *= weight);
-        }
-        hits as f32 / samples as f32
+        average(out, hits, samples)
+    }
+
+    /// The ray of sample `k` of pixel (x, y), whose [`pixel_hash`] is `hash`.
+    #[inline]
+    fn sample_ray(&self, hash: u64, x: u32, y: u32, k: u32) -> Ray {
+        let samples = self.scene.samples;
+        let (dx, dy) = sample_offset(hash, k, samples);
+        let (width, height) = (self.scene.width, self.scene.height);
+        self.rays.ray(x as f32 + dx, y as f32 + dy, width, height)
     }
 
     /// Add every model's radiance at `hit` into `out`.
@@ -173,6 +183,7 @@ impl<'s> Renderer<'s> {
                 .fresnel
                 .as_ref()
                 .map(|table| table[hit.object].as_slice());
+            let (n, l, e) = (n.into(), l.into(), e.into());
             let geometry = Geometry::from_unit(n, l, e, &HalfVector::new(l, e));
             add_light(&geometry, shaders, fresnel, texel, radiance, out);
         }
@@ -209,6 +220,17 @@ impl<'s> Renderer<'s> {
     }
 }
 
+/// The mean of `samples` samples summed in `out`, `hits` of which hit:
+/// `out` divided by `samples`, and the coverage returned.
+#[inline]
+fn average(out: &mut [Vec3], hits: u32, samples: u32) -> f32 {
+    if samples > 1 {
+        let weight = 1.0 / samples as f32;
+        out.iter_mut().for_each(|v| *v *= weight);
+    }
+    hits as f32 / samples as f32
+}
+
 /// Add every model's ambient part into `out`.
 #[inline]
 fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
@@ -229,15 +251,39 @@ fn add_light(
     radiance: Vec3,
     out: &mut [Vec3],
 ) {
-    let d = lambert(geometry.n_dot_l);
     for (m, (out, shader)) in out.iter_mut().zip(shaders).enumerate() {
         let f = match fresnel {
             Some(row) => row[m],
             None => shader.lobe.fresnel(geometry),
         };
         let lobe = texel.map_or(shader.lobe, |t| textured_lobe(shader.lobe, t));
-        *out += radiance * shader.reflected(d, lobe.specular(geometry, f));
+        *out += radiance * Vec3::from(reflected(geometry, shader, lobe, f));
     }
+}
+
+/// One model's diffuse and specular parts for a white light of intensity 1
+/// at `geometry` (one point or a packet), with F given.
+#[inline]
+fn reflected<R: Real>(
+    geometry: &Geometry<R>,
+    shader: &Shader,
+    lobe: SpecularLobe,
+    f: R,
+) -> Vector3<R> {
+    shader.reflected(lambert(geometry.n_dot_l), lobe.specular(geometry, f))
+}
+
+/// SIMD lanes per packet: pixels traced and shaded together.
+const LANES: usize = 8;
+
+/// A light of the orthographic-sphere kernel: its per-frame constants in
+/// every lane.
+struct PacketLight<'r> {
+    l: Vector3<f32x8>,
+    half: HalfVector<f32x8>,
+    radiance: Vector3<f32x8>,
+    /// F of each model.
+    fresnel: &'r [f32],
 }
 
 /// The orthographic-sphere kernel's per-frame constants: E, and each light's
@@ -247,13 +293,13 @@ struct OrthographicSphere<'r> {
     frame: &'r FramePlan,
     center: Vec3,
     radius: f32,
-    eye: Vec3,
-    lights: Vec<(Vec3, HalfVector, Vec3, &'r [f32])>,
+    eye: Vector3<f32x8>,
+    lights: Vec<PacketLight<'r>>,
 }
 
 impl<'r> OrthographicSphere<'r> {
     fn new(renderer: &'r Renderer<'r>, frame: &'r FramePlan, center: Vec3, radius: f32) -> Self {
-        let eye = -renderer.plan.basis.forward;
+        let eye = Vector3::splat(-renderer.plan.basis.forward);
         let lights = frame
             .lights
             .iter()
@@ -261,8 +307,13 @@ impl<'r> OrthographicSphere<'r> {
             // every light has its F hoisted; a light without one is no light.
             .filter_map(|light| {
                 let fresnel = light.fresnel.as_ref()?.first()?.as_slice();
-                let l = light.direction;
-                Some((l, HalfVector::new(l, eye), light.radiance, fresnel))
+                let l = Vector3::splat(light.direction);
+                Some(PacketLight {
+                    l,
+                    half: HalfVector::new(l, eye),
+                    radiance: Vector3::splat(light.radiance),
+                    fresnel,
+                })
             })
             .collect();
         OrthographicSphere {
@@ -275,24 +326,142 @@ impl<'r> OrthographicSphere<'r> {
         }
     }
 
-    /// The same hit as the general kernel's (the same f32 ray, the same f64
-    /// sphere solution), shaded by the same functions, without the object
-    /// list, the shadow test, the (u, v) or a per-pixel F.
-    fn pixel(&self, x: u32, y: u32, out: &mut [Vec3]) -> f32 {
-        let shaders = &self.renderer.plan.shaders[0];
-        self.renderer
-            .supersample(self.frame, x, y, out, |ray, out| {
-                let hit = sphere_candidate(self.center, self.radius, ray, 0.0, f32::INFINITY)?;
-                let n = hit.normal.as_vec3();
-                add_ambient(shaders, out);
-                for (l, half, radiance, fresnel) in &self.lights {
-                    let (l, radiance) = (*l, *radiance);
-                    if n.dot(l) > 0.0 {
-                        let geometry = Geometry::from_unit(n, l, self.eye, half);
-                        add_light(&geometry, shaders, Some(fresnel), None, radiance, out);
-                    }
+    /// Pixels (x0, y) to (x0 + 7, y), or as many as `alpha` holds: each lane
+    /// the same hit as the general kernel's (the same f32 ray, the same f64
+    /// sphere solution) and the same arithmetic, so the same pixel to the
+    /// bit, without the object list, the shadow test, the (u, v) or a
+    /// per-pixel F.
+    fn packet(&self, x0: u32, y: u32, out: &mut [Vec3], alpha: &mut [f32], scratch: &mut Scratch) {
+        let renderer = self.renderer;
+        let shaders = &renderer.plan.shaders[0];
+        let models = shaders.len();
+        let samples = renderer.scene.samples;
+        let hashes: [u64; LANES] =
+            std::array::from_fn(|i| pixel_hash(self.frame.seed, x0 + i as u32, y));
+        let mut hits = [0u32; LANES];
+        let Scratch { sums, lit } = scratch;
+        sums.clear();
+        sums.resize(models, Vector3::splat(Vec3::ZERO));
+        for k in 0..samples {
+            let rays: [Ray; LANES] =
+                std::array::from_fn(|i| renderer.sample_ray(hashes[i], x0 + i as u32, y, k));
+            let mut normal = [[0f32; LANES]; 3];
+            let mut hit = [0f32; LANES];
+            let normals = self.normals(&rays);
+            for (i, n) in normals.into_iter().enumerate().take(alpha.len()) {
+                let Some(n) = n else { continue };
+                (normal[0][i], normal[1][i], normal[2][i]) = (n.x, n.y, n.z);
+                hit[i] = 1.0;
+                hits[i] += 1;
+            }
+            let hit = f32x8::new(hit).simd_eq(f32x8::ONE);
+            if !hit.any() {
+                continue;
+            }
+            let [nx, ny, nz] = normal.map(f32x8::new);
+            let n = Vector3::new(nx, ny, nz);
+            lit.clear();
+            lit.extend(self.lights.iter().map(|light| {
+                let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
+                (geometry, hit & geometry.n_dot_l.simd_gt(f32x8::ZERO))
+            }));
+            for (m, (shader, sum)) in shaders.iter().zip(sums.iter_mut()).enumerate() {
+                // The scalar kernel's sums in its order: ambient, then each
+                // lit light (adding 0 where a lane has none changes nothing).
+                *sum = *sum + masked(hit, Vector3::splat(shader.ambient()));
+                for (light, (geometry, lit)) in self.lights.iter().zip(lit.iter()) {
+                    let f = f32x8::splat(light.fresnel[m]);
+                    let contribution = reflected(geometry, shader, shader.lobe, f);
+                    *sum = *sum + masked(*lit, times(light.radiance, contribution));
                 }
-                Some(())
-            })
+            }
+        }
+        for (m, sum) in sums.iter().enumerate() {
+            let [x, y, z] = [sum.x, sum.y, sum.z].map(f32x8::to_array);
+            for (i, pixel) in out.chunks_mut(models).enumerate() {
+                pixel[m] = Vec3::new(x[i], y[i], z[i]);
+            }
+        }
+        for ((pixel, alpha), hits) in out.chunks_mut(models).zip(alpha).zip(hits) {
+            *alpha = average(pixel, hits, samples);
+        }
     }
+}
+
+impl OrthographicSphere<'_> {
+    /// The sphere's unit normal where each ray of the packet hits it (None
+    /// for a miss), as [`sphere_candidate`] gives it: the roots four rays at
+    /// a time in f64 lanes with its arithmetic, and for a lane whose nearer
+    /// root it would not take (a ray starting inside the sphere, or at a
+    /// distance past f32's range) its own answer.
+    fn normals(&self, rays: &[Ray; LANES]) -> [Option<Vec3>; LANES] {
+        let center = Vector3::<f64x4>::splat(self.center);
+        let radius = f64x4::splat(f64::from(self.radius));
+        // Orthographic: every ray has the camera's direction.
+        let dir = Vector3::<f64x4>::splat(rays[0].dir);
+        let mut normals = [None; LANES];
+        for (quad, rays) in normals.chunks_mut(4).zip(rays.chunks(4)) {
+            let lane =
+                |c: fn(&Ray) -> f32| f64x4::new(std::array::from_fn(|i| f64::from(c(&rays[i]))));
+            let origin = Vector3::new(
+                lane(|r| r.origin.x),
+                lane(|r| r.origin.y),
+                lane(|r| r.origin.z),
+            );
+            let ([near, _], meets) = sphere_roots(center, radius, origin, dir);
+            let point = origin + dir * near;
+            let outward = point - center;
+            let rcp = f64x4::ONE / outward.length_squared().sqrt();
+            let normal = outward * rcp;
+            let meets = meets.to_array();
+            let (near, rcp) = (near.to_array(), rcp.to_array());
+            let [px, py, pz, nx, ny, nz] =
+                [point.x, point.y, point.z, normal.x, normal.y, normal.z].map(f64x4::to_array);
+            for (i, out) in quad.iter_mut().enumerate() {
+                if meets[i] == 0.0 {
+                    continue;
+                }
+                let t = near[i] as f32;
+                let point = Vec3::new(px[i] as f32, py[i] as f32, pz[i] as f32);
+                *out = if t > 0.0
+                    && t < f32::INFINITY
+                    && point.is_finite()
+                    && rcp[i].is_finite()
+                    && rcp[i] > 0.0
+                {
+                    Some(Vec3::new(nx[i] as f32, ny[i] as f32, nz[i] as f32))
+                } else {
+                    sphere_candidate(self.center, self.radius, &rays[i], 0.0, f32::INFINITY)
+                        .map(|hit| hit.normal.as_vec3())
+                };
+            }
+        }
+        normals
+    }
+}
+
+/// A packet row's working space, reused from packet to packet: each model's
+/// radiance summed over lights and samples, and each light's geometry with
+/// the lanes it lights.
+#[derive(Default)]
+struct Scratch {
+    sums: Vec<Vector3<f32x8>>,
+    lit: Vec<(Geometry<f32x8>, f32x8)>,
+}
+
+/// `v` where `mask` is set, 0 elsewhere.
+#[inline]
+fn masked(mask: f32x8, v: Vector3<f32x8>) -> Vector3<f32x8> {
+    let zero = f32x8::ZERO;
+    Vector3::new(
+        mask.select(v.x, zero),
+        mask.select(v.y, zero),
+        mask.select(v.z, zero),
+    )
+}
+
+/// The componentwise product.
+#[inline]
+fn times(a: Vector3<f32x8>, b: Vector3<f32x8>) -> Vector3<f32x8> {
+    Vector3::new(a.x * b.x, a.y * b.y, a.z * b.z)
 }

@@ -18,6 +18,7 @@ use super::bezier::{PatchSource, PatchSurface};
 use super::mesh::Mesh;
 use super::ray::{Hit, Ray};
 use super::transform::Transform;
+use crate::brdf::{Real, Vector3};
 
 /// A surface.
 #[derive(Clone, Debug, PartialEq)]
@@ -210,26 +211,36 @@ fn turns(y: f64, x: f64) -> f64 {
 /// `b² − a c` is computed as `a (r² − |f − (b/a) d|²)` (Ray Tracing Gems
 /// ch. 7), which avoids the cancellation of `b² − a c` when the origin is far
 /// away, and the roots as `q / a` and `c / q` with `q = −(b + sign(b) √disc)`,
-/// which avoids the cancellation of `−b ± √disc`.
-fn sphere_roots(center: DVec3, radius: f64, origin: DVec3, dir: DVec3) -> Option<[f64; 2]> {
+/// which avoids the cancellation of `−b ± √disc`. Three divisions and a
+/// square root: 1/a once, the rest multiplied by it.
+///
+/// Written over [`Real`] so that the packet kernel solves four rays at once
+/// (`f64x4`) with the same arithmetic as one ray (`f64`): the roots, and a
+/// mask of the rays that meet the sphere at all.
+pub fn sphere_roots<R: Real>(
+    center: Vector3<R>,
+    radius: R,
+    origin: Vector3<R>,
+    dir: Vector3<R>,
+) -> ([R; 2], R::Mask) {
+    let zero = R::splat(0.0);
     let f = origin - center;
     let a = dir.length_squared();
+    let inverse_a = R::splat(1.0) / a;
     let b = f.dot(dir);
-    let perp = f - dir * (b / a);
+    let perp = f - dir * (b * inverse_a);
     let quarter_disc = a * (radius * radius - perp.length_squared());
-    // Negated comparisons also reject NaNs from degenerate input.
-    if !(quarter_disc >= 0.0 && a > 0.0 && radius > 0.0) {
-        return None;
-    }
+    // Comparisons are false for NaN, so degenerate input is rejected too.
+    let meets = quarter_disc.ge(zero) & a.gt(zero) & radius.gt(zero);
     let q = -(b + b.signum() * quarter_disc.sqrt());
-    let t0 = q / a;
+    let t0 = q * inverse_a;
     // q = 0 only for a tangent ray starting at its tangent point: a double root at 0.
-    let t1 = if q != 0.0 {
-        (f.length_squared() - radius * radius) / q
-    } else {
-        t0
-    };
-    Some(if t0 <= t1 { [t0, t1] } else { [t1, t0] })
+    let t1 = R::select(q.eq(zero), t0, (f.length_squared() - radius * radius) / q);
+    let ascending = t0.le(t1);
+    (
+        [R::select(ascending, t0, t1), R::select(ascending, t1, t0)],
+        meets,
+    )
 }
 
 /// The nearest valid sphere hit in `(t_min, t_max)`, without uv.
@@ -241,11 +252,16 @@ pub fn sphere_candidate(
     t_max: f32,
 ) -> Option<Candidate> {
     let (center, radius) = (center.as_dvec3(), f64::from(radius));
-    let roots = sphere_roots(center, radius, ray.origin.as_dvec3(), ray.dir.as_dvec3())?;
+    let (origin, dir) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
+    let (roots, meets) = sphere_roots(center.into(), radius, origin.into(), dir.into());
+    if !meets {
+        return None;
+    }
     roots.into_iter().find_map(|t| {
         let (t, point) = accept(ray, t, t_min, t_max)?;
-        // Dividing by r first keeps the vector O(1) however large the sphere.
-        let normal = ((point - center) / radius).try_normalize()?;
+        // An f32 radius squared stays far inside f64's range: no need to
+        // divide by it before normalising.
+        let normal = (point - center).try_normalize()?;
         Some(Candidate { t, point, normal })
     })
 }
