@@ -138,14 +138,17 @@ fn shading(c: &mut Criterion) {
         })
     });
     let f8 = f32x8::splat(f);
-    group.bench_function(BenchmarkId::new("hoisted F, f32x8", "torrance-sparrow"), |b| {
-        b.iter(|| {
-            black_box(&packets)
-                .iter()
-                .map(|g| ts.specular(g, f8))
-                .fold(f32x8::ZERO, |sum, s| sum + s)
-        })
-    });
+    group.bench_function(
+        BenchmarkId::new("hoisted F, f32x8", "torrance-sparrow"),
+        |b| {
+            b.iter(|| {
+                black_box(&packets)
+                    .iter()
+                    .map(|g| ts.specular(g, f8))
+                    .fold(f32x8::ZERO, |sum, s| sum + s)
+            })
+        },
+    );
     group.finish();
 }
 

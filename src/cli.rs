@@ -179,9 +179,10 @@ pub enum Command {
     /// Make a comparison timeline's movies again from the frames on disk
     /// (the timeline is read from OUT_DIR/manifest.json).
     Movie(MovieArgs),
-    /// Measure speed against accuracy on one frame: a 256-sample reference,
-    /// then fewer samples, Schlick's F, D1 and D2, and the general kernel,
-    /// each timed and compared with the reference (PSNR, max error, ꟻLIP).
+    /// Measure speed against accuracy on one frame: a 256-sample reference
+    /// shaded in f64, then fewer samples, Schlick's F, D1 and D2, the general
+    /// kernel and f64 shading, each timed and compared with the reference
+    /// (PSNR, max error, ꟻLIP).
     Tradeoff(TradeoffArgs),
     /// Evaluate one model at one geometry and print its terms as JSON.
     ///

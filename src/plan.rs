@@ -34,6 +34,9 @@ pub enum Kernel {
     /// Any scene: every object intersected, shadow rays where something can
     /// shadow, L and F per pixel where a light or the eye is not at infinity.
     General,
+    /// The general kernel shading in f64, F per pixel: the accuracy
+    /// reference of `hilight tradeoff`, never chosen for a sequence.
+    GeneralF64,
     /// One sphere, an orthographic camera and lights at infinity (the
     /// paper's own case): no object list, no shadow rays, no surface (u, v),
     /// and L, E, H and F constant over the frame.
@@ -97,17 +100,28 @@ impl SequencePlan {
         })
     }
 
+    /// The plan of [`SequencePlan::general`] shading in f64
+    /// ([`Kernel::GeneralF64`]).
+    pub fn general_f64(scene: &Scene) -> Result<SequencePlan, ParameterError> {
+        Ok(SequencePlan {
+            kernel: Kernel::GeneralF64,
+            ..SequencePlan::new(scene)?
+        })
+    }
+
     /// What this plan specialised and why, one line each (`render --explain`).
     pub fn explain(&self) -> Vec<String> {
         let mut lines = vec![match self.kernel {
             Kernel::General => "kernel: general (several objects, a perspective camera, a point \
                                 light, a texture or a shape other than a sphere)"
                 .to_string(),
-            Kernel::OrthographicSphere { .. } => {
-                "kernel: orthographic-sphere (one sphere, eye and \
-                                                  lights at infinity: the paper's case)"
-                    .to_string()
+            Kernel::GeneralF64 => {
+                "kernel: general, shading in f64 (the accuracy reference)".to_string()
             }
+            Kernel::OrthographicSphere { .. } => "kernel: orthographic-sphere (one sphere, eye \
+                                                  and lights at infinity: the paper's case), \
+                                                  8 pixels per SIMD packet"
+                .to_string(),
         }];
         lines.push(if self.casts_shadows {
             "shadow rays: yes (more than one object, or a torus, which shadows itself)".to_string()
@@ -130,7 +144,9 @@ impl SequencePlan {
 
     /// The plan of frame `frame` (1-based).
     pub fn frame(&self, scene: &Scene, frame: u32) -> FramePlan {
-        let eye = self.eye_at_infinity.then_some(-self.basis.forward);
+        // The f64 reference computes F per pixel in f64, not once in f32.
+        let hoist = self.eye_at_infinity && self.kernel != Kernel::GeneralF64;
+        let eye = hoist.then_some(-self.basis.forward);
         let lights = scene
             .lights
             .iter()

@@ -113,3 +113,27 @@ fn the_forced_general_kernel_renders_the_same_pixels() {
         );
     }
 }
+
+#[test]
+fn f64_shading_agrees_with_f32_to_f32_precision() {
+    let scene = hilight::scene::parse(TIMELINE, "tiny.json").unwrap();
+    let f64_plan = SequencePlan::general_f64(&scene).unwrap();
+    assert_eq!(f64_plan.kernel, Kernel::GeneralF64);
+    let f32_plan = SequencePlan::new(&scene).unwrap();
+    for frame in 1..=3 {
+        let a = Renderer::new(&scene, f64_plan.clone()).render(&f64_plan.frame(&scene, frame));
+        let b = Renderer::new(&scene, f32_plan.clone()).render(&f32_plan.frame(&scene, frame));
+        assert_eq!(a.alpha, b.alpha);
+        let mut differ = 0;
+        for (a, b) in a.color.iter().zip(&b.color) {
+            assert!(a.is_finite());
+            // f32 shading carries a few ulps per term; MgO at grazing light
+            // (frame 3) has the steepest terms.
+            let scale = a.abs().max_element().max(1e-3);
+            assert!((*a - *b).abs().max_element() <= 1e-5 * scale, "{a} {b}");
+            differ += usize::from(a != b);
+        }
+        // Not the same code path run twice: f64 rounds differently.
+        assert!(differ > 0, "frame {frame}: f64 gave the f32 pixels");
+    }
+}

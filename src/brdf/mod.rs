@@ -41,7 +41,7 @@ pub use lambert::lambert;
 pub use material::{Material, PRESETS};
 pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};
 pub use phong::phong;
-pub use real::Real;
+pub use real::{Real, Scalar};
 pub use shininess::{
     C3_WITH_HALF_FALLOFF, ParameterError, Shininess, beta_from_c1, beta_from_c2, beta_from_c3,
     c1_from_beta, c2_from_beta, c3_from_beta,

@@ -103,6 +103,27 @@ pub trait Real:
     }
 }
 
+/// One number (not a packet): what a renderer converts back to f32 for its
+/// framebuffers.
+pub trait Scalar: Real<Mask = bool> {
+    /// The nearest f32.
+    fn to_f32(self) -> f32;
+}
+
+impl Scalar for f32 {
+    #[inline]
+    fn to_f32(self) -> f32 {
+        self
+    }
+}
+
+impl Scalar for f64 {
+    #[inline]
+    fn to_f32(self) -> f32 {
+        self as f32
+    }
+}
+
 /// Lane 0 of `f` applied to `x` in every lane: see the module doc.
 #[inline]
 fn lane(x: f32, f: impl FnOnce(f32x8) -> f32x8) -> f32 {

@@ -7,7 +7,7 @@ use super::sampling::{pixel_hash, sample_offset};
 use super::shapes::{Shape, sphere_candidate, sphere_roots};
 use super::texture::textured_lobe;
 use super::world::{World, WorldHit};
-use crate::brdf::{Geometry, HalfVector, Real, Shader, SpecularLobe, Vector3, lambert};
+use crate::brdf::{Geometry, HalfVector, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
 use crate::film::Framebuffers;
 use crate::plan::{FrameLight, FramePlan, Kernel, SequencePlan};
 use crate::scene::Scene;
@@ -76,6 +76,11 @@ impl<'s> Renderer<'s> {
                     *alpha = self.pixel(frame, x as u32, y, out);
                 }
             }),
+            Kernel::GeneralF64 => self.render_with(film, |y, color, alpha| {
+                for (x, (out, alpha)) in color.chunks_mut(models).zip(alpha).enumerate() {
+                    *alpha = self.pixel_in::<f64>(frame, x as u32, y, out);
+                }
+            }),
             Kernel::OrthographicSphere { center, radius } => {
                 let sphere = OrthographicSphere::new(self, frame, center, radius);
                 self.render_with(film, |y, color, alpha| {
@@ -123,10 +128,15 @@ impl<'s> Renderer<'s> {
     /// Trace pixel (x, y) in the general kernel: its models' mean radiance
     /// written into `out`, its coverage returned.
     pub fn pixel(&self, frame: &FramePlan, x: u32, y: u32, out: &mut [Vec3]) -> f32 {
+        self.pixel_in::<f32>(frame, x, y, out)
+    }
+
+    /// [`Renderer::pixel`] shading in `R`.
+    fn pixel_in<R: Scalar>(&self, frame: &FramePlan, x: u32, y: u32, out: &mut [Vec3]) -> f32 {
         out.fill(Vec3::ZERO);
         self.supersample(frame, x, y, out, |ray, out| {
             let hit = self.world.nearest(ray, 0.0)?;
-            self.shade(frame, &hit, ray, out);
+            self.shade::<R>(frame, &hit, ray, out);
             Some(())
         })
     }
@@ -162,8 +172,8 @@ impl<'s> Renderer<'s> {
         self.rays.ray(x as f32 + dx, y as f32 + dy, width, height)
     }
 
-    /// Add every model's radiance at `hit` into `out`.
-    fn shade(&self, frame: &FramePlan, hit: &WorldHit, ray: &Ray, out: &mut [Vec3]) {
+    /// Add every model's radiance at `hit` into `out`, shading in `R`.
+    fn shade<R: Scalar>(&self, frame: &FramePlan, hit: &WorldHit, ray: &Ray, out: &mut [Vec3]) {
         let shaders = &self.plan.shaders[hit.object];
         let e = -ray.dir;
         let mut n = hit.hit.normal;
@@ -183,8 +193,8 @@ impl<'s> Renderer<'s> {
                 .fresnel
                 .as_ref()
                 .map(|table| table[hit.object].as_slice());
-            let (n, l, e) = (n.into(), l.into(), e.into());
-            let geometry = Geometry::from_unit(n, l, e, &HalfVector::new(l, e));
+            let (n, l, e) = (Vector3::splat(n), Vector3::splat(l), Vector3::splat(e));
+            let geometry = Geometry::<R>::from_unit(n, l, e, &HalfVector::new(l, e));
             add_light(&geometry, shaders, fresnel, texel, radiance, out);
         }
     }
@@ -243,8 +253,8 @@ fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
 /// `fresnel[model]` where F is constant over the frame, `texel` where a
 /// roughness texture drives the shininess.
 #[inline]
-fn add_light(
-    geometry: &Geometry,
+fn add_light<R: Scalar>(
+    geometry: &Geometry<R>,
     shaders: &[Shader],
     fresnel: Option<&[f32]>,
     texel: Option<f32>,
@@ -253,11 +263,12 @@ fn add_light(
 ) {
     for (m, (out, shader)) in out.iter_mut().zip(shaders).enumerate() {
         let f = match fresnel {
-            Some(row) => row[m],
+            Some(row) => R::splat(row[m]),
             None => shader.lobe.fresnel(geometry),
         };
         let lobe = texel.map_or(shader.lobe, |t| textured_lobe(shader.lobe, t));
-        *out += radiance * Vec3::from(reflected(geometry, shader, lobe, f));
+        let v = reflected(geometry, shader, lobe, f);
+        *out += radiance * Vec3::new(v.x.to_f32(), v.y.to_f32(), v.z.to_f32());
     }
 }
 

@@ -2,16 +2,14 @@
 //!
 //! A reference is rendered first: [`REFERENCE_SAMPLES`] stratified samples
 //! per pixel of the scene's Torrance-Sparrow model in its most accurate form
-//! (D3, exact Fresnel). Then each cheaper [`Configuration`] is rendered
+//! (D3, exact Fresnel, shaded in f64 with F per pixel). Then each cheaper [`Configuration`] is rendered
 //! `runs` times (the median time is kept) and its tone-mapped 8-bit image,
 //! what a PNG frame would hold, is compared with the reference's by PSNR,
 //! maximum absolute error and mean ꟻLIP ([`metrics`]). The speed-up is
 //! relative to the default configuration: one sample, D3, exact Fresnel,
-//! the kernel [`SequencePlan::new`] chooses.
-//!
-//! Shading is f32 throughout: an f64 path would need the brdf functions
-//! generic over the float type, which they are not (yet), so f32 against
-//! f64 is not among the configurations.
+//! the kernel [`SequencePlan::new`] chooses, shading in f32. Among the
+//! options is the same frame shaded in f64 ([`Kernel::GeneralF64`]), which
+//! measures what f32 shading costs in accuracy.
 
 pub mod metrics;
 pub mod plot;
@@ -41,8 +39,19 @@ pub struct Configuration {
     pub samples: u32,
     /// The model with its distribution and Fresnel term.
     pub spec: ModelSpec,
-    /// Force the general kernel even where a specialised one applies.
-    pub general: bool,
+    /// The kernel: the plan's choice, or one forced.
+    pub kernel: KernelChoice,
+}
+
+/// Which kernel a [`Configuration`] renders with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KernelChoice {
+    /// What [`SequencePlan::new`] chooses for the scene.
+    Planned,
+    /// The general kernel, even where a specialised one applies.
+    General,
+    /// The general kernel shading in f64.
+    GeneralF64,
 }
 
 /// One configuration as measured.
@@ -82,11 +91,11 @@ pub struct Tradeoff {
 /// all of Torrance-Sparrow: the only model with a choice of D and F.
 pub fn configurations() -> Vec<Configuration> {
     let exact = ModelSpec::new(ModelKind::TorranceSparrow);
-    let with = |name: &str, samples, spec, general| Configuration {
+    let with = |name: &str, samples, spec, kernel| Configuration {
         name: name.to_string(),
         samples,
         spec,
-        general,
+        kernel,
     };
     let distribution = |distribution| ModelSpec {
         distribution,
@@ -96,15 +105,17 @@ pub fn configurations() -> Vec<Configuration> {
         fresnel: FresnelKind::Schlick,
         ..exact
     };
+    use KernelChoice::{General, GeneralF64, Planned};
     vec![
-        with("reference", REFERENCE_SAMPLES, exact, false),
-        with("default (1 spp)", 1, exact, false),
-        with("4 spp", 4, exact, false),
-        with("16 spp", 16, exact, false),
-        with("Schlick F", 1, schlick, false),
-        with("D1", 1, distribution(Distribution::D1), false),
-        with("D2", 1, distribution(Distribution::D2), false),
-        with("general kernel", 1, exact, true),
+        with("reference", REFERENCE_SAMPLES, exact, GeneralF64),
+        with("default (1 spp)", 1, exact, Planned),
+        with("4 spp", 4, exact, Planned),
+        with("16 spp", 16, exact, Planned),
+        with("Schlick F", 1, schlick, Planned),
+        with("D1", 1, distribution(Distribution::D1), Planned),
+        with("D2", 1, distribution(Distribution::D2), Planned),
+        with("general kernel", 1, exact, General),
+        with("f64 shading", 1, exact, GeneralF64),
     ]
 }
 
@@ -170,10 +181,10 @@ fn render(
         models: vec![configuration.spec],
         ..scene.clone()
     };
-    let plan = if configuration.general {
-        SequencePlan::general(&scene)
-    } else {
-        SequencePlan::new(&scene)
+    let plan = match configuration.kernel {
+        KernelChoice::Planned => SequencePlan::new(&scene),
+        KernelChoice::General => SequencePlan::general(&scene),
+        KernelChoice::GeneralF64 => SequencePlan::general_f64(&scene),
     }
     .map_err(|source| Error::Parameter {
         context: scene.name.clone(),
@@ -263,6 +274,12 @@ mod tests {
             (all[1].samples, all[1].spec),
             (1, ModelSpec::new(ModelKind::TorranceSparrow))
         );
-        assert!(all.iter().filter(|c| c.general).count() == 1);
+        let forced = |k| all.iter().filter(|c| c.kernel == k).count();
+        assert_eq!(forced(KernelChoice::General), 1);
+        assert_eq!(
+            forced(KernelChoice::GeneralF64),
+            2,
+            "the reference and the f64 row"
+        );
     }
 }

@@ -9,6 +9,7 @@ use std::fmt::Write;
 fn kernel_name(kernel: Kernel) -> &'static str {
     match kernel {
         Kernel::General => "general",
+        Kernel::GeneralF64 => "general-f64",
         Kernel::OrthographicSphere { .. } => "orthographic-sphere",
     }
 }
