@@ -40,11 +40,13 @@ pub enum Error {
     },
     /// A render stopped by Ctrl-C or SIGTERM before all its frames.
     #[error(
-        "interrupted: {done} frames written to {}; frames {left} were not rendered. \
-         Run the same command with --resume to finish the sequence",
+        "interrupted by {signal}: {done} frames written to {}; frames {left} were not \
+         rendered. Run the same command with --resume to finish the sequence",
         dir.display()
     )]
     Interrupted {
+        /// The signal that stopped it.
+        signal: crate::sequence::interrupt::Stop,
         /// The output directory.
         dir: PathBuf,
         /// Frames written before the stop.
@@ -67,12 +69,13 @@ pub enum Error {
 
 impl Error {
     /// 2 for bad input (the user's to fix), 3 for an incomplete sequence
-    /// (`hilight verify`), 130 for an interrupted render, 1 for anything else.
+    /// (`hilight verify`), 128 + the signal for an interrupted render (130
+    /// for SIGINT, 143 for SIGTERM), 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Timeline(_) | Error::Parameter { .. } | Error::Input(_) => 2,
             Error::Incomplete(_) => 3,
-            Error::Interrupted { .. } => crate::sequence::interrupt::EXIT_INTERRUPTED,
+            Error::Interrupted { signal, .. } => signal.exit_code(),
             _ => 1,
         }
     }

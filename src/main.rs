@@ -1,7 +1,7 @@
 //! The `hilight` binary: parses the command line, runs the subcommand from
 //! the library and prints its result; errors go to stderr as `error: ...`
 //! with their causes, and set the exit code (0 ok, 2 bad input, 3 incomplete
-//! sequence, 130 interrupted, 1 other).
+//! sequence, 130 interrupted by SIGINT and 143 by SIGTERM, 1 other).
 
 use clap::Parser;
 use hilight::cli::{

@@ -4,12 +4,11 @@
 //! shards run as separate processes give the same bytes as one run; bad
 //! directories and files get one clear message and the documented exit code.
 
-use hilight::scene;
-use hilight::verify::{Problem, verify};
-use std::collections::BTreeMap;
+mod common;
+
+use common::*;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Stdio;
 
 const FRAMES: u32 = 30;
 
@@ -28,54 +27,12 @@ fn timeline(dir: &Path) -> PathBuf {
     path
 }
 
-fn hilight(args: &[&str]) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_hilight"));
-    command.args(args).stdin(Stdio::null());
-    command
-}
-
-fn run(args: &[&str]) -> Output {
-    hilight(args).output().unwrap()
-}
-
-fn render(timeline: &Path, out: &Path, extra: &[&str]) -> Output {
-    let mut args = vec!["render", path(timeline), "--out", path(out), "--quiet"];
-    args.extend_from_slice(extra);
-    run(&args)
-}
-
-fn path(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-/// Every frame file (EXR and PNG) under `dir`, relative path → bytes.
-fn frame_files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut files = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(folder) = stack.pop() {
-        for entry in std::fs::read_dir(&folder).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "exr" || e == "png") {
-                let relative = path.strip_prefix(dir).unwrap().to_path_buf();
-                files.insert(relative, std::fs::read(&path).unwrap());
-            }
-        }
-    }
-    files
-}
-
 /// An uninterrupted single-process render, the reference.
-fn reference(work: &Path, timeline: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+fn reference(work: &Path, timeline: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
     let out = work.join("reference");
     let output = render(timeline, &out, &[]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let files = frame_files(&out);
+    let files = output_files(&out);
     assert_eq!(
         files.len(),
         FRAMES as usize * 5,
@@ -84,73 +41,30 @@ fn reference(work: &Path, timeline: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     files
 }
 
-/// Wait until `dir/exr` holds at least `count` finished frames.
-fn wait_for_frames(child: &mut Child, dir: &Path, count: usize) {
-    let start = Instant::now();
-    loop {
-        let done = std::fs::read_dir(dir.join("exr"))
-            .map(|entries| {
-                let names = entries.filter_map(|e| e.ok()?.file_name().into_string().ok());
-                names
-                    .filter(|n| n.ends_with(".exr") && !n.starts_with('.'))
-                    .count()
-            })
-            .unwrap_or(0);
-        if done >= count {
-            return;
-        }
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the render ended before the signal"
-        );
-        assert!(
-            start.elapsed() < Duration::from_secs(30),
-            "no frame appeared"
-        );
-        std::thread::sleep(Duration::from_millis(2));
-    }
-}
-
-/// Every file under a final name decodes in full, and some frames are missing.
-fn assert_only_complete_files(timeline: &Path, dir: &Path) {
-    let scene = scene::load(timeline).unwrap();
-    let hash = hilight::sequence::resume::timeline_hash(&scene);
-    let report = verify(dir, &scene, &hash);
-    for (file, problem) in &report.problems {
-        assert_eq!(problem, &Problem::Missing, "{}", file.display());
-    }
-    assert!(
-        !report.problems.is_empty(),
-        "the render was not interrupted"
-    );
-}
-
-fn interrupt_then_resume(signal: &str) {
+fn interrupt_then_resume(signal_name: &str) {
     let work = tempfile::tempdir().unwrap();
     let timeline = timeline(work.path());
     let expected = reference(work.path(), &timeline);
-    let out = work.path().join(signal);
+    let out = work.path().join(signal_name);
     let mut child = hilight(&["render", path(&timeline), "--out", path(&out), "--quiet"])
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    wait_for_frames(&mut child, &out, 3);
-    let status = Command::new("kill")
-        .args([&format!("-{signal}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    wait_for_files(&mut child, &out.join("exr"), 3);
+    signal(&child, signal_name);
     let output = child.wait_with_output().unwrap();
-    if signal == "INT" {
-        assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
+    if let Some(code) = exit_code(signal_name) {
+        assert_eq!(output.status.code(), Some(code), "{}", stderr(&output));
         let message = stderr(&output);
-        assert!(message.contains("--resume"), "{message}");
-        let manifest: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
-        let listed = manifest["frames"].as_array().unwrap().len();
         assert!(
-            listed >= 3 && listed < FRAMES as usize,
-            "{listed} frames listed"
+            message.contains("--resume") && message.contains(&format!("SIG{signal_name}")),
+            "{message}"
+        );
+        let (listed, _) = manifest_frames(&out.join("manifest.json"));
+        assert!(
+            listed.len() >= 3 && listed.len() < FRAMES as usize,
+            "{} frames listed",
+            listed.len()
         );
     } else {
         assert_eq!(output.status.code(), None, "killed by a signal");
@@ -160,27 +74,28 @@ fn interrupt_then_resume(signal: &str) {
     assert_only_complete_files(&timeline, &out);
     let resumed = render(&timeline, &out, &["--resume"]);
     assert!(resumed.status.success(), "{}", stderr(&resumed));
-    let files = frame_files(&out);
-    assert_eq!(files.len(), expected.len());
-    for (name, bytes) in &expected {
-        assert!(&files[name] == bytes, "{} differs", name.display());
-    }
+    assert_same_files(&output_files(&out), &expected);
     assert_verified(&out);
 }
 
-/// `hilight verify` finds the sequence in `out` complete.
-fn assert_verified(out: &Path) {
-    let check = run(&["verify", path(out)]);
-    assert!(
-        check.status.success(),
-        "{}",
-        String::from_utf8_lossy(&check.stdout)
-    );
+/// The exit code the shell gives a command that a caught `signal` stopped
+/// (128 + its number), None for SIGKILL, which cannot be caught.
+fn exit_code(signal: &str) -> Option<i32> {
+    match signal {
+        "INT" => Some(130),
+        "TERM" => Some(143),
+        _ => None,
+    }
 }
 
 #[test]
 fn sigint_then_resume_gives_the_uninterrupted_bytes() {
     interrupt_then_resume("INT");
+}
+
+#[test]
+fn sigterm_then_resume_gives_the_uninterrupted_bytes() {
+    interrupt_then_resume("TERM");
 }
 
 #[test]
@@ -194,39 +109,14 @@ fn three_shard_processes_give_one_run_s_bytes() {
     let timeline = timeline(work.path());
     let expected = reference(work.path(), &timeline);
     let out = work.path().join("shards");
-    let children: Vec<Child> = ["1/3", "2/3", "3/3"]
-        .iter()
-        .map(|shard| {
-            let args = [
-                "render",
-                path(&timeline),
-                "--out",
-                path(&out),
-                "--quiet",
-                "--shard",
-                shard,
-            ];
-            hilight(&args).stderr(Stdio::piped()).spawn().unwrap()
-        })
-        .collect();
-    for child in children {
-        let output = child.wait_with_output().unwrap();
-        assert!(output.status.success(), "{}", stderr(&output));
-    }
+    render_shards(&timeline, &out, 3);
     for k in 1..=3 {
         assert!(out.join(format!("manifest.shard-{k}-of-3.json")).is_file());
     }
-    assert!(
-        frame_files(&out) == expected,
-        "the shards' union differs from one run"
-    );
+    assert_same_files(&output_files(&out), &expected);
     let merged = run(&["manifest", "merge", path(&out)]);
     assert!(merged.status.success(), "{}", stderr(&merged));
-    let manifest: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
-    let frames: Vec<u64> = (manifest["frames"].as_array().unwrap().iter())
-        .map(|f| f["frame"].as_u64().unwrap())
-        .collect();
+    let (frames, _) = manifest_frames(&out.join("manifest.json"));
     assert_eq!(frames, (1..=u64::from(FRAMES)).collect::<Vec<_>>());
     let check = run(&["verify", path(&out), "--timeline", path(&timeline)]);
     assert!(

@@ -4,29 +4,113 @@
 //! the process at once. Either way no file is left half-written under its
 //! final name (see [`crate::output::write_atomically`]); a temporary file
 //! left by the second is removed by the next render of that frame.
+//!
+//! The exit code follows the shell's convention, 128 + the signal's number:
+//! 130 for SIGINT, 143 for SIGTERM (what a batch system that sent SIGTERM
+//! expects to see, and can tell apart from a user's Ctrl-C).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::fmt;
+use std::sync::atomic::{AtomicI32, Ordering};
 
-/// The exit code of an interrupted command (128 + SIGINT, the shell's
-/// convention).
-pub const EXIT_INTERRUPTED: u8 = 130;
-
-static REQUESTED: AtomicBool = AtomicBool::new(false);
-
-/// Route SIGINT and SIGTERM (Ctrl-C and `kill`; Ctrl-Break on Windows) to
-/// [`requested`]. The binary calls it once; the library never does, so
-/// that programs embedding it keep their own handlers.
-pub fn install() -> Result<(), ctrlc::Error> {
-    ctrlc::set_handler(|| {
-        if REQUESTED.swap(true, Ordering::SeqCst) {
-            // The second signal: the user does not want to wait.
-            std::process::exit(i32::from(EXIT_INTERRUPTED));
-        }
-        eprintln!("\ninterrupted: finishing the frames in flight (interrupt again to quit now)");
-    })
+/// The signal that asked the render to stop.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Stop {
+    /// SIGINT: Ctrl-C (on Windows also Ctrl-Break).
+    #[default]
+    Interrupt,
+    /// SIGTERM: `kill`, or a batch system cancelling, preempting or timing
+    /// out the job.
+    Terminate,
 }
 
-/// Whether a stop was asked for.
-pub fn requested() -> bool {
-    REQUESTED.load(Ordering::SeqCst)
+impl Stop {
+    /// The signal's number on POSIX systems.
+    pub fn signal(self) -> i32 {
+        match self {
+            Stop::Interrupt => 2,
+            Stop::Terminate => 15,
+        }
+    }
+
+    /// The exit code of a command it stopped: 128 + the signal's number.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Stop::Interrupt => 130,
+            Stop::Terminate => 143,
+        }
+    }
+
+    fn from_signal(signal: i32) -> Option<Stop> {
+        [Stop::Interrupt, Stop::Terminate]
+            .into_iter()
+            .find(|stop| stop.signal() == signal)
+    }
+}
+
+impl fmt::Display for Stop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Stop::Interrupt => "SIGINT",
+            Stop::Terminate => "SIGTERM",
+        })
+    }
+}
+
+/// The first signal received (its number), 0 before any.
+static RECEIVED: AtomicI32 = AtomicI32::new(0);
+
+/// Route SIGINT and SIGTERM (Ctrl-C and `kill`; Ctrl-C and Ctrl-Break on
+/// Windows) to [`requested`]. The binary calls it once; the library never
+/// does, so that programs embedding it keep their own handlers.
+#[cfg(unix)]
+pub fn install() -> std::io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    // The handler only wakes this thread, which may then print and exit.
+    std::thread::Builder::new()
+        .name("signals".into())
+        .spawn(move || {
+            for signal in signals.forever() {
+                receive(Stop::from_signal(signal).unwrap_or_default());
+            }
+        })?;
+    Ok(())
+}
+
+/// Route Ctrl-C and Ctrl-Break to [`requested`] (as [`Stop::Interrupt`]).
+/// The binary calls it once; the library never does, so that programs
+/// embedding it keep their own handlers.
+#[cfg(not(unix))]
+pub fn install() -> std::io::Result<()> {
+    ctrlc::set_handler(|| receive(Stop::Interrupt)).map_err(std::io::Error::other)
+}
+
+/// The first signal is recorded and announced; a second ends the process.
+fn receive(stop: Stop) {
+    let first = RECEIVED.compare_exchange(0, stop.signal(), Ordering::SeqCst, Ordering::SeqCst);
+    if first.is_err() {
+        // The second signal: the user does not want to wait.
+        std::process::exit(i32::from(stop.exit_code()));
+    }
+    eprintln!("\n{stop}: finishing the frames in flight (interrupt again to quit now)");
+}
+
+/// The signal that asked the render to stop, if one did.
+pub fn requested() -> Option<Stop> {
+    Stop::from_signal(RECEIVED.load(Ordering::SeqCst))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exit_codes_are_128_plus_the_signal() {
+        for stop in [Stop::Interrupt, Stop::Terminate] {
+            assert_eq!(i32::from(stop.exit_code()), 128 + stop.signal());
+            assert_eq!(Stop::from_signal(stop.signal()), Some(stop));
+        }
+        assert_eq!(Stop::from_signal(0), None);
+        assert_eq!(Stop::Terminate.to_string(), "SIGTERM");
+    }
 }

@@ -6,6 +6,7 @@ pub mod frames;
 pub mod interrupt;
 mod metadata;
 pub mod resume;
+mod run;
 pub mod shard;
 
 use crate::compare::ComparePlan;
@@ -17,10 +18,8 @@ use crate::scene::Scene;
 use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::FrameRecord;
-use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// How to render a sequence (what the command line can change).
@@ -117,50 +116,23 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         layout: &layout,
         hash: &hash,
     };
-    let progress = progress_bar(todo.len() as u64, options.quiet);
-    let failed = AtomicBool::new(false);
-    let results: Vec<Option<Result<FrameRecord>>> = todo
-        .par_iter()
-        .map_init(
-            || renderer.framebuffers(),
-            |film, &frame| {
-                if interrupt::requested() || failed.load(Ordering::SeqCst) {
-                    return None;
-                }
-                let record = render_frame(&context, frame, film);
-                failed.fetch_or(record.is_err(), Ordering::SeqCst);
-                progress.inc(1);
-                Some(record)
-            },
-        )
-        .collect();
-    progress.finish_and_clear();
+    let mut ran = run::run_frames(
+        &todo,
+        options.quiet,
+        || renderer.framebuffers(),
+        |film, frame| render_frame(&context, frame, film),
+    );
     let wall = start.elapsed();
-    let not_started: Vec<u32> = (todo.iter().zip(&results))
-        .filter_map(|(f, r)| r.is_none().then_some(*f))
-        .collect();
-    let (records, errors): (Vec<_>, Vec<_>) =
-        results.into_iter().flatten().partition(Result::is_ok);
-    let records: Vec<FrameRecord> = records.into_iter().filter_map(Result::ok).collect();
-    let kept = kept_records(&context, &survey, &records);
-    let all: Vec<FrameRecord> = records.iter().chain(&kept).cloned().collect();
+    let kept = kept_records(&context, &survey, &ran.done);
+    let all: Vec<FrameRecord> = ran.done.iter().chain(&kept).cloned().collect();
     let info = ManifestInfo {
         hash: &hash,
         shard: options.shard,
         path: &manifest,
     };
     let written = write_manifest(scene, renderer.plan(), &info, &all, wall);
-    if let Some(Err(error)) = errors.into_iter().next() {
-        return Err(error);
-    }
-    written?;
-    if !not_started.is_empty() {
-        return Err(Error::Interrupted {
-            dir,
-            done: records.len(),
-            left: frames::FrameRanges::covering(&not_started),
-        });
-    }
+    ran.outcome(&dir, written)?;
+    let records = ran.done;
     let shaded =
         records.len() as f64 * f64::from(scene.width * scene.height) * scene.models.len() as f64;
     Ok(RenderSummary {

@@ -1,0 +1,85 @@
+//! Running a render's frames in parallel until all are done, one fails, or
+//! a signal asks to stop ([`interrupt`]): after the first failure or the
+//! signal no new frame is started, and the frames in flight are finished.
+
+use super::{frames::FrameRanges, interrupt, progress_bar};
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// What running the frames left.
+pub(super) struct Ran<T> {
+    /// What each frame done returned, in the order of the frames given.
+    pub done: Vec<T>,
+    /// The first failure.
+    pub error: Option<Error>,
+    /// The frames never started (after a failure or a signal).
+    pub not_started: Vec<u32>,
+}
+
+/// Run `work(state, frame)` for every frame of `todo` on the rayon pool,
+/// each worker with its own `state` from `init` (its framebuffers), with a
+/// progress bar unless `quiet`.
+pub(super) fn run_frames<S, T: Send>(
+    todo: &[u32],
+    quiet: bool,
+    init: impl Fn() -> S + Send + Sync,
+    work: impl Fn(&mut S, u32) -> Result<T> + Send + Sync,
+) -> Ran<T> {
+    let progress = progress_bar(todo.len() as u64, quiet);
+    let failed = AtomicBool::new(false);
+    let results: Vec<Option<Result<T>>> = todo
+        .par_iter()
+        .map_init(init, |state, &frame| {
+            if interrupt::requested().is_some() || failed.load(Ordering::SeqCst) {
+                return None;
+            }
+            let result = work(state, frame);
+            failed.fetch_or(result.is_err(), Ordering::SeqCst);
+            progress.inc(1);
+            Some(result)
+        })
+        .collect();
+    progress.finish_and_clear();
+    let not_started = (todo.iter().zip(&results))
+        .filter_map(|(frame, result)| result.is_none().then_some(*frame))
+        .collect();
+    let mut ran = Ran {
+        done: Vec::new(),
+        error: None,
+        not_started,
+    };
+    for result in results.into_iter().flatten() {
+        match result {
+            Ok(value) => ran.done.push(value),
+            Err(error) => {
+                ran.error.get_or_insert(error);
+            }
+        }
+    }
+    ran
+}
+
+impl<T> Ran<T> {
+    /// The render's outcome once its manifests were written (`manifests`
+    /// says how that went): the first frame's failure, else the manifests',
+    /// else [`Error::Interrupted`] if frames were not started, else Ok. A
+    /// failed frame's error comes first: a full disk, say, fails the frame
+    /// and then the manifest, and the frame's file is the one to name.
+    pub fn outcome(&mut self, dir: &Path, manifests: Result<()>) -> Result<()> {
+        if let Some(error) = self.error.take() {
+            return Err(error);
+        }
+        manifests?;
+        if self.not_started.is_empty() {
+            return Ok(());
+        }
+        Err(Error::Interrupted {
+            signal: interrupt::requested().unwrap_or_default(),
+            dir: dir.to_path_buf(),
+            done: self.done.len(),
+            left: FrameRanges::covering(&self.not_started),
+        })
+    }
+}
