@@ -176,8 +176,9 @@ pub enum Command {
     Check(CheckArgs),
     /// Measure the trace+shade core on a timeline, output off.
     Bench(BenchArgs),
-    /// Make a comparison timeline's movies again from the frames on disk
-    /// (the timeline is read from OUT_DIR/manifest.json).
+    /// Make a comparison timeline's movies and contact sheet again from the
+    /// frames on disk (the timeline is read from OUT_DIR/manifest.json, or
+    /// a shard's manifest); lists the frames to render if some are missing.
     Movie(MovieArgs),
     /// Measure speed against accuracy on one frame: a 256-sample reference,
     /// then fewer samples, Schlick's F, D1 and D2, and the general kernel,

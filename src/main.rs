@@ -220,18 +220,20 @@ fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
 
 fn run_merge(dir: &Path) -> anyhow::Result<()> {
     let report = shard::merge_manifests(dir)?;
-    println!(
-        "{} manifests → {} ({} frames)",
-        report.inputs,
-        report.path.display(),
-        report.frames
-    );
+    for merged in std::iter::once(&report).chain(&report.variants) {
+        println!(
+            "{} manifests → {} ({} frames)",
+            merged.inputs,
+            merged.path.display(),
+            merged.frames
+        );
+    }
     Ok(())
 }
 
 fn run_movie(args: &MovieArgs) -> anyhow::Result<()> {
     let (scene, _) = hilight::verify::recorded_timeline(&args.dir)?;
-    for movie in hilight::sequence::compare::remake_movies(&scene, &args.dir)? {
+    for movie in hilight::sequence::finish::remake_movies(&scene, &args.dir)? {
         println!("wrote {}", movie.display());
     }
     Ok(())

@@ -6,13 +6,23 @@
 //! `--frames` list to render again.
 //!
 //! A PNG carries no hash; it is checked for being readable and of the right
-//! size (its frame's EXR, when the timeline writes one, carries the hash).
+//! size, and for being vouched for: by its frame's EXR, when the timeline
+//! writes one, else by a manifest of the timeline listing its frame (the
+//! rule `--resume` follows too).
+//!
+//! A comparison timeline's directory is checked part by part: every
+//! variant's sequence in `variants/SLUG/` against the variant's own hash,
+//! and the grid frames `png/compare/NAME.####.png` (of the grid's size,
+//! listed by a manifest of the comparison timeline); frames of any other
+//! folder under `variants/` are extra.
 
+use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
 use crate::output::{self, layout::Layout};
 use crate::scene::{self, Scene};
 use crate::sequence::frames::FrameRanges;
-use crate::sequence::resume::{frame_files, timeline_hash};
+use crate::sequence::parts::{Part, parts, variant_folders};
+use crate::sequence::resume::{frame_files, listed_frames, timeline_hash};
 use crate::sequence::shard::{read_manifest, shard_manifests};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -28,6 +38,10 @@ pub enum Problem {
     Damaged(String),
     /// Made from another timeline (or another version of hilight).
     Stale,
+    /// A PNG of a frame that no EXR or manifest of the timeline vouches for
+    /// (a PNG carries no hash): made by a render killed before it wrote its
+    /// manifest, or by another timeline.
+    Unrecorded,
 }
 
 /// The result of a verification.
@@ -78,6 +92,11 @@ impl fmt::Display for Report {
                     "stale: {}: made from another timeline (not {short})",
                     path.display()
                 )?,
+                Problem::Unrecorded => writeln!(
+                    f,
+                    "unrecorded: {}: no manifest of timeline {short} lists its frame",
+                    path.display()
+                )?,
             }
         }
         more(f, self.problems.len())?;
@@ -125,55 +144,131 @@ pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
     Ok((scene, hash))
 }
 
-/// Verify the sequence of `scene` (frames carrying `hash`) in `dir`.
+/// Verify the sequence of `scene` (frames carrying `hash`) in `dir`: for a
+/// comparison timeline (variants or a grid) every variant's sequence,
+/// each carrying its own hash, and the grid frames (see
+/// [`crate::sequence::parts`]).
 pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
-    let labels: Vec<String> = scene.models.iter().map(|m| m.label()).collect();
     let layout = Layout::new(dir, &scene.name, scene.frames);
-    let expected: Vec<(u32, PathBuf)> = (1..=scene.frames)
-        .flat_map(|frame| {
-            let files = frame_files(scene, &labels, &layout, frame);
-            files.into_iter().map(move |file| (frame, file))
-        })
+    // Without variants, the one part is the timeline's own sequence in `dir`.
+    let mut expected: Vec<Expected> = (parts(scene, dir).iter())
+        .flat_map(sequence_files)
         .collect();
-    let size = (scene.width as usize, scene.height as usize);
-    let channels = labels.len() * 4;
+    let mut folders = vec![dir.to_path_buf()];
+    if let Some(grid) = ComparePlan::new(scene) {
+        expected.extend(grid_files(scene, &grid, &layout, hash));
+        // Every variant folder, this timeline's or not: frames of a variant
+        // no longer in the timeline are extra.
+        folders.extend(variant_folders(dir));
+    }
     let mut problems: Vec<(u32, PathBuf, Problem)> = expected
         .par_iter()
-        .filter_map(|(frame, path)| {
-            check(path, size, channels, hash).map(|problem| (*frame, path.clone(), problem))
-        })
+        .filter_map(|e| check(e).map(|problem| (e.frame, e.path.clone(), problem)))
         .collect();
     problems.sort_by(|a, b| a.1.cmp(&b.1));
     let rerender: Vec<u32> = problems.iter().map(|(frame, _, _)| *frame).collect();
     let files_per_frame = expected.len() / scene.frames.max(1) as usize;
-    let expected: BTreeSet<PathBuf> = expected.into_iter().map(|(_, path)| path).collect();
+    let expected: BTreeSet<PathBuf> = expected.into_iter().map(|e| e.path).collect();
     Report {
         dir: dir.to_path_buf(),
         frames: scene.frames,
         files_per_frame,
         hash: hash.to_owned(),
         problems: problems.into_iter().map(|(_, p, why)| (p, why)).collect(),
-        extra: extra_files(dir, &expected),
+        extra: extra_files(&folders, &expected),
         rerender: FrameRanges::covering(&rerender),
     }
 }
 
-/// The problem with the file at `path`, if any.
-fn check(path: &Path, size: (usize, usize), channels: usize, hash: &str) -> Option<Problem> {
+/// One file a complete sequence has, and what it must be.
+struct Expected {
+    frame: u32,
+    path: PathBuf,
+    size: (usize, usize),
+    kind: Kind,
+}
+
+enum Kind {
+    /// An EXR with this many channels, carrying this timeline hash.
+    Exr { channels: usize, hash: String },
+    /// A PNG; `recorded` when its timeline is known: its frame's EXR carries
+    /// the hash, or a manifest of the timeline lists the frame.
+    Png { recorded: bool },
+}
+
+/// The files of every frame of `part`'s sequence.
+fn sequence_files(part: &Part<'_>) -> Vec<Expected> {
+    let (scene, layout) = (part.scene, &part.layout);
+    let listed = listed(layout.dir(), &part.hash);
+    let size = (scene.width as usize, scene.height as usize);
+    let channels = part.labels.len() * 4;
+    (1..=scene.frames)
+        .flat_map(|frame| {
+            let recorded = scene.output.exr.is_some() || listed.contains(&frame);
+            let files = frame_files(scene, &part.labels, layout, frame);
+            files.into_iter().map(move |path| {
+                let kind = match path.extension().is_some_and(|e| e == "exr") {
+                    true => Kind::Exr {
+                        channels,
+                        hash: part.hash.clone(),
+                    },
+                    false => Kind::Png { recorded },
+                };
+                Expected {
+                    frame,
+                    path,
+                    size,
+                    kind,
+                }
+            })
+        })
+        .collect()
+}
+
+/// The grid frames of the comparison timeline `scene` (hash `hash`) in
+/// `top`: of the grid's size, and listed by a manifest of the timeline.
+fn grid_files(scene: &Scene, grid: &ComparePlan, top: &Layout, hash: &str) -> Vec<Expected> {
+    let listed = listed(top.dir(), hash);
+    let (width, height) = grid.layout(scene.width, scene.height).size();
+    (1..=scene.frames)
+        .map(|frame| Expected {
+            frame,
+            path: top.compare_png(frame),
+            size: (width as usize, height as usize),
+            kind: Kind::Png {
+                recorded: listed.contains(&frame),
+            },
+        })
+        .collect()
+}
+
+/// The frames that manifests of timeline `hash` in `dir` list.
+fn listed(dir: &Path, hash: &str) -> BTreeSet<u32> {
+    // With `force`, another timeline's manifest is passed over, not an error.
+    listed_frames(dir, hash, true)
+        .map(|entries| entries.into_keys().collect())
+        .unwrap_or_default()
+}
+
+/// The problem with the expected file, if any.
+fn check(expected: &Expected) -> Option<Problem> {
+    let (path, size) = (&expected.path, expected.size);
     if !path.is_file() {
         return Some(Problem::Missing);
     }
-    let is_exr = path.extension().is_some_and(|e| e == "exr");
-    if !is_exr {
-        return match output::png::read_size(path) {
-            Err(error) => Some(Problem::Damaged(error.to_string())),
-            Ok((w, h)) if (w as usize, h as usize) != size => Some(Problem::Damaged(format!(
-                "{w}×{h}, not {}×{}",
-                size.0, size.1
-            ))),
-            Ok(_) => None,
-        };
-    }
+    let (channels, hash) = match &expected.kind {
+        Kind::Png { recorded } => {
+            return match output::png::read_size(path) {
+                Err(error) => Some(Problem::Damaged(error.to_string())),
+                Ok((w, h)) if (w as usize, h as usize) != size => Some(Problem::Damaged(format!(
+                    "{w}×{h}, not {}×{}",
+                    size.0, size.1
+                ))),
+                Ok(_) => (!recorded).then_some(Problem::Unrecorded),
+            };
+        }
+        Kind::Exr { channels, hash } => (*channels, hash),
+    };
     let contents = match output::exr::read_whole(path, "hilight") {
         Err(error) => return Some(Problem::Damaged(error.to_string())),
         Ok(contents) => contents,
@@ -189,23 +284,24 @@ fn check(path: &Path, size: (usize, usize), channels: usize, hash: &str) -> Opti
     let found = (contents.attribute.as_deref())
         .and_then(|text| serde_json::from_str::<serde_json::Value>(text).ok())
         .and_then(|value| value["timeline_hash"].as_str().map(str::to_owned));
-    (found.as_deref() != Some(hash)).then_some(Problem::Stale)
+    (found.as_deref() != Some(hash.as_str())).then_some(Problem::Stale)
 }
 
-/// Files in `dir/exr` and `dir/png/*` that are not `expected`.
-fn extra_files(dir: &Path, expected: &BTreeSet<PathBuf>) -> Vec<PathBuf> {
+/// Files in `DIR/exr` and `DIR/png/*` of each folder that are not `expected`.
+fn extra_files(folders: &[PathBuf], expected: &BTreeSet<PathBuf>) -> Vec<PathBuf> {
     let list = |folder: &Path| -> Vec<PathBuf> {
         std::fs::read_dir(folder)
             .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
             .unwrap_or_default()
     };
-    let models = list(&dir.join("png"));
-    let files = list(&dir.join("exr"))
-        .into_iter()
-        .chain(models.iter().flat_map(|model| match model.is_dir() {
-            true => list(model),
-            false => vec![model.clone()],
-        }));
+    let files = folders.iter().flat_map(|dir| {
+        let models = list(&dir.join("png"));
+        let pngs = models.into_iter().flat_map(|model| match model.is_dir() {
+            true => list(&model),
+            false => vec![model],
+        });
+        list(&dir.join("exr")).into_iter().chain(pngs)
+    });
     let mut extra: Vec<PathBuf> = files.filter(|f| !expected.contains(f)).collect();
     extra.sort();
     extra

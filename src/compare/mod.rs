@@ -182,6 +182,25 @@ impl ComparePlan {
         self.draw(images, &labels, title)
     }
 
+    /// The cell images of a comparison frame made by [`ComparePlan::compose`]
+    /// from cells of `width` × `height`, cut back out of it: the same pixels
+    /// (`compose` copies them verbatim), so that the contact sheet can be
+    /// made from the frames on disk.
+    pub fn cells_of(&self, frame: &RgbImage, width: u32, height: u32) -> Vec<Vec<RgbImage>> {
+        let layout = self.layout(width, height);
+        (self.cells.iter().enumerate())
+            .map(|(r, row)| {
+                (0..row.len() as u32)
+                    .map(|c| {
+                        let cell = layout.cell(r as u32, c);
+                        imageops::crop_imm(frame, cell.x, cell.y, cell.width, cell.height)
+                            .to_image()
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
     /// The contact sheet: a row per cell of the grid (each variant and
     /// model, and each difference), a column per frame of `frames`.
     pub fn contact_sheet(&self, frames: &[(u32, Vec<Vec<RgbImage>>)], title: &str) -> RgbImage {
@@ -447,6 +466,31 @@ mod tests {
         assert_eq!(false_colour(0.0, 1.0), false_colour(-0.0, 1.0));
         assert_eq!(false_colour(f32::NAN, 1.0), false_colour(0.0, 1.0));
         assert_eq!(false_colour(5.0, 1.0), false_colour(1.0, 1.0));
+    }
+
+    #[test]
+    fn cells_cut_out_of_a_composed_frame_are_the_cells() {
+        let json = r#"{"name": "c", "frames": 1, "resolution": [7, 5],
+          "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}],
+          "lights": [{"keys": [{"frame": 1, "azimuth": 30}]}],
+          "models": ["lambert", "phong"],
+          "variants": [{"name": "a", "override": {}}, {"name": "b", "override": {}}],
+          "compare": {"difference": ["lambert", "phong"]}}"#;
+        let plan = ComparePlan::new(&crate::scene::parse(json, "c.json").unwrap()).unwrap();
+        // Every cell a different colour and pattern, so a shifted cut differs.
+        let images: Vec<Vec<RgbImage>> = (0..2u8)
+            .map(|r| {
+                (0..3u8)
+                    .map(|c| {
+                        RgbImage::from_fn(7, 5, |x, y| {
+                            Rgb([r * 100 + x as u8, c * 70 + y as u8, 9])
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let frame = plan.compose(&images, "title");
+        assert_eq!(plan.cells_of(&frame, 7, 5), images);
     }
 
     #[test]

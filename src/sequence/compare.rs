@@ -1,176 +1,134 @@
 //! Rendering a timeline with a comparison grid: every variant traced once
 //! per sample and shaded with every model (as any sequence), its own files
-//! written, then the grid of each frame, the movies and the contact sheet.
+//! written, then the grid of each frame; the movies and the contact sheet
+//! once every frame is on disk ([`super::finish`]).
+//!
+//! `--resume`, `--frames`, `--shard` and `--force` work as for any
+//! timeline, a frame being every variant's files and the grid frame (see
+//! [`super::parts`]): a frame is rendered whole or skipped whole, so that
+//! its grid is made from its variants' framebuffers as in one run. Each
+//! variant's directory gets its own manifest (a shard's own, for a shard),
+//! and so does the comparison's directory.
 
 use super::metadata::FrameRecord;
+use super::parts::{CompareSurvey, Part, parts};
+use super::shard::Shard;
 use super::{
-    FrameContext, ManifestInfo, RenderOptions, RenderSummary, frame_list, progress_bar, relative,
-    render_frame, with_path, write_manifest,
+    FrameContext, ManifestInfo, RenderOptions, RenderSummary, frame_list, kept_records,
+    manifest_path, relative, render_frame, resume, run, with_path, write_manifest,
 };
 use crate::brdf::Shader;
 use crate::compare::{CellSource, ComparePlan, frame_title, overlay_inset};
 use crate::error::{Error, Result};
 use crate::film::Framebuffers;
 use crate::inspect::{lobe, plot};
-use crate::output::layout::{COMPARE_FOLDER, Layout};
-use crate::output::movie::{self, FrameSequence, NO_FFMPEG_NOTE};
-use crate::output::{self};
+use crate::output::{self, layout::Layout};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
 use crate::trace::render::Renderer;
 use image::RgbImage;
-use rayon::prelude::*;
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-/// One row source of the grid: a variant (or the scene itself) with its
-/// renderer and file names.
-struct Track<'s> {
-    name: String,
-    slug: String,
-    scene: &'s Scene,
+/// A part with its renderer.
+struct Track<'a, 's> {
+    part: &'a Part<'s>,
     renderer: Renderer<'s>,
-    layout: Layout,
-    /// The variant's timeline hash, for its EXR headers.
-    hash: String,
 }
 
-/// What one frame of the grid left.
+impl Track<'_, '_> {
+    fn context(&self) -> FrameContext<'_> {
+        FrameContext {
+            scene: self.part.scene,
+            renderer: &self.renderer,
+            layout: &self.part.layout,
+            hash: &self.part.hash,
+        }
+    }
+}
+
+/// What every frame of one comparison render shares.
+struct Comparison<'a, 's> {
+    scene: &'s Scene,
+    grid: &'a ComparePlan,
+    tracks: &'a [Track<'a, 's>],
+    top: &'a Layout,
+}
+
+/// What one frame of the grid left: the comparison's record of it and
+/// each variant's.
 struct CompareFrame {
     top: FrameRecord,
     variants: Vec<FrameRecord>,
-    contact: Option<(u32, Vec<Vec<RgbImage>>)>,
 }
 
-/// The variants (or the scene alone) ready to render into `dir`.
-fn tracks<'s>(scene: &'s Scene, dir: &Path) -> Result<Vec<Track<'s>>> {
-    let mut list: Vec<(String, String, &Scene, PathBuf)> = scene
-        .variants
-        .iter()
-        .map(|v| {
-            let slug = v.slug();
-            let vdir = dir.join("variants").join(&slug);
-            (v.name.clone(), slug, &v.scene, vdir)
-        })
-        .collect();
-    if list.is_empty() {
-        list.push((String::new(), String::new(), scene, dir.to_path_buf()));
-    }
-    list.into_iter()
-        .map(|(name, slug, scene, vdir)| {
-            let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
-                context: if name.is_empty() {
-                    scene.name.clone()
-                } else {
-                    format!("variant \"{name}\"")
+/// The parts, ready to render.
+fn tracks<'a, 's>(parts: &'a [Part<'s>]) -> Result<Vec<Track<'a, 's>>> {
+    (parts.iter())
+        .map(|part| {
+            let plan = SequencePlan::new(part.scene).map_err(|source| Error::Parameter {
+                context: match part.name.as_str() {
+                    "" => part.scene.name.clone(),
+                    name => format!("variant \"{name}\""),
                 },
                 source,
             })?;
             Ok(Track {
-                layout: Layout::new(&vdir, &scene.name, scene.frames),
-                hash: super::resume::timeline_hash(scene),
-                renderer: Renderer::new(scene, plan),
-                name,
-                slug,
-                scene,
+                renderer: Renderer::new(part.scene, plan),
+                part,
             })
         })
         .collect()
 }
 
-/// `count` frames of `frames`, evenly spaced, first and last included.
-pub(super) fn contact_frames(frames: &[u32], count: u32) -> Vec<u32> {
-    let (n, k) = (frames.len(), count as usize);
-    match (n, k) {
-        (0, _) | (_, 0) => Vec::new(),
-        _ if k >= n => frames.to_vec(),
-        (_, 1) => vec![frames[0]],
-        _ => (0..k)
-            .map(|i| frames[(i * (n - 1) + (k - 1) / 2) / (k - 1)])
-            .collect(),
-    }
-}
-
-/// Render the variants of `scene`, their grids, movies and contact sheet.
+/// Render the variants of `scene` and their grids (the frames of
+/// `options`), write the manifests, and make the movies and the contact
+/// sheet if every frame is then on disk.
 pub(super) fn render_compare(
     scene: &Scene,
     grid: &ComparePlan,
     options: &RenderOptions,
 ) -> Result<RenderSummary> {
     let start = Instant::now();
-    let dir = options
-        .out
-        .clone()
-        .unwrap_or_else(|| scene.output.dir.clone());
+    let dir = (options.out.clone()).unwrap_or_else(|| scene.output.dir.clone());
     let top = Layout::new(&dir, &scene.name, scene.frames);
-    let tracks = tracks(scene, &dir)?;
-    let (frames, _) = frame_list(scene, options)?;
-    let contact = contact_frames(&frames, scene.compare.map_or(0, |c| c.contact_frames));
-    let progress = progress_bar(frames.len() as u64, options.quiet);
-    let results: Vec<Result<CompareFrame>> = frames
-        .par_iter()
-        .map(|&frame| {
-            let keep = contact.contains(&frame);
-            let result = compare_frame(scene, &tracks, grid, &top, frame, keep);
-            progress.inc(1);
-            result
-        })
+    let parts = parts(scene, &dir);
+    let tracks = tracks(&parts)?;
+    let (selected, scope) = frame_list(scene, options)?;
+    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
+        path: dir.clone(),
+        source,
+    })?;
+    let hash = resume::timeline_hash(scene);
+    let survey = CompareSurvey::new(&parts, &top, &hash, &scope, options.force)?;
+    let todo: Vec<u32> = (selected.iter().copied())
+        .filter(|&f| !(options.resume && survey.done(f)))
         .collect();
-    progress.finish_and_clear();
-    let wall = start.elapsed();
-    let (done, errors): (Vec<_>, Vec<_>) = results.into_iter().partition(Result::is_ok);
-    let mut done: Vec<CompareFrame> = done.into_iter().filter_map(Result::ok).collect();
-    done.sort_by_key(|f| f.top.frame);
-    if !scene.variants.is_empty() {
-        for (index, track) in tracks.iter().enumerate() {
-            let records: Vec<FrameRecord> =
-                done.iter().map(|f| f.variants[index].clone()).collect();
-            let manifest = track.layout.manifest();
-            let info = ManifestInfo {
-                hash: &track.hash,
-                shard: None,
-                path: &manifest,
-            };
-            write_manifest(track.scene, track.renderer.plan(), &info, &records, wall)?;
-        }
-    }
-    let records: Vec<FrameRecord> = done.iter().map(|f| f.top.clone()).collect();
-    let plan = tracks.first().map(|t| t.renderer.plan());
-    if let Some(plan) = plan {
-        let (hash, manifest) = (super::resume::timeline_hash(scene), top.manifest());
-        let info = ManifestInfo {
-            hash: &hash,
-            shard: None,
-            path: &manifest,
-        };
-        write_manifest(scene, plan, &info, &records, wall)?;
-    }
-    if let Some(Err(error)) = errors.into_iter().next() {
-        return Err(error);
-    }
-    // The movies cover every frame of the timeline: after a partial render
-    // (--frames) they are made only when every grid frame is on disk.
-    let all: Vec<u32> = (1..=scene.frames).collect();
-    let complete = all.iter().all(|&f| top.compare_png(f).is_file());
-    let (mut movies, note) = if complete {
-        write_movies(scene, &tracks, &top, &all)?
-    } else {
-        let note = format!(
-            "the movie needs every frame: render the rest, then `hilight movie {}`",
-            dir.display()
-        );
-        (Vec::new(), Some(note))
+    remove_leftovers(&tracks, &top, &scope, options);
+    let comparison = Comparison {
+        scene,
+        grid,
+        tracks: &tracks,
+        top: &top,
     };
-    let sheets: Vec<(u32, Vec<Vec<RgbImage>>)> =
-        done.into_iter().filter_map(|f| f.contact).collect();
-    if !sheets.is_empty() {
-        let title = format!("{}   contact sheet", scene.name);
-        let sheet = grid.contact_sheet(&sheets, &title);
-        let path = top.beside("contact", "png");
-        write_png(&path, &sheet)?;
-        movies.push(path);
-    }
+    let mut ran = run::run_frames(
+        &todo,
+        options.quiet,
+        || tracks.iter().map(|t| t.renderer.framebuffers()).collect(),
+        |films: &mut Vec<Framebuffers>, frame| comparison.frame(frame, films),
+    );
+    let wall = start.elapsed();
+    let manifests = Manifests {
+        hash: &hash,
+        shard: options.shard,
+        wall,
+    };
+    let written = comparison.write_manifests(&manifests, &survey, &ran.done);
+    ran.outcome(&dir, written)?;
+    let (movies, note) =
+        super::finish::if_complete(scene, grid, &parts, &top, &hash, options.force)?;
+    let records: Vec<&FrameRecord> = ran.done.iter().map(|f| &f.top).collect();
     let shaded = records.len() as f64
         * f64::from(scene.width * scene.height)
         * (scene.models.len() * tracks.len()) as f64;
@@ -181,101 +139,151 @@ pub(super) fn render_compare(
         wall,
         mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
         saturated: records.iter().map(|r| r.saturated).sum(),
-        skipped: 0,
+        skipped: selected.len() - todo.len(),
         movies,
         note,
     })
 }
 
-/// Make the movies of a comparison timeline again from the grid frames on
-/// disk in `dir` alone (after frames were re-rendered with `--frames`, say):
-/// every frame's `png/compare/NAME.####.png` must be there.
-pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<Vec<PathBuf>> {
-    let top = Layout::new(dir, &scene.name, scene.frames);
-    let frames: Vec<u32> = (1..=scene.frames).collect();
-    let missing: Vec<u32> = frames
-        .iter()
-        .copied()
-        .filter(|&f| !top.compare_png(f).is_file())
-        .collect();
-    if !missing.is_empty() {
-        let list = super::frames::FrameRanges::covering(&missing);
-        return Err(Error::Input(format!(
-            "{}: {} comparison frames are missing; render them with --frames {list}",
-            dir.display(),
-            missing.len()
-        )));
+/// Remove the temporary files a killed render left beside this render's
+/// frames (every variant's and the grid's) and manifests.
+fn remove_leftovers(
+    tracks: &[Track<'_, '_>],
+    top: &Layout,
+    scope: &[u32],
+    options: &RenderOptions,
+) {
+    let mut files: Vec<PathBuf> = scope.iter().map(|&f| top.compare_png(f)).collect();
+    files.push(manifest_path(top, options.shard));
+    for track in tracks {
+        let part = &track.part;
+        files.extend(
+            (scope.iter())
+                .flat_map(|&f| resume::frame_files(part.scene, &part.labels, &part.layout, f)),
+        );
+        files.push(manifest_path(&part.layout, options.shard));
     }
-    let tracks = tracks(scene, dir)?;
-    Ok(write_movies(scene, &tracks, &top, &frames)?.0)
+    resume::remove_leftovers(&files);
 }
 
-/// Render frame `frame` of every track, write its files and its grid.
-fn compare_frame(
-    scene: &Scene,
-    tracks: &[Track<'_>],
-    grid: &ComparePlan,
-    top: &Layout,
-    frame: u32,
-    keep: bool,
-) -> Result<CompareFrame> {
-    let mut films: Vec<Framebuffers> = Vec::with_capacity(tracks.len());
-    let mut variants = Vec::with_capacity(tracks.len());
-    let mut lights = Vec::with_capacity(tracks.len());
-    let mut files = Vec::new();
-    let mut by_variant = Map::new();
-    for track in tracks {
-        let context = FrameContext {
-            scene: track.scene,
-            renderer: &track.renderer,
-            layout: &track.layout,
-            hash: &track.hash,
-        };
-        let mut film = track.renderer.framebuffers();
-        let record = render_frame(&context, frame, &mut film)?;
-        let plan = track.renderer.plan().frame(track.scene, frame);
-        if let Some(light) = plan.lights.first() {
-            let (azimuth, elevation) = (light.azimuth.to_degrees(), light.elevation.to_degrees());
-            lights.push((track.name.clone(), azimuth, elevation));
+/// What the manifests of one render record besides its frames.
+struct Manifests<'a> {
+    /// The comparison timeline's hash.
+    hash: &'a str,
+    shard: Option<Shard>,
+    wall: Duration,
+}
+
+impl Comparison<'_, '_> {
+    /// Write each variant's manifest (without variants the comparison's is
+    /// the timeline's own) and the comparison's: the frames rendered now
+    /// (`done`) and the frames of the scope complete on disk before.
+    fn write_manifests(
+        &self,
+        manifests: &Manifests,
+        survey: &CompareSurvey,
+        done: &[CompareFrame],
+    ) -> Result<()> {
+        let mut kept_by_track = Vec::with_capacity(self.tracks.len());
+        for (index, (track, part_survey)) in self.tracks.iter().zip(&survey.parts).enumerate() {
+            let rendered: Vec<FrameRecord> =
+                done.iter().map(|f| f.variants[index].clone()).collect();
+            let kept = kept_records(&track.context(), part_survey, &rendered);
+            if !self.scene.variants.is_empty() {
+                let path = manifest_path(&track.part.layout, manifests.shard);
+                let info = ManifestInfo {
+                    hash: &track.part.hash,
+                    shard: manifests.shard,
+                    path: &path,
+                };
+                let all: Vec<FrameRecord> = rendered.iter().chain(&kept).cloned().collect();
+                let plan = track.renderer.plan();
+                write_manifest(track.part.scene, plan, &info, &all, manifests.wall)?;
+            }
+            kept_by_track.push(kept);
         }
-        let prefix = relative(track.layout.dir(), top.dir());
-        files.extend(record.files.iter().map(|f| match prefix.as_str() {
-            "" => f.clone(),
-            prefix => format!("{prefix}/{f}"),
-        }));
-        by_variant.insert(track.slug.clone(), record.lights.clone());
-        films.push(film);
-        variants.push(record);
+        // The frames complete before and not rendered now, whole.
+        let kept = (survey.grids.iter().copied())
+            .filter(|&f| survey.done(f) && !done.iter().any(|d| d.top.frame == f))
+            .filter_map(|frame| {
+                let variants = (kept_by_track.iter())
+                    .map(|kept| kept.iter().find(|r| r.frame == frame).cloned())
+                    .collect::<Option<Vec<_>>>()?;
+                Some(self.top_record(frame, &variants, 0.0))
+            });
+        let all: Vec<FrameRecord> = done.iter().map(|f| f.top.clone()).chain(kept).collect();
+        let Some(plan) = self.tracks.first().map(|t| t.renderer.plan()) else {
+            return Ok(());
+        };
+        let path = manifest_path(self.top, manifests.shard);
+        let info = ManifestInfo {
+            hash: manifests.hash,
+            shard: manifests.shard,
+            path: &path,
+        };
+        write_manifest(self.scene, plan, &info, &all, manifests.wall)
     }
-    let rendered = Instant::now();
-    let mut images = grid.cell_images(&films);
-    if scene.compare.as_ref().is_some_and(|c| c.lobe_inset) {
-        add_lobe_insets(tracks, grid, frame, &mut images)?;
+
+    /// The comparison's record of frame `frame`: every variant's files and
+    /// the grid's, the lights (per variant, when there are variants), the
+    /// variants' timings and `grid_ms` for the grid.
+    fn top_record(&self, frame: u32, variants: &[FrameRecord], grid_ms: f64) -> FrameRecord {
+        let mut files = Vec::new();
+        let mut by_variant = Map::new();
+        for (track, record) in self.tracks.iter().zip(variants) {
+            let prefix = relative(track.part.layout.dir(), self.top.dir());
+            files.extend(record.files.iter().map(|f| match prefix.as_str() {
+                "" => f.clone(),
+                prefix => format!("{prefix}/{f}"),
+            }));
+            by_variant.insert(track.part.slug.clone(), record.lights.clone());
+        }
+        files.push(relative(&self.top.compare_png(frame), self.top.dir()));
+        let lights = match (self.scene.variants.is_empty(), variants.first()) {
+            (true, Some(record)) => record.lights.clone(),
+            _ => Value::Object(by_variant),
+        };
+        FrameRecord {
+            frame,
+            lights,
+            files,
+            render_ms: variants.iter().map(|r| r.render_ms).sum(),
+            write_ms: variants.iter().map(|r| r.write_ms).sum::<f64>() + grid_ms,
+            saturated: variants.iter().map(|r| r.saturated).sum(),
+            resumed: variants.iter().all(|r| r.resumed),
+        }
     }
-    let title = frame_title(&scene.name, frame, scene.frames, &lights);
-    let composed = grid.compose(&images, &title);
-    let path = top.compare_png(frame);
-    write_png(&path, &composed)?;
-    files.push(relative(&path, top.dir()));
-    let lights = match (scene.variants.is_empty(), variants.first()) {
-        (true, Some(record)) => record.lights.clone(),
-        _ => Value::Object(by_variant),
-    };
-    let top_record = FrameRecord {
-        frame,
-        lights,
-        files,
-        render_ms: variants.iter().map(|r| r.render_ms).sum(),
-        write_ms: variants.iter().map(|r| r.write_ms).sum::<f64>()
-            + rendered.elapsed().as_secs_f64() * 1e3,
-        saturated: variants.iter().map(|r| r.saturated).sum(),
-        resumed: false,
-    };
-    Ok(CompareFrame {
-        top: top_record,
-        variants,
-        contact: keep.then_some((frame, images)),
-    })
+
+    /// Render frame `frame` of every track over `films`, write its files
+    /// and its grid.
+    fn frame(&self, frame: u32, films: &mut [Framebuffers]) -> Result<CompareFrame> {
+        let mut variants = Vec::with_capacity(self.tracks.len());
+        let mut lights = Vec::with_capacity(self.tracks.len());
+        for (track, film) in self.tracks.iter().zip(films.iter_mut()) {
+            let record = render_frame(&track.context(), frame, film)?;
+            let plan = track.renderer.plan().frame(track.part.scene, frame);
+            if let Some(light) = plan.lights.first() {
+                let degrees = (light.azimuth.to_degrees(), light.elevation.to_degrees());
+                lights.push((track.part.name.clone(), degrees.0, degrees.1));
+            }
+            variants.push(record);
+        }
+        let started = Instant::now();
+        let mut images = self.grid.cell_images(films);
+        if self.scene.compare.as_ref().is_some_and(|c| c.lobe_inset) {
+            add_lobe_insets(self.tracks, self.grid, frame, &mut images)?;
+        }
+        let title = frame_title(&self.scene.name, frame, self.scene.frames, &lights);
+        write_png(
+            &self.top.compare_png(frame),
+            &self.grid.compose(&images, &title),
+        )?;
+        let grid_ms = started.elapsed().as_secs_f64() * 1e3;
+        Ok(CompareFrame {
+            top: self.top_record(frame, &variants, grid_ms),
+            variants,
+        })
+    }
 }
 
 /// Lay the lobe of each row's variant over the row's first cell: the
@@ -285,7 +293,7 @@ fn compare_frame(
 /// facing the camera would be unlit by an edge-on light, whose lobe is the
 /// one the movie is for.)
 fn add_lobe_insets(
-    tracks: &[Track<'_>],
+    tracks: &[Track<'_, '_>],
     grid: &ComparePlan,
     frame: u32,
     images: &mut [Vec<RgbImage>],
@@ -299,7 +307,7 @@ fn add_lobe_insets(
         let track = &tracks[variant];
         let plan = track.renderer.plan();
         let Some(light) = plan
-            .frame(track.scene, frame)
+            .frame(track.part.scene, frame)
             .lights
             .first()
             .map(|l| l.direction)
@@ -320,13 +328,14 @@ fn add_lobe_insets(
             .collect();
         let lobe = lobe::sample_lobe(&shaders, incidence, &exits);
         let inset =
-            plot::render(&[lobe], &track.name).map_err(|e| Error::Input(format!("{e:#}")))?;
+            plot::render(&[lobe], &track.part.name).map_err(|e| Error::Input(format!("{e:#}")))?;
         overlay_inset(image, &inset);
     }
     Ok(())
 }
 
-fn write_png(path: &Path, image: &RgbImage) -> Result<()> {
+/// Write `image` as a PNG at `path`, atomically.
+pub(super) fn write_png(path: &Path, image: &RgbImage) -> Result<()> {
     output::write_atomically(path, |temporary| {
         output::png::write_rgb8(temporary, image.width(), image.height(), image.as_raw()).map_err(
             |source| Error::Image {
@@ -336,66 +345,4 @@ fn write_png(path: &Path, image: &RgbImage) -> Result<()> {
         )
     })
     .map_err(|e| with_path(e, path))
-}
-
-/// The comparison movie (and one per model and variant on request): MP4
-/// through ffmpeg, or GIF with a note when ffmpeg is not on PATH.
-fn write_movies(
-    scene: &Scene,
-    tracks: &[Track<'_>],
-    top: &Layout,
-    frames: &[u32],
-) -> Result<(Vec<PathBuf>, Option<String>)> {
-    let (Some(&first), Some(&last)) = (frames.first(), frames.last()) else {
-        return Ok((Vec::new(), None));
-    };
-    if !scene.output.movie {
-        return Ok((Vec::new(), None));
-    }
-    let ffmpeg = movie::find_program("ffmpeg");
-    let sequence = |pattern: PathBuf| FrameSequence {
-        pattern,
-        first,
-        last,
-        fps: scene.fps,
-    };
-    let mut jobs = vec![(
-        top.png_pattern(COMPARE_FOLDER),
-        top.beside("compare", "mp4"),
-    )];
-    if scene.output.movie_per_model && scene.output.png {
-        for track in tracks {
-            for label in &track.renderer.plan().labels {
-                let suffix = match track.slug.as_str() {
-                    "" => label.clone(),
-                    slug => format!("{slug}-{label}"),
-                };
-                jobs.push((track.layout.png_pattern(label), top.beside(&suffix, "mp4")));
-            }
-        }
-    }
-    let written = jobs
-        .into_iter()
-        .map(|(pattern, stem)| {
-            movie::encode(&sequence(pattern), ffmpeg.as_deref(), &stem)
-                .map_err(|source| Error::Io { path: stem, source })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok((written, ffmpeg.is_none().then(|| NO_FFMPEG_NOTE.to_owned())))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn contact_frames_are_evenly_spaced() {
-        let frames: Vec<u32> = (1..=48).collect();
-        assert_eq!(contact_frames(&frames, 6), vec![1, 10, 20, 29, 39, 48]);
-        assert_eq!(contact_frames(&frames, 2), vec![1, 48]);
-        assert_eq!(contact_frames(&frames, 1), vec![1]);
-        assert_eq!(contact_frames(&frames, 0), Vec::<u32>::new());
-        assert_eq!(contact_frames(&[3, 4], 6), vec![3, 4]);
-        assert_eq!(contact_frames(&[], 6), Vec::<u32>::new());
-    }
 }

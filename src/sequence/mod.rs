@@ -2,9 +2,11 @@
 //! progress bar, the manifest.
 
 pub mod compare;
+pub mod finish;
 pub mod frames;
 pub mod interrupt;
 mod metadata;
+pub mod parts;
 pub mod resume;
 mod run;
 pub mod shard;
@@ -66,18 +68,11 @@ pub struct RenderSummary {
 /// and write its files. Frames already written stay on disk if a later one
 /// fails or the render is interrupted ([`interrupt`]); after the first
 /// failure no new frame is started. The manifest lists every frame of this
-/// timeline complete on disk (of the shard's frames, for a shard).
+/// timeline complete on disk (of the shard's frames, for a shard). A
+/// comparison timeline (variants or a grid) is rendered by
+/// [`compare`], with the same options.
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
     if let Some(grid) = ComparePlan::new(scene) {
-        if options.resume || options.shard.is_some() {
-            // The grid needs every variant of a frame at once, and the movie
-            // every frame: neither is resumable or shardable yet.
-            return Err(Error::Input(format!(
-                "{}: --resume and --shard do not apply to a timeline with `variants` or \
-                 `compare` yet; render it whole",
-                scene.name
-            )));
-        }
         return compare::render_compare(scene, &grid, options);
     }
     let start = Instant::now();

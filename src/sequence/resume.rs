@@ -74,7 +74,7 @@ pub fn survey(
     scope: &[u32],
     force: bool,
 ) -> Result<Survey> {
-    let listed = manifest_entries(layout.dir(), hash, force)?;
+    let listed = listed_frames(layout.dir(), hash, force)?;
     let mut survey = Survey::default();
     for &frame in scope {
         let files = frame_files(scene, labels, layout, frame);
@@ -97,9 +97,10 @@ pub fn survey(
     Ok(survey)
 }
 
-/// The frames listed by the manifests in `dir` made from timeline `hash`;
-/// a manifest of another timeline is an error unless `force`.
-fn manifest_entries(dir: &Path, hash: &str, force: bool) -> Result<BTreeMap<u32, Value>> {
+/// The frames listed by the manifests in `dir` (`manifest.json` and the
+/// shards') made from timeline `hash`, with their entries; a manifest of
+/// another timeline is an error unless `force` (then it is passed over).
+pub fn listed_frames(dir: &Path, hash: &str, force: bool) -> Result<BTreeMap<u32, Value>> {
     let mut paths = super::shard::shard_manifests(dir).unwrap_or_default();
     paths.push(dir.join("manifest.json"));
     let mut entries = BTreeMap::new();

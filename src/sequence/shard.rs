@@ -137,13 +137,27 @@ pub struct MergeReport {
     pub inputs: usize,
     /// Frames listed in the merged manifest.
     pub frames: usize,
+    /// The variants' directories of a comparison timeline merged too.
+    pub variants: Vec<MergeReport>,
 }
 
 /// Join the shard manifests of `dir` (and its `manifest.json`, if made from
 /// the same timeline) into `dir/manifest.json`: every frame once, sorted;
 /// the shards' timings kept in a list. Manifests of different timelines are
-/// an error naming both files.
+/// an error naming both files. The shard manifests of a comparison
+/// timeline's variants (`dir/variants/*/`) are merged likewise, each in its
+/// own directory.
 pub fn merge_manifests(dir: &Path) -> Result<MergeReport> {
+    let mut report = merge_directory(dir)?;
+    report.variants = (super::parts::variant_folders(dir).iter())
+        .filter(|folder| shard_manifests(folder).is_ok_and(|m| !m.is_empty()))
+        .map(|folder| merge_directory(folder))
+        .collect::<Result<_>>()?;
+    Ok(report)
+}
+
+/// [`merge_manifests`] in one directory.
+fn merge_directory(dir: &Path) -> Result<MergeReport> {
     let target = dir.join("manifest.json");
     let mut inputs = shard_manifests(dir)?;
     if inputs.is_empty() {
@@ -195,6 +209,7 @@ pub fn merge_manifests(dir: &Path) -> Result<MergeReport> {
         path: target,
         inputs: manifests.len(),
         frames: frames.len(),
+        variants: Vec::new(),
     })
 }
 

@@ -130,7 +130,9 @@ pub fn assert_only_complete_files(timeline: &Path, dir: &Path) {
     let hash = hilight::sequence::resume::timeline_hash(&scene);
     let report = verify(dir, &scene, &hash);
     for (file, problem) in &report.problems {
-        assert_eq!(problem, &Problem::Missing, "{}", file.display());
+        // A grid frame written after the last manifest carries no hash.
+        let allowed = [Problem::Missing, Problem::Unrecorded];
+        assert!(allowed.contains(problem), "{}: {problem:?}", file.display());
     }
     assert!(
         !report.problems.is_empty(),

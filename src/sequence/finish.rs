@@ -1,0 +1,183 @@
+//! A comparison timeline's movies and contact sheet, made from the frames
+//! on disk alone once every frame of the timeline is complete there (see
+//! [`super::parts`]): by the render that completes the set (a whole run,
+//! a `--resume`, a `--frames` run or the last shard to finish), or
+//! afterwards by `hilight movie DIR`. Made from the files, they are the
+//! same bytes however the frames were spread over runs and shards.
+
+use super::compare::write_png;
+use super::frames::FrameRanges;
+use super::parts::{CompareSurvey, Part, parts};
+use super::resume::timeline_hash;
+use crate::compare::ComparePlan;
+use crate::error::{Error, Result};
+use crate::output::layout::{COMPARE_FOLDER, Layout};
+use crate::output::movie::{self, FrameSequence, NO_FFMPEG_NOTE};
+use crate::scene::Scene;
+use image::RgbImage;
+use std::path::{Path, PathBuf};
+
+/// The frames of the comparison timeline (`parts`, `top`, `hash`) not
+/// complete on disk.
+fn missing(parts: &[Part<'_>], top: &Layout, hash: &str, force: bool) -> Result<Vec<u32>> {
+    let all: Vec<u32> = (1..=parts.first().map_or(0, |p| p.scene.frames)).collect();
+    let survey = CompareSurvey::new(parts, top, hash, &all, force)?;
+    Ok(all.into_iter().filter(|&f| !survey.done(f)).collect())
+}
+
+/// After a render: the movies and contact sheet if every frame is complete
+/// on disk, else a note saying how they will be made.
+pub(super) fn if_complete(
+    scene: &Scene,
+    grid: &ComparePlan,
+    parts: &[Part<'_>],
+    top: &Layout,
+    hash: &str,
+    force: bool,
+) -> Result<(Vec<PathBuf>, Option<String>)> {
+    let missing = missing(parts, top, hash, force)?;
+    if missing.is_empty() {
+        return write_all(scene, grid, parts, top);
+    }
+    let note = format!(
+        "the movie and contact sheet need every frame, and frames {} are not on disk yet: \
+         the render that completes them makes them, or `hilight movie {}` once they are there",
+        FrameRanges::covering(&missing),
+        top.dir().display()
+    );
+    Ok((Vec::new(), Some(note)))
+}
+
+/// Make the movies and the contact sheet of the comparison timeline
+/// `scene` again from the frames on disk in `dir` alone (after frames were
+/// re-rendered with `--frames`, or after shards): every frame must be
+/// complete there, else the error lists the frames to render.
+pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<Vec<PathBuf>> {
+    let Some(grid) = ComparePlan::new(scene) else {
+        return Err(Error::Input(format!(
+            "{}: the timeline {} has neither `variants` nor `compare`, so it has no \
+             comparison movie",
+            dir.display(),
+            scene.name
+        )));
+    };
+    let top = Layout::new(dir, &scene.name, scene.frames);
+    let parts = parts(scene, dir);
+    // Another timeline's files count as missing frames, not as an error.
+    let missing = missing(&parts, &top, &timeline_hash(scene), true)?;
+    if !missing.is_empty() {
+        return Err(Error::Input(format!(
+            "{}: {} comparison frames are missing; render them with --frames {}",
+            dir.display(),
+            missing.len(),
+            FrameRanges::covering(&missing)
+        )));
+    }
+    Ok(write_all(scene, &grid, &parts, &top)?.0)
+}
+
+/// The movies and the contact sheet, from the frames on disk.
+fn write_all(
+    scene: &Scene,
+    grid: &ComparePlan,
+    parts: &[Part<'_>],
+    top: &Layout,
+) -> Result<(Vec<PathBuf>, Option<String>)> {
+    let (mut written, note) = write_movies(scene, parts, top)?;
+    written.extend(write_contact_sheet(scene, grid, top)?);
+    Ok((written, note))
+}
+
+/// `count` frames of `frames`, evenly spaced, first and last included.
+fn contact_frames(frames: &[u32], count: u32) -> Vec<u32> {
+    let (n, k) = (frames.len(), count as usize);
+    match (n, k) {
+        (0, _) | (_, 0) => Vec::new(),
+        _ if k >= n => frames.to_vec(),
+        (_, 1) => vec![frames[0]],
+        _ => (0..k)
+            .map(|i| frames[(i * (n - 1) + (k - 1) / 2) / (k - 1)])
+            .collect(),
+    }
+}
+
+/// The contact sheet of `compare.contact_frames` frames, its cells cut out
+/// of the grid frames on disk; None when it has no frames.
+fn write_contact_sheet(scene: &Scene, grid: &ComparePlan, top: &Layout) -> Result<Option<PathBuf>> {
+    let all: Vec<u32> = (1..=scene.frames).collect();
+    let frames = contact_frames(&all, scene.compare.map_or(0, |c| c.contact_frames));
+    if frames.is_empty() {
+        return Ok(None);
+    }
+    let sheets = (frames.iter())
+        .map(|&frame| {
+            let path = top.compare_png(frame);
+            let image: RgbImage = image::open(&path)
+                .map_err(|source| Error::Image { path, source })?
+                .to_rgb8();
+            Ok((frame, grid.cells_of(&image, scene.width, scene.height)))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let title = format!("{}   contact sheet", scene.name);
+    let path = top.beside("contact", "png");
+    write_png(&path, &grid.contact_sheet(&sheets, &title))?;
+    Ok(Some(path))
+}
+
+/// The comparison movie (and one per model and variant on request): MP4
+/// through ffmpeg, or GIF with a note when ffmpeg is not on PATH.
+fn write_movies(
+    scene: &Scene,
+    parts: &[Part<'_>],
+    top: &Layout,
+) -> Result<(Vec<PathBuf>, Option<String>)> {
+    if !scene.output.movie || scene.frames == 0 {
+        return Ok((Vec::new(), None));
+    }
+    let ffmpeg = movie::find_program("ffmpeg");
+    let sequence = |pattern: PathBuf| FrameSequence {
+        pattern,
+        first: 1,
+        last: scene.frames,
+        fps: scene.fps,
+    };
+    let mut jobs = vec![(
+        top.png_pattern(COMPARE_FOLDER),
+        top.beside("compare", "mp4"),
+    )];
+    if scene.output.movie_per_model && scene.output.png {
+        for part in parts {
+            for label in &part.labels {
+                let suffix = match part.slug.as_str() {
+                    "" => label.clone(),
+                    slug => format!("{slug}-{label}"),
+                };
+                jobs.push((part.layout.png_pattern(label), top.beside(&suffix, "mp4")));
+            }
+        }
+    }
+    let written = jobs
+        .into_iter()
+        .map(|(pattern, stem)| {
+            movie::encode(&sequence(pattern), ffmpeg.as_deref(), &stem)
+                .map_err(|source| Error::Io { path: stem, source })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((written, ffmpeg.is_none().then(|| NO_FFMPEG_NOTE.to_owned())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_frames_are_evenly_spaced() {
+        let frames: Vec<u32> = (1..=48).collect();
+        assert_eq!(contact_frames(&frames, 6), vec![1, 10, 20, 29, 39, 48]);
+        assert_eq!(contact_frames(&frames, 2), vec![1, 48]);
+        assert_eq!(contact_frames(&frames, 1), vec![1]);
+        assert_eq!(contact_frames(&frames, 0), Vec::<u32>::new());
+        assert_eq!(contact_frames(&[3, 4], 6), vec![3, 4]);
+        assert_eq!(contact_frames(&[], 6), Vec::<u32>::new());
+    }
+}

@@ -1,0 +1,114 @@
+//! The files of a comparison timeline (one with `variants` or `compare`)
+//! and which of its frames are complete on disk.
+//!
+//! Such a timeline's output has *parts*: each variant's own sequence in
+//! `DIR/variants/SLUG/` (EXR, PNGs, manifest; made from the variant's own
+//! timeline hash) or, without variants, the timeline's own sequence in
+//! `DIR`; and the grid frames `DIR/png/compare/NAME.####.png`. A frame is
+//! complete when every part has it complete (see [`resume`]) and its grid
+//! frame is on disk and listed by a manifest of the comparison timeline in
+//! `DIR` (a PNG carries no hash: the manifest says which timeline made it).
+
+use super::resume::{self, Survey};
+use crate::error::Result;
+use crate::output::layout::Layout;
+use crate::scene::Scene;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// The folder of the variants' sequences in a comparison's directory.
+pub const VARIANTS_FOLDER: &str = "variants";
+
+/// One part: a variant's sequence (or the timeline's own, without variants).
+#[derive(Clone, Debug)]
+pub struct Part<'s> {
+    /// The variant's name, as written; empty for the timeline itself.
+    pub name: String,
+    /// The variant's folder name; empty for the timeline itself.
+    pub slug: String,
+    /// The variant's scene (or the timeline's).
+    pub scene: &'s Scene,
+    /// Where its files go.
+    pub layout: Layout,
+    /// Its timeline hash, which its EXR headers and manifest carry.
+    pub hash: String,
+    /// Its model labels.
+    pub labels: Vec<String>,
+}
+
+/// The parts of `scene`'s output in `dir`: one per variant, in order, or
+/// the scene itself when it has none.
+pub fn parts<'s>(scene: &'s Scene, dir: &Path) -> Vec<Part<'s>> {
+    let mut list: Vec<(String, String, &Scene, PathBuf)> = (scene.variants.iter())
+        .map(|v| {
+            let slug = v.slug();
+            let folder = dir.join(VARIANTS_FOLDER).join(&slug);
+            (v.name.clone(), slug, &v.scene, folder)
+        })
+        .collect();
+    if list.is_empty() {
+        list.push((String::new(), String::new(), scene, dir.to_path_buf()));
+    }
+    list.into_iter()
+        .map(|(name, slug, scene, folder)| Part {
+            layout: Layout::new(&folder, &scene.name, scene.frames),
+            hash: resume::timeline_hash(scene),
+            labels: scene.models.iter().map(|m| m.label()).collect(),
+            name,
+            slug,
+            scene,
+        })
+        .collect()
+}
+
+/// Every folder under `DIR/variants/`, sorted: the timeline's variants and
+/// any other (a variant since removed from the timeline).
+pub fn variant_folders(dir: &Path) -> Vec<PathBuf> {
+    let entries = std::fs::read_dir(dir.join(VARIANTS_FOLDER));
+    let mut folders: Vec<PathBuf> = (entries.into_iter().flatten())
+        .filter_map(|entry| Some(entry.ok()?.path()))
+        .filter(|path| path.is_dir())
+        .collect();
+    folders.sort();
+    folders
+}
+
+/// What a comparison's directory holds of one comparison timeline.
+#[derive(Debug, Default)]
+pub struct CompareSurvey {
+    /// Each part's survey, in the order of the parts.
+    pub parts: Vec<Survey>,
+    /// The frames whose grid frame is on disk and listed by a manifest of
+    /// the comparison timeline.
+    pub grids: BTreeSet<u32>,
+}
+
+impl CompareSurvey {
+    /// Survey the frames `scope` of a comparison timeline (hash `hash`,
+    /// parts `parts`, top-level files `top`). Another timeline's files or
+    /// manifests are an error unless `force`, as in [`resume::survey`].
+    pub fn new(
+        parts: &[Part<'_>],
+        top: &Layout,
+        hash: &str,
+        scope: &[u32],
+        force: bool,
+    ) -> Result<CompareSurvey> {
+        let surveys = (parts.iter())
+            .map(|p| resume::survey(p.scene, &p.labels, &p.layout, &p.hash, scope, force))
+            .collect::<Result<Vec<_>>>()?;
+        let listed = resume::listed_frames(top.dir(), hash, force)?;
+        let grids = (scope.iter().copied())
+            .filter(|f| listed.contains_key(f) && top.compare_png(*f).is_file())
+            .collect();
+        Ok(CompareSurvey {
+            parts: surveys,
+            grids,
+        })
+    }
+
+    /// Whether frame `frame` is complete: every part's files and the grid.
+    pub fn done(&self, frame: u32) -> bool {
+        self.grids.contains(&frame) && self.parts.iter().all(|s| s.done.contains_key(&frame))
+    }
+}
