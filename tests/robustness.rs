@@ -232,3 +232,94 @@ fn verify_lists_damaged_missing_and_extra_files() {
     std::fs::remove_file(out.join("exr/tiny.0007.exr")).unwrap();
     assert!(run(&["verify", path(&out)]).status.success());
 }
+
+/// Whether this machine lets a child mount a file system of its own (a
+/// tmpfs in a private user and mount namespace): the reason if not.
+fn cannot_mount_here(dir: &Path) -> Option<String> {
+    let probe = std::process::Command::new("unshare")
+        .args(["-rm", "mount", "-t", "tmpfs", "-o", "size=4k", "tmpfs"])
+        .arg(dir)
+        .output();
+    match probe {
+        Ok(output) if output.status.success() => None,
+        Ok(output) => Some(stderr(&output).trim().to_owned()),
+        Err(error) => Some(format!("unshare: {error}")),
+    }
+}
+
+/// Render the probe onto a 384 KiB disk (a few frames of the 30) of its
+/// own: the render's exit code and standard error, and a copy of what it
+/// left on the disk; None (saying why) where no such disk can be mounted.
+fn render_onto_a_full_disk(work: &Path) -> Option<(String, String, PathBuf)> {
+    let timeline = timeline(work);
+    let disk = work.join("disk");
+    std::fs::create_dir(&disk).unwrap();
+    if let Some(why) = cannot_mount_here(&disk) {
+        eprintln!("skipped: cannot mount a small tmpfs to fill here ({why})");
+        return None;
+    }
+    // The disk is in a mount namespace of the child alone: nothing outside
+    // sees it, and it goes with the child, which copies what is on it.
+    let saved = work.join("saved");
+    let script = r#"mount -t tmpfs -o size=384k tmpfs "$1" || exit 99
+"$2" render "$3" --out "$1/out" --quiet 2>"$4.stderr"
+echo $? >"$4.code"
+cp -a "$1/out" "$4""#;
+    let status = std::process::Command::new("unshare")
+        .args(["-rm", "sh", "-c", script, "sh", path(&disk)])
+        .args([env!("CARGO_BIN_EXE_hilight"), path(&timeline), path(&saved)])
+        .status()
+        .unwrap();
+    assert!(status.success(), "{status}");
+    let read = |suffix: &str| std::fs::read_to_string(format!("{}.{suffix}", saved.display()));
+    Some((read("code").unwrap(), read("stderr").unwrap(), saved))
+}
+
+#[test]
+fn a_full_disk_is_one_message_naming_the_file_and_exit_1() {
+    let work = tempfile::tempdir().unwrap();
+    let Some((code, message, saved)) = render_onto_a_full_disk(work.path()) else {
+        return;
+    };
+    assert_eq!(code.trim(), "1", "{message}");
+    let prefix = format!("error: {}/out/", work.path().join("disk").display());
+    assert!(
+        message.starts_with(&prefix)
+            && message.ends_with(": No space left on device (os error 28)\n")
+            && message.lines().count() == 1,
+        "{message}"
+    );
+    let files = output_files(&saved);
+    let hidden: Vec<&PathBuf> = (files.keys())
+        .filter(|f| f.file_name().unwrap().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "temporary files left: {hidden:?}");
+    // Every EXR under a final name is complete.
+    let scene = hilight::scene::load(&work.path().join("probe.json")).unwrap();
+    let hash = hilight::sequence::resume::timeline_hash(&scene);
+    let report = hilight::verify::verify(&saved, &scene, &hash);
+    let exrs = (report.problems.iter()).filter(|(f, _)| f.extension().unwrap() == "exr");
+    for (file, problem) in exrs {
+        assert_eq!(
+            problem,
+            &hilight::verify::Problem::Missing,
+            "{}",
+            file.display()
+        );
+    }
+    assert!(
+        files.keys().any(|f| f.extension().unwrap() == "exr"),
+        "no frame fitted"
+    );
+}
+
+#[test]
+#[ignore = "known bug outside this branch: output::png::write_rgb8 drops the BufWriter, and \
+            with it the error of its last write, so a PNG cut short by a full disk is renamed \
+            into place; run with --ignored once it flushes and returns that error"]
+fn a_full_disk_leaves_every_file_complete() {
+    let work = tempfile::tempdir().unwrap();
+    if let Some((_, _, saved)) = render_onto_a_full_disk(work.path()) {
+        assert_only_complete_files(&work.path().join("probe.json"), &saved);
+    }
+}
