@@ -1,7 +1,7 @@
 //! The `hilight` binary: parses the command line, runs the subcommand from
 //! the library and prints its result; errors go to stderr as `error: ...`
 //! with their causes, and set the exit code (0 ok, 2 bad input, 3 incomplete
-//! sequence, 130 interrupted, 1 other).
+//! sequence, 130 interrupted by SIGINT and 143 by SIGTERM, 1 other).
 
 use clap::Parser;
 use hilight::cli::{
@@ -220,18 +220,20 @@ fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
 
 fn run_merge(dir: &Path) -> anyhow::Result<()> {
     let report = shard::merge_manifests(dir)?;
-    println!(
-        "{} manifests → {} ({} frames)",
-        report.inputs,
-        report.path.display(),
-        report.frames
-    );
+    for merged in std::iter::once(&report).chain(&report.variants) {
+        println!(
+            "{} manifests → {} ({} frames)",
+            merged.inputs,
+            merged.path.display(),
+            merged.frames
+        );
+    }
     Ok(())
 }
 
 fn run_movie(args: &MovieArgs) -> anyhow::Result<()> {
     let (scene, _) = hilight::verify::recorded_timeline(&args.dir)?;
-    for movie in hilight::sequence::compare::remake_movies(&scene, &args.dir)? {
+    for movie in hilight::sequence::finish::remake_movies(&scene, &args.dir)? {
         println!("wrote {}", movie.display());
     }
     Ok(())

@@ -25,14 +25,22 @@ pub struct Framebuffers {
 /// Framebuffers that frames have finished with, so that a sequence pages in
 /// one set per frame in flight rather than 12 MB (512², 4 models) per frame.
 /// Their old values stay in them: a renderer overwrites every one.
-#[derive(Debug, Default)]
-pub struct Pool {
-    free: Mutex<Vec<Framebuffers>>,
+#[derive(Debug)]
+pub struct Pool<T = Framebuffers> {
+    free: Mutex<Vec<T>>,
 }
 
-impl Pool {
+impl<T> Default for Pool<T> {
+    fn default() -> Pool<T> {
+        Pool {
+            free: Mutex::new(Vec::new()),
+        }
+    }
+}
+
+impl<T> Pool<T> {
     /// Buffers a frame has given back, if any.
-    pub fn take(&self) -> Option<Framebuffers> {
+    pub fn take(&self) -> Option<T> {
         // A frame that panicked holding the lock left the list intact.
         let mut free = self
             .free
@@ -42,7 +50,7 @@ impl Pool {
     }
 
     /// Give `film` back for a later frame.
-    pub fn give(&self, film: Framebuffers) {
+    pub fn give(&self, film: T) {
         let mut free = self
             .free
             .lock()

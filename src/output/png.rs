@@ -4,7 +4,7 @@ use crate::film::{Framebuffers, ToneMap};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 /// The tone-mapped RGB8 image of one model.
@@ -20,13 +20,13 @@ pub fn model_rgb8(film: &Framebuffers, model: usize, tone: ToneMap) -> Vec<u8> {
 /// Write an RGB8 image as PNG with fast compression (1 ms for 512², a
 /// third of the default's size gain is not worth 9× the time in a sequence).
 pub fn write_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> image::ImageResult<()> {
-    let file = BufWriter::new(File::create(path)?);
-    PngEncoder::new_with_quality(file, CompressionType::Fast, FilterType::Adaptive).write_image(
-        rgb,
-        width,
-        height,
-        ExtendedColorType::Rgb8,
-    )
+    let mut file = BufWriter::new(File::create(path)?);
+    PngEncoder::new_with_quality(&mut file, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(rgb, width, height, ExtendedColorType::Rgb8)?;
+    // Dropping a BufWriter discards the error of its last write: a PNG cut
+    // short by a full disk would pass for complete and be renamed into place.
+    file.flush()?;
+    Ok(())
 }
 
 /// Decode the PNG at `path` (so that a damaged file is an error) and

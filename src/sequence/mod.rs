@@ -2,25 +2,26 @@
 //! progress bar, the manifest.
 
 pub mod compare;
+pub mod finish;
 pub mod frames;
 pub mod interrupt;
 mod metadata;
+pub mod parts;
 pub mod resume;
+mod run;
 pub mod shard;
 
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
-use crate::film::{Framebuffers, Pool};
+use crate::film::Framebuffers;
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::Scene;
 use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::FrameRecord;
-use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// How to render a sequence (what the command line can change).
@@ -67,18 +68,11 @@ pub struct RenderSummary {
 /// and write its files. Frames already written stay on disk if a later one
 /// fails or the render is interrupted ([`interrupt`]); after the first
 /// failure no new frame is started. The manifest lists every frame of this
-/// timeline complete on disk (of the shard's frames, for a shard).
+/// timeline complete on disk (of the shard's frames, for a shard). A
+/// comparison timeline (variants or a grid) is rendered by
+/// [`compare`], with the same options.
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
     if let Some(grid) = ComparePlan::new(scene) {
-        if options.resume || options.shard.is_some() {
-            // The grid needs every variant of a frame at once, and the movie
-            // every frame: neither is resumable or shardable yet.
-            return Err(Error::Input(format!(
-                "{}: --resume and --shard do not apply to a timeline with `variants` or \
-                 `compare` yet; render it whole",
-                scene.name
-            )));
-        }
         return compare::render_compare(scene, &grid, options);
     }
     let start = Instant::now();
@@ -117,50 +111,23 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         layout: &layout,
         hash: &hash,
     };
-    let progress = progress_bar(todo.len() as u64, options.quiet);
-    let failed = AtomicBool::new(false);
-    let pool = Pool::default();
-    let results: Vec<Option<Result<FrameRecord>>> = todo
-        .par_iter()
-        .map(|&frame| {
-            if interrupt::requested() || failed.load(Ordering::SeqCst) {
-                return None;
-            }
-            let mut film = pool.take().unwrap_or_else(|| renderer.framebuffers());
-            let record = render_frame(&context, frame, &mut film);
-            pool.give(film);
-            failed.fetch_or(record.is_err(), Ordering::SeqCst);
-            progress.inc(1);
-            Some(record)
-        })
-        .collect();
-    progress.finish_and_clear();
+    let mut ran = run::run_frames(
+        &todo,
+        options.quiet,
+        || renderer.framebuffers(),
+        |film, frame| render_frame(&context, frame, film),
+    );
     let wall = start.elapsed();
-    let not_started: Vec<u32> = (todo.iter().zip(&results))
-        .filter_map(|(f, r)| r.is_none().then_some(*f))
-        .collect();
-    let (records, errors): (Vec<_>, Vec<_>) =
-        results.into_iter().flatten().partition(Result::is_ok);
-    let records: Vec<FrameRecord> = records.into_iter().filter_map(Result::ok).collect();
-    let kept = kept_records(&context, &survey, &records);
-    let all: Vec<FrameRecord> = records.iter().chain(&kept).cloned().collect();
+    let kept = kept_records(&context, &survey, &ran.done);
+    let all: Vec<FrameRecord> = ran.done.iter().chain(&kept).cloned().collect();
     let info = ManifestInfo {
         hash: &hash,
         shard: options.shard,
         path: &manifest,
     };
     let written = write_manifest(scene, renderer.plan(), &info, &all, wall);
-    if let Some(Err(error)) = errors.into_iter().next() {
-        return Err(error);
-    }
-    written?;
-    if !not_started.is_empty() {
-        return Err(Error::Interrupted {
-            dir,
-            done: records.len(),
-            left: frames::FrameRanges::covering(&not_started),
-        });
-    }
+    ran.outcome(&dir, written)?;
+    let records = ran.done;
     let shaded =
         records.len() as f64 * f64::from(scene.width * scene.height) * scene.models.len() as f64;
     Ok(RenderSummary {
