@@ -153,7 +153,7 @@ impl<'s> Renderer<'s> {
         mut trace: impl FnMut(&Ray, &mut [Vec3]) -> Option<()>,
     ) -> f32 {
         let samples = self.scene.samples;
-        let hash = pixel_hash(frame.seed, x, y);
+        let hash = self.hash(frame, x, y);
         let mut hits = 0u32;
         for k in 0..samples {
             if trace(&self.sample_ray(hash, x, y, k), out).is_some() {
@@ -161,6 +161,17 @@ impl<'s> Renderer<'s> {
             }
         }
         average(out, hits, samples)
+    }
+
+    /// The [`pixel_hash`] of pixel (x, y), which places its samples; one
+    /// sample is the pixel's centre and needs none.
+    #[inline]
+    fn hash(&self, frame: &FramePlan, x: u32, y: u32) -> u64 {
+        if self.scene.samples == 1 {
+            0
+        } else {
+            pixel_hash(frame.seed, x, y)
+        }
     }
 
     /// The ray of sample `k` of pixel (x, y), whose [`pixel_hash`] is `hash`.
@@ -348,7 +359,7 @@ impl<'r> OrthographicSphere<'r> {
         let models = shaders.len();
         let samples = renderer.scene.samples;
         let hashes: [u64; LANES] =
-            std::array::from_fn(|i| pixel_hash(self.frame.seed, x0 + i as u32, y));
+            std::array::from_fn(|i| renderer.hash(self.frame, x0 + i as u32, y));
         let mut hits = [0u32; LANES];
         let Scratch { sums, lit } = scratch;
         sums.clear();
@@ -400,6 +411,18 @@ impl<'r> OrthographicSphere<'r> {
 }
 
 impl OrthographicSphere<'_> {
+    /// Every ray of the packet passes the sphere by at least 0.1% of its
+    /// radius (in f32, whose rounding is a thousand times smaller): then
+    /// the f64 roots would find no hit either.
+    fn all_miss(&self, rays: &[Ray; LANES]) -> bool {
+        let margin = 1.002 * self.radius * self.radius;
+        rays.iter().all(|ray| {
+            let f = ray.origin - self.center;
+            let perp = f - ray.dir * f.dot(ray.dir);
+            perp.length_squared() > margin
+        })
+    }
+
     /// The sphere's unit normal where each ray of the packet hits it (None
     /// for a miss), as [`sphere_candidate`] gives it: the roots four rays at
     /// a time in f64 lanes with its arithmetic, and for a lane whose nearer
@@ -411,6 +434,9 @@ impl OrthographicSphere<'_> {
         // Orthographic: every ray has the camera's direction.
         let dir = Vector3::<f64x4>::splat(rays[0].dir);
         let mut normals = [None; LANES];
+        if self.all_miss(rays) {
+            return normals;
+        }
         for (quad, rays) in normals.chunks_mut(4).zip(rays.chunks(4)) {
             let lane =
                 |c: fn(&Ray) -> f32| f64x4::new(std::array::from_fn(|i| f64::from(c(&rays[i]))));
