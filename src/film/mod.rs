@@ -2,7 +2,7 @@
 
 mod tonemap;
 
-pub use tonemap::{Curve, FILMIC_KNEE, ToneMap, encode_srgb8};
+pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use glam::Vec3;
 

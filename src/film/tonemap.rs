@@ -76,9 +76,35 @@ impl ToneMap {
     /// Exposed, brought into [0, 1] by the curve and sRGB-encoded to 8 bits.
     #[inline]
     pub fn apply(&self, linear: Vec3) -> [u8; 3] {
-        let scale = self.exposure.exp2();
-        let rgb = linear * scale;
-        [rgb.x, rgb.y, rgb.z].map(|v| encode_srgb8(self.curve.apply(v)))
+        self.encoder().apply(linear)
+    }
+
+    /// This tone map with what it costs to set up done once, for an image's
+    /// worth of pixels.
+    pub fn encoder(&self) -> Encoder {
+        Encoder {
+            scale: self.exposure.exp2(),
+            curve: self.curve,
+            table: table(),
+        }
+    }
+}
+
+/// A [`ToneMap`] ready to encode pixels: 2^exposure computed and the sRGB
+/// table at hand.
+#[derive(Clone, Copy)]
+pub struct Encoder {
+    scale: f32,
+    curve: Curve,
+    table: &'static Srgb8Table,
+}
+
+impl Encoder {
+    /// The same as [`ToneMap::apply`].
+    #[inline]
+    pub fn apply(&self, linear: Vec3) -> [u8; 3] {
+        let rgb = linear * self.scale;
+        [rgb.x, rgb.y, rgb.z].map(|v| self.table.encode(self.curve.apply(v)))
     }
 }
 
@@ -116,25 +142,32 @@ fn table() -> &'static Srgb8Table {
     })
 }
 
+impl Srgb8Table {
+    /// See [`encode_srgb8`].
+    #[inline]
+    fn encode(&self, linear: f32) -> u8 {
+        let v = if linear.is_nan() {
+            0.0
+        } else {
+            linear.clamp(0.0, 1.0)
+        };
+        let mut code = self.codes[(v * (BUCKETS - 1) as f32) as usize];
+        if code > 0 && v < self.thresholds[usize::from(code) - 1] {
+            code -= 1;
+        } else if code < 255 && v >= self.thresholds[usize::from(code)] {
+            code += 1;
+        }
+        code
+    }
+}
+
 /// A linear value clipped to [0, 1], sRGB-encoded and rounded to 8 bits.
 /// NaN encodes as 0. Exact: the bucket's code is corrected by at most one
 /// threshold either way (the bucket index itself may round across a bucket
 /// edge), so a pixel costs a table read and two comparisons, not a `powf`.
 #[inline]
 pub fn encode_srgb8(linear: f32) -> u8 {
-    let v = if linear.is_nan() {
-        0.0
-    } else {
-        linear.clamp(0.0, 1.0)
-    };
-    let table = table();
-    let mut code = table.codes[(v * (BUCKETS - 1) as f32) as usize];
-    if code > 0 && v < table.thresholds[usize::from(code) - 1] {
-        code -= 1;
-    } else if code < 255 && v >= table.thresholds[usize::from(code)] {
-        code += 1;
-    }
-    code
+    table().encode(linear)
 }
 
 #[cfg(test)]

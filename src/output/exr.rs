@@ -1,15 +1,35 @@
 //! Multi-layer EXR frames: one layer per model, channels `MODEL.R`,
 //! `MODEL.G`, `MODEL.B`, `MODEL.A`, linear values exactly as shaded, and the
 //! render's parameters as header attributes.
+//!
+//! Frames are written through the `exr` crate's block API rather than its
+//! image API: each block of scan lines is gathered straight from the
+//! pixel-major framebuffer into the file's byte layout, converted and
+//! compressed by one rayon task, so a frame costs one pass over its pixels
+//! and the compression, which runs on the render's own thread pool (the
+//! image API builds a new pool for every file).
+
+mod blocks;
+
+pub use blocks::{HALF_MAX, ZIP_LEVEL, zip_predict};
 
 use crate::film::Framebuffers;
 use crate::scene::ExrPrecision;
+use blocks::Source;
+use exr::block::BlockIndex;
+use exr::block::chunk::Chunk;
+use exr::block::writer::ChunksWriter;
+use exr::meta::BlockDescription;
+use exr::meta::header::{Header, LayerAttributes};
 use exr::prelude::*;
-use half::slice::HalfFloatSliceExt;
+use rayon::prelude::*;
+use std::fs::File;
+use std::io::BufWriter;
 use std::path::Path;
 
-/// The largest finite half float.
-pub const HALF_MAX: f32 = 65504.0;
+/// The compression of hilight's EXR frames: ZIP in blocks of 16 lines,
+/// deflated at [`ZIP_LEVEL`] (docs/speed.md compares the choices).
+pub const DEFAULT_COMPRESSION: Compression = Compression::ZIP16;
 
 /// What writing a frame found.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -23,78 +43,85 @@ fn text(value: &str) -> Text {
     Text::from_bytes_unchecked(value.as_bytes().into())
 }
 
-/// One plane of samples in the file's precision. Half floats are clamped to
-/// [`HALF_MAX`] (the clamped count added to `saturated`) and converted a
-/// slice at a time, which uses the CPU's F16C instructions where it has them.
-fn samples(mut values: Vec<f32>, precision: ExrPrecision, saturated: &mut usize) -> FlatSamples {
-    match precision {
-        ExrPrecision::Float => FlatSamples::F32(values),
-        ExrPrecision::Half => {
-            for v in values.iter_mut().filter(|v| **v > HALF_MAX) {
-                *saturated += 1;
-                *v = HALF_MAX;
-            }
-            let mut halves = vec![f16::ZERO; values.len()];
-            halves.convert_from_f32_slice(&values);
-            FlatSamples::F16(halves)
-        }
+/// The one header of a frame's file: no layer name, scan lines top down.
+fn header(
+    film: &Framebuffers,
+    channels: &[(String, Source)],
+    precision: ExrPrecision,
+    compression: Compression,
+    attributes: &[(String, String)],
+) -> Header {
+    let sample_type = match precision {
+        ExrPrecision::Half => SampleType::F16,
+        ExrPrecision::Float => SampleType::F32,
+    };
+    let descriptions = (channels.iter())
+        .map(|(name, _)| ChannelDescription::named(text(name), sample_type))
+        .collect();
+    let size = (film.width as usize, film.height as usize);
+    let mut header = Header::new(Text::default(), size, descriptions)
+        .with_encoding(
+            compression,
+            BlockDescription::ScanLines,
+            LineOrder::Increasing,
+        )
+        .with_attributes(LayerAttributes::default());
+    for (name, value) in attributes {
+        let value = AttributeValue::Text(text(value));
+        header.shared_attributes.other.insert(text(name), value);
     }
+    header
 }
 
-/// The R, G and B planes of one model, gathered in one pass over the
-/// pixel-major framebuffer.
-fn planes(film: &Framebuffers, model: usize) -> [Vec<f32>; 3] {
-    let pixels = film.width as usize * film.height as usize;
-    let mut planes = [(); 3].map(|_| Vec::with_capacity(pixels));
-    for rgb in film.color.iter().skip(model).step_by(film.models) {
-        for (plane, value) in planes.iter_mut().zip(rgb.to_array()) {
-            plane.push(value);
-        }
-    }
-    planes
+/// The blocks of scan lines of a `width`×`height` image, top down.
+fn block_indices(width: usize, height: usize, lines: usize) -> Vec<BlockIndex> {
+    (0..height)
+        .step_by(lines)
+        .map(|y| BlockIndex {
+            layer: 0,
+            pixel_position: Vec2(0, y),
+            pixel_size: Vec2(width, lines.min(height - y)),
+            level: Vec2(0, 0),
+        })
+        .collect()
 }
 
 /// Write `film` to `path`, one layer per entry of `labels`, with `attributes`
-/// (name, value) in the header. Compression: ZIP in blocks of 16 lines.
+/// (name, value) in the header, its blocks gathered and compressed with
+/// `compression` ([`DEFAULT_COMPRESSION`] unless there is a reason) as
+/// rayon tasks: on the render's own pool, where they fill the cores a
+/// frame's tracing leaves idle. The file is deterministic: each block's
+/// bytes depend on its pixels alone.
 pub fn write(
     path: &Path,
     film: &Framebuffers,
     labels: &[String],
     precision: ExrPrecision,
+    compression: Compression,
     attributes: &[(String, String)],
 ) -> exr::error::Result<ExrReport> {
-    let mut saturated = 0;
-    let mut channels = Vec::with_capacity(labels.len() * 4);
-    // Coverage is the same for every model: convert it once, copy it per layer.
-    let alpha = samples(film.alpha.clone(), precision, &mut saturated);
-    for (model, label) in labels.iter().enumerate() {
-        for (plane, suffix) in planes(film, model).into_iter().zip(["R", "G", "B"]) {
-            let values = samples(plane, precision, &mut saturated);
-            channels.push(AnyChannel::new(
-                format!("{label}.{suffix}").as_str(),
-                values,
-            ));
-        }
-        channels.push(AnyChannel::new(
-            format!("{label}.A").as_str(),
-            alpha.clone(),
-        ));
-    }
-    let size = (film.width as usize, film.height as usize);
-    let layer = Layer::new(
-        size,
-        LayerAttributes::default(),
-        Encoding::SMALL_LOSSLESS,
-        AnyChannels::sort(SmallVec::from_vec(channels)),
+    let channels = blocks::channels(labels);
+    let header = header(film, &channels, precision, compression, attributes);
+    let headers = SmallVec::from_vec(vec![header]);
+    let indices = block_indices(
+        film.width as usize,
+        film.height as usize,
+        compression.scan_lines_per_block(),
     );
-    let mut image = Image::from_layer(layer);
-    for (name, value) in attributes {
-        image
-            .attributes
-            .other
-            .insert(text(name), AttributeValue::Text(text(value)));
-    }
-    image.write().to_file(path)?;
+    let chunks: Vec<(Chunk, usize)> = indices
+        .into_par_iter()
+        .map_init(blocks::Scratch::default, |scratch, index| {
+            blocks::compress(film, &channels, &headers, index, precision, scratch)
+        })
+        .collect::<exr::error::Result<_>>()?;
+    let saturated = chunks.iter().map(|(_, s)| s).sum();
+    let file = BufWriter::new(File::create(path)?);
+    exr::block::write(file, headers, true, |_, writer| {
+        for (index, (chunk, _)) in chunks.into_iter().enumerate() {
+            writer.write_chunk(index, chunk)?;
+        }
+        Ok(())
+    })?;
     Ok(ExrReport { saturated })
 }
 
@@ -154,4 +181,104 @@ pub fn read_whole(path: &Path, name: &str) -> exr::error::Result<ExrContents> {
             .unwrap_or_default(),
         attribute,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::sampling::mix;
+    use glam::Vec3;
+
+    /// 37×21 (a last block of 5 lines under ZIP's 16) with smooth values,
+    /// noise (which ZIP cannot shrink: such blocks are stored raw), values
+    /// above HALF_MAX and an infinity; two models.
+    fn film(noise: bool) -> Framebuffers {
+        let mut film = Framebuffers::new(37, 21, 2);
+        for (i, c) in film.color.iter_mut().enumerate() {
+            let smooth = i as f32 * 0.01;
+            let random = (mix(i as u64) >> 40) as f32 / (1u64 << 24) as f32 * 4.0;
+            *c = Vec3::new(if noise { random } else { smooth }, 0.5, smooth * 0.25);
+        }
+        film.color[5] = Vec3::new(70000.0, f32::INFINITY, HALF_MAX);
+        for (i, a) in film.alpha.iter_mut().enumerate() {
+            *a = (i % 3) as f32 / 2.0;
+        }
+        film
+    }
+
+    /// Each channel of the file at `path` by name.
+    fn read(path: &Path) -> std::collections::HashMap<String, Vec<f32>> {
+        let image = read_all_flat_layers_from_file(path).unwrap();
+        let layer = &image.layer_data[0];
+        let channels = layer.channel_data.list.iter();
+        channels
+            .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()))
+            .collect()
+    }
+
+    #[test]
+    fn every_lossless_compression_reads_back_the_values_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let labels = ["lambert".to_string(), "phong".to_string()];
+        let compressions = [
+            Compression::ZIP16,
+            Compression::ZIP1,
+            Compression::Uncompressed,
+            Compression::RLE,
+            Compression::PIZ,
+        ];
+        for noise in [false, true] {
+            let film = film(noise);
+            for compression in compressions {
+                for precision in [ExrPrecision::Half, ExrPrecision::Float] {
+                    let path = dir.path().join("frame.exr");
+                    let report = write(&path, &film, &labels, precision, compression, &[]).unwrap();
+                    let channels = read(&path);
+                    assert_eq!(channels.len(), 8);
+                    // 70000 and ∞ are clamped in half; HALF_MAX itself is not.
+                    let clamped = usize::from(precision == ExrPrecision::Half) * 2;
+                    assert_eq!(report.saturated, clamped, "{compression:?} {precision:?}");
+                    let kept = |v: f32| match precision {
+                        ExrPrecision::Half => f16::from_f32(v.min(HALF_MAX)).to_f32(),
+                        ExrPrecision::Float => v,
+                    };
+                    for (model, label) in labels.iter().enumerate() {
+                        for (component, suffix) in ["R", "G", "B"].into_iter().enumerate() {
+                            let got = &channels[&format!("{label}.{suffix}")];
+                            let want = (film.color.iter().skip(model).step_by(2))
+                                .map(|c| kept(c[component]));
+                            assert!(
+                                got.iter().copied().eq(want),
+                                "{compression:?} {label}.{suffix}"
+                            );
+                        }
+                        let alpha = film.alpha.iter().map(|&a| kept(a));
+                        assert!(channels[&format!("{label}.A")].iter().copied().eq(alpha));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_header_carries_the_attributes() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("frame.exr");
+        let attributes = [("hilight".to_string(), r#"{"frame": 3}"#.to_string())];
+        let labels = ["lambert".to_string(), "phong".to_string()];
+        write(
+            &path,
+            &film(false),
+            &labels,
+            ExrPrecision::Half,
+            DEFAULT_COMPRESSION,
+            &attributes,
+        )
+        .unwrap();
+        let text = read_text_attribute(&path, "hilight").unwrap();
+        assert_eq!(text.as_deref(), Some(r#"{"frame": 3}"#));
+        let contents = read_whole(&path, "hilight").unwrap();
+        assert_eq!(contents.size, (37, 21));
+        assert_eq!(contents.channels[0], "lambert.A");
+    }
 }

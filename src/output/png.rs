@@ -10,9 +10,11 @@ use std::path::Path;
 /// The tone-mapped RGB8 image of one model.
 pub fn model_rgb8(film: &Framebuffers, model: usize, tone: ToneMap) -> Vec<u8> {
     let pixels = film.width as usize * film.height as usize;
-    let mut rgb = Vec::with_capacity(pixels * 3);
-    for pixel in film.color.iter().skip(model).step_by(film.models) {
-        rgb.extend_from_slice(&tone.apply(*pixel));
+    let encoder = tone.encoder();
+    let mut rgb = vec![0; pixels * 3];
+    let colors = film.color.iter().skip(model).step_by(film.models);
+    for (out, pixel) in rgb.chunks_exact_mut(3).zip(colors) {
+        out.copy_from_slice(&encoder.apply(*pixel));
     }
     rgb
 }

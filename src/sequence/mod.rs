@@ -299,11 +299,18 @@ fn write_frame(
         let path = layout.exr(frame.frame);
         let attributes = [metadata::exr_attribute(scene, plan, frame, hash)];
         output::write_atomically(&path, |temporary| {
-            let report = output::exr::write(temporary, film, &plan.labels, precision, &attributes)
-                .map_err(|source| Error::Exr {
-                    path: path.clone(),
-                    source,
-                })?;
+            let report = output::exr::write(
+                temporary,
+                film,
+                &plan.labels,
+                precision,
+                output::exr::DEFAULT_COMPRESSION,
+                &attributes,
+            )
+            .map_err(|source| Error::Exr {
+                path: path.clone(),
+                source,
+            })?;
             saturated = report.saturated;
             Ok::<(), Error>(())
         })
