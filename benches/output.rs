@@ -91,10 +91,11 @@ fn png(c: &mut Criterion) {
     let (scene, _, film) = frame();
     let tone = scene.output.tone_map();
     let model = 3; // torrance-sparrow: the highlight
-    let rgb = png::model_rgb8(&film, model, tone);
+    let encoder = tone.encoder();
+    let rgb = png::model_rgb8(&film, model, &encoder);
     let mut group = short(c, "png 512² one model");
     group.bench_function("tone map (model_rgb8)", |b| {
-        b.iter(|| png::model_rgb8(black_box(&film), model, tone))
+        b.iter(|| png::model_rgb8(black_box(&film), model, &tone.encoder()))
     });
     let settings = [
         ("Fast Adaptive", CompressionType::Fast, FilterType::Adaptive),

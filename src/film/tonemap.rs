@@ -52,11 +52,13 @@ impl Curve {
             Curve::Clip => x.min(1.0),
             Curve::Filmic if x <= FILMIC_KNEE => x,
             Curve::Filmic => {
+                // k + (1 − k)·t/(1 + t) written as 1 − (1 − k)/(1 + t): the
+                // same value, but each rounded step is monotone in x, so the
+                // curve never steps back by an ulp (which [`Encoder`]'s
+                // table relies on), and t = ∞ gives exactly 1.
                 let k = FILMIC_KNEE;
-                // t is ∞ for x = ∞; t/(1 + t) is then NaN, and the limit is 1.
                 let t = (x - k) / (1.0 - k);
-                let shoulder = if t.is_finite() { t / (1.0 + t) } else { 1.0 };
-                k + (1.0 - k) * shoulder
+                1.0 - (1.0 - k) / (1.0 + t)
             }
         }
     }
@@ -76,35 +78,120 @@ impl ToneMap {
     /// Exposed, brought into [0, 1] by the curve and sRGB-encoded to 8 bits.
     #[inline]
     pub fn apply(&self, linear: Vec3) -> [u8; 3] {
-        self.encoder().apply(linear)
+        let scale = self.exposure.exp2();
+        let table = table();
+        [linear.x, linear.y, linear.z].map(|v| table.encode(self.curve.apply(v * scale)))
     }
 
-    /// This tone map with what it costs to set up done once, for an image's
-    /// worth of pixels.
+    /// This tone map as a table from linear values straight to codes, for
+    /// an image's worth of pixels (building it costs about 0.1 ms).
     pub fn encoder(&self) -> Encoder {
+        let scale = self.exposure.exp2();
+        let (curve, table) = (self.curve, table());
         Encoder {
-            scale: self.exposure.exp2(),
-            curve: self.curve,
-            table: table(),
+            tone: *self,
+            buckets: Buckets::new(|v| table.encode(curve.apply(v * scale))),
         }
     }
 }
 
-/// A [`ToneMap`] ready to encode pixels: 2^exposure computed and the sRGB
-/// table at hand.
-#[derive(Clone, Copy)]
+/// Buckets per octave of linear value in an [`Encoder`] are 2^this: a
+/// bucket is at most 2^-8 = 0.4% of its values wide, less than half the
+/// closest two sRGB thresholds (0.9% apart, at the top of the range, where
+/// sRGB is flattest relative to the value; the curves only spread them
+/// further: `Curve::Filmic`'s x·f′(x) ≤ f(x)), so that a bucket holds at
+/// most one threshold under any exposure.
+const OCTAVE_BITS: u32 = 8;
+/// A positive float's bits shifted right by this give its bucket.
+const SHIFT: u32 = f32::MANTISSA_DIGITS - 1 - OCTAVE_BITS;
+
+/// The codes of a monotone map from positive floats to 8-bit codes, by the
+/// float's top bits: each bucket's code at its lower end and the least
+/// value in it with the next code.
+struct Buckets {
+    /// The bucket (bits >> SHIFT) of the first entry.
+    base: u32,
+    /// For each bucket, the least value in it that has the next code, or
+    /// NaN (no value compares above NaN) where the bucket has one code; and
+    /// the code at its lower end. Side by side: one read per value.
+    entries: Vec<(f32, u8)>,
+}
+
+impl Buckets {
+    /// The buckets of `code`, which must be 0 at 0: from the bucket below
+    /// the least value with code 1 to the bucket of the least with 255.
+    /// None where that is not how `code` looks (an extreme exposure that
+    /// puts several thresholds in one bucket, or no finite value at 255):
+    /// the [`Encoder`] then evaluates `code` itself.
+    fn new(code: impl Fn(f32) -> u8) -> Option<Buckets> {
+        let at = |bits: u32| code(f32::from_bits(bits));
+        // The least bits in lo..=hi where the code reaches `k`, by bisection.
+        let least = |k: u8, mut lo: u32, mut hi: u32| {
+            if at(hi) < k {
+                return None;
+            }
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if at(mid) >= k { hi = mid } else { lo = mid + 1 }
+            }
+            Some(lo)
+        };
+        let max = f32::MAX.to_bits();
+        let first = least(1, 1, max)?;
+        let last = least(255, first, max)?;
+        let base = (first - 1) >> SHIFT;
+        let count = ((last >> SHIFT) - base + 1) as usize;
+        let mut entries = Vec::with_capacity(count);
+        for bucket in base..=last >> SHIFT {
+            let (lo, hi) = (bucket << SHIFT, ((bucket + 1) << SHIFT) - 1);
+            let low = at(lo);
+            let step = match at(hi).checked_sub(low)? {
+                0 => f32::NAN,
+                1 => f32::from_bits(least(low + 1, lo, hi)?),
+                _ => return None,
+            };
+            entries.push((step, low));
+        }
+        Some(Buckets { base, entries })
+    }
+
+    /// The code of `v`: 0 for NaN, negatives and zero.
+    #[inline(always)]
+    fn code(&self, v: f32) -> u8 {
+        if v.is_nan() || v <= 0.0 {
+            return 0;
+        }
+        // Below the first bucket is code 0, as the first bucket's start;
+        // above the last (only infinity and values past the 255 threshold),
+        // the last bucket's code with its step passed: 255.
+        let bucket = (v.to_bits() >> SHIFT).saturating_sub(self.base) as usize;
+        let (step, low) = self.entries[bucket.min(self.entries.len() - 1)];
+        low + u8::from(v >= step)
+    }
+}
+
+/// A [`ToneMap`] as a table: the same codes as [`ToneMap::apply`] for a
+/// table read and a comparison per value instead of the exposure, the
+/// curve and the sRGB search.
 pub struct Encoder {
-    scale: f32,
-    curve: Curve,
-    table: &'static Srgb8Table,
+    tone: ToneMap,
+    buckets: Option<Buckets>,
 }
 
 impl Encoder {
     /// The same as [`ToneMap::apply`].
-    #[inline]
+    #[inline(always)]
     pub fn apply(&self, linear: Vec3) -> [u8; 3] {
-        let rgb = linear * self.scale;
-        [rgb.x, rgb.y, rgb.z].map(|v| self.table.encode(self.curve.apply(v)))
+        match &self.buckets {
+            // Spelled out: `[T; 3]::map` is not inlined here, and a call
+            // per pixel costs more than the lookups.
+            Some(buckets) => [
+                buckets.code(linear.x),
+                buckets.code(linear.y),
+                buckets.code(linear.z),
+            ],
+            None => self.tone.apply(linear),
+        }
     }
 }
 
@@ -292,6 +379,51 @@ mod tests {
         let (bright, brighter) = (Vec3::splat(1.2), Vec3::splat(2.7));
         assert_eq!(clip.apply(bright), clip.apply(brighter));
         assert!(filmic.apply(bright)[0] < filmic.apply(brighter)[0]);
+    }
+
+    #[test]
+    fn the_encoder_gives_the_codes_of_the_formula() {
+        let specials = [
+            0.0,
+            -0.0,
+            -1.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::MAX,
+        ];
+        let tiny = [f32::MIN_POSITIVE, f32::from_bits(1), 1e-30];
+        for curve in Curve::ALL {
+            for exposure in [-12.0, -2.5, 0.0, 0.5, 3.0, 30.0, 200.0, -200.0] {
+                let tone = ToneMap { exposure, curve };
+                let encoder = tone.encoder();
+                let check = |v: f32| {
+                    let linear = Vec3::new(v, v * 0.5, v * 3.0);
+                    assert_eq!(encoder.apply(linear), tone.apply(linear), "{tone:?} at {v}");
+                };
+                specials.into_iter().chain(tiny).for_each(check);
+                // Log-spaced over 2^-20..2^12, then every float around each
+                // of the table's own steps.
+                (0..64_000).for_each(|i| check((i as f32 / 2000.0 - 20.0).exp2()));
+                let steps = encoder.buckets.iter().flat_map(|b| &b.entries);
+                for &(step, _) in steps.filter(|(s, _)| !s.is_nan()) {
+                    let bits = step.to_bits();
+                    (bits - 3..=bits + 3).for_each(|b| check(f32::from_bits(b)));
+                }
+            }
+        }
+        // Ordinary exposures get a table; the extremes the formula.
+        let table = |exposure| {
+            ToneMap {
+                exposure,
+                curve: Curve::Filmic,
+            }
+            .encoder()
+            .buckets
+            .is_some()
+        };
+        assert!(table(0.0) && table(-12.0) && table(30.0));
+        assert!(!table(200.0) && !table(-200.0));
     }
 
     #[test]

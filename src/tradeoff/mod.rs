@@ -193,7 +193,7 @@ fn render(
         .collect();
     times.sort_by(f64::total_cmp);
     Ok(Rendered {
-        image: model_rgb8(&film, 0, scene.output.tone_map()),
+        image: model_rgb8(&film, 0, &scene.output.tone_map().encoder()),
         kernel,
         ms: times[times.len() / 2],
     })
