@@ -3,7 +3,10 @@
 //! Renders every frame of a timeline as `hilight render` does (frames in
 //! parallel, bands of rows in parallel within a frame) but writes nothing,
 //! several times, and reports the median. A model-shade is one model
-//! evaluated at one sample that hit an object.
+//! evaluated at one sample that hit an object. [`growth`] times the same
+//! core under overrides of the resolution, the samples and the models.
+
+pub mod growth;
 
 use crate::error::{Error, Result};
 use crate::plan::SequencePlan;
@@ -41,6 +44,12 @@ impl CoreSpeed {
 
 /// Time `runs` renders of every frame of `scene`, writing nothing.
 pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
+    let frames: Vec<u32> = (1..=scene.frames).collect();
+    core_speed_of(scene, &frames, runs)
+}
+
+/// Time `runs` renders of `frames` of `scene`, writing nothing.
+pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreSpeed> {
     let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
         context: scene.name.clone(),
         source,
@@ -50,12 +59,12 @@ pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
     let mut hits = 0.0;
     for _ in 0..runs.max(1) {
         let start = Instant::now();
-        let coverage: f64 = (1..=scene.frames)
-            .into_par_iter()
+        let coverage: f64 = frames
+            .par_iter()
             .map_init(
                 // As a sequence renders: each worker reuses its framebuffers.
                 || renderer.framebuffers(),
-                |film, frame| {
+                |film, &frame| {
                     renderer.render_into(&renderer.plan().frame(scene, frame), film);
                     film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>()
                 },
@@ -67,7 +76,7 @@ pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
     let mut sorted = runs_s.clone();
     sorted.sort_by(f64::total_cmp);
     Ok(CoreSpeed {
-        frames: scene.frames,
+        frames: frames.len() as u32,
         models: scene.models.len(),
         median_s: sorted[sorted.len() / 2],
         runs_s,

@@ -147,6 +147,23 @@ pub struct BenchArgs {
     /// How many times to render all frames (the median is reported).
     #[arg(long, default_value_t = 5)]
     pub runs: usize,
+    /// Time only N frames, spread evenly over the timeline (first and last
+    /// included).
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// Square resolutions to time instead of the timeline's, e.g.
+    /// 256,512,1024,2048: one row of a cost-growth table each.
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    pub size: Vec<u32>,
+    /// Samples per pixel to time instead of the timeline's, e.g. 1,4,16,64.
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    pub samples: Vec<u32>,
+    /// Numbers of models to time, e.g. 1,2,4,6: the timeline's first ones,
+    /// extended by those of lambert, phong, blinn-phong, torrance-sparrow,
+    /// torrance-sparrow-d1, torrance-sparrow-d2 and the three with Schlick's
+    /// Fresnel that it lacks. With several lists, every combination.
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    pub models: Vec<usize>,
 }
 
 /// `hilight tradeoff`.
@@ -530,6 +547,40 @@ pub fn exit_code(error: &anyhow::Error) -> ExitCode {
 mod tests {
     use super::*;
     use clap::CommandFactory;
+
+    #[test]
+    fn bench_growth_flags_are_lists() {
+        let cli = Cli::parse_from([
+            "hilight",
+            "bench",
+            "t.json",
+            "--size",
+            "256,512,1024,2048",
+            "--samples",
+            "1,4",
+            "--models",
+            "1,2,4,6",
+            "--frames",
+            "8",
+        ]);
+        let Some(Command::Bench(args)) = cli.command else {
+            panic!("not bench")
+        };
+        assert_eq!(args.size, [256, 512, 1024, 2048]);
+        assert_eq!(args.samples, [1, 4]);
+        assert_eq!(args.models, [1, 2, 4, 6]);
+        assert_eq!((args.frames, args.runs), (Some(8), 5));
+        let plain = Cli::parse_from(["hilight", "bench", "t.json"]);
+        let Some(Command::Bench(args)) = plain.command else {
+            panic!("not bench")
+        };
+        assert!(args.size.is_empty() && args.models.is_empty() && args.frames.is_none());
+        for bad in [["--size", "256,x"], ["--models", "-1"], ["--frames", "two"]] {
+            let mut argv = vec!["hilight", "bench", "t.json"];
+            argv.extend(bad);
+            assert!(Cli::try_parse_from(argv).is_err(), "{bad:?}");
+        }
+    }
 
     #[test]
     fn render_flags_become_options() {

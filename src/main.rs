@@ -152,15 +152,29 @@ fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
 }
 
 fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
+    use hilight::bench::growth;
     let scene = load(Some(&args.timeline))?;
-    let speed = hilight::bench::core_speed(&scene, args.runs)?;
+    let threads = rayon::current_num_threads();
+    if !(args.size.is_empty() && args.samples.is_empty() && args.models.is_empty()) {
+        let settings = growth::settings(&args.size, &args.samples, &args.models);
+        let rows = growth::growth(&scene, &settings, args.frames, args.runs)?;
+        let frames = rows.first().map_or(0, |r| r.speed.frames);
+        println!(
+            "{}: {frames} frames, output off, {threads} threads, median of {} runs\n",
+            scene.name,
+            args.runs.max(1)
+        );
+        print!("{}", growth::table(&rows));
+        return Ok(());
+    }
+    let frames = growth::frames(scene.frames, args.frames)?;
+    let speed = hilight::bench::core_speed_of(&scene, &frames, args.runs)?;
     println!(
-        "{}: {} frames × {} models, output off, {} threads: median {:.3} s ({:.2} ms/frame), \
+        "{}: {} frames × {} models, output off, {threads} threads: median {:.3} s ({:.2} ms/frame), \
          {:.0} million model-shades/s; runs {:?}",
         scene.name,
         speed.frames,
         speed.models,
-        rayon::current_num_threads(),
         speed.median_s,
         speed.ms_per_frame(),
         speed.shades_per_s() / 1e6,
