@@ -1,23 +1,26 @@
 //! Criterion benches of writing one frame: the EXR compressions the `exr`
-//! crate can encode, the PNG encoder's settings and the tone map, on frame 7
-//! of `sequences/bench-orbit.json` (512², 4 models), rendered once outside
-//! the timed loops. Run with `cargo bench --bench output`; the figures are
+//! crate can encode (and its own ZIP encoder, which hilight replaced), the
+//! PNG encoder's settings and the tone map, on frame 7 of
+//! `sequences/bench-orbit.json` (512², 4 models), rendered once outside the
+//! timed loops. Run with `cargo bench --bench output`; the figures are
 //! quoted in docs/speed.md. Each file's size is printed once, before its
 //! timing.
 //!
-//! One thread unless the name says otherwise: `hilight render` writes two
-//! frames at once on two cores, so a frame's CPU time is what counts.
+//! Timed as the CPU time of a one-thread rayon pool (`hilight render`
+//! writes two frames at once on two cores, so a frame's CPU time is what
+//! counts), which unlike wall time does not grow when the shared machine's
+//! other work preempts the bench.
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
-use exr::prelude::Compression;
+use exr::prelude::*;
 use hilight::film::Framebuffers;
 use hilight::output::{exr as exr_out, png};
 use hilight::plan::SequencePlan;
 use hilight::scene::{ExrPrecision, Scene};
 use hilight::trace::render::Renderer;
+use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-use image::{ExtendedColorType, ImageEncoder};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
@@ -31,6 +34,37 @@ fn short<'c>(c: &'c mut Criterion, name: &str) -> BenchmarkGroup<'c, WallTime> {
     group
 }
 
+/// The CPU time the process has used, on every thread (the `exr` crate's
+/// image API compresses on a pool of its own).
+fn process_cpu() -> Duration {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime only writes the one timespec it is given.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+}
+
+/// Criterion's `iter_custom` body: `iters` calls of `f` on a one-thread
+/// pool, timed by the process's CPU clock (nothing else runs meanwhile).
+fn on_one_thread(pool: &rayon::ThreadPool, iters: u64, mut f: impl FnMut() + Send) -> Duration {
+    pool.install(|| {
+        let start = process_cpu();
+        for _ in 0..iters {
+            f();
+        }
+        process_cpu() - start
+    })
+}
+
+fn one_thread() -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool")
+}
+
 /// The bench orbit's scene and its frame 7 (light at 45° azimuth).
 fn frame() -> (Scene, Vec<String>, Framebuffers) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("sequences/bench-orbit.json");
@@ -42,15 +76,43 @@ fn frame() -> (Scene, Vec<String>, Framebuffers) {
     (scene, labels, film)
 }
 
-fn one_thread() -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a one-thread pool")
+/// The frame written as hilight did before its own ZIP encoder: planes per
+/// channel through the `exr` crate's image API (ZIP16 at miniz_oxide's level
+/// 4, blocks compressed by a thread pool the crate builds per file).
+fn write_with_image_api(path: &Path, film: &Framebuffers, labels: &[String]) {
+    let channel = |name: String, values: Vec<f32>| {
+        let mut halves = vec![f16::ZERO; values.len()];
+        half::slice::HalfFloatSliceExt::convert_from_f32_slice(&mut halves[..], &values);
+        AnyChannel::new(name.as_str(), FlatSamples::F16(halves))
+    };
+    let mut channels = Vec::new();
+    for (model, label) in labels.iter().enumerate() {
+        for (component, suffix) in ["R", "G", "B"].into_iter().enumerate() {
+            let plane = film.color.iter().skip(model).step_by(film.models);
+            channels.push(channel(
+                format!("{label}.{suffix}"),
+                plane.map(|c| c[component]).collect(),
+            ));
+        }
+        channels.push(channel(format!("{label}.A"), film.alpha.clone()));
+    }
+    let size = (film.width as usize, film.height as usize);
+    let channels = AnyChannels::sort(SmallVec::from_vec(channels));
+    let layer = Layer::new(
+        size,
+        LayerAttributes::default(),
+        Encoding::SMALL_LOSSLESS,
+        channels,
+    );
+    Image::from_layer(layer)
+        .write()
+        .to_file(path)
+        .expect("the frame writes");
 }
 
-/// Every compression the `exr` crate writes, half floats; PXR24 is lossless
-/// for half, B44/B44A are lossy (4×4 blocks at a fixed rate).
+/// Every compression the `exr` crate writes, half floats: NONE, RLE, ZIPS
+/// (ZIP per line), ZIP (16 lines; hilight's encoder), PIZ and PXR24 are
+/// lossless for half; B44 and B44A are lossy (4×4 blocks at a fixed rate).
 fn exr(c: &mut Criterion) {
     let (_, labels, film) = frame();
     let dir = tempfile::tempdir().expect("a temporary directory");
@@ -65,44 +127,63 @@ fn exr(c: &mut Criterion) {
         ("B44", Compression::B44),
         ("B44A", Compression::B44A),
     ];
-    let mut group = short(c, "exr half 512² 4 models");
+    let mut group = short(c, "exr half 512² 4 models, CPU");
+    let size = |path: &Path| std::fs::metadata(path).map_or(0, |m| m.len());
     for (name, compression) in compressions {
         let path = dir.path().join(format!("{name}.exr"));
         let write = || {
             exr_out::write(&path, &film, &labels, ExrPrecision::Half, compression, &[])
-                .expect("the frame writes")
+                .expect("the frame writes");
         };
         write();
-        let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
-        eprintln!("exr {name}: {bytes} bytes");
-        group.bench_function(format!("{name} 1 thread"), |b| {
-            b.iter(|| pool.install(write))
-        });
-        if compression == exr_out::DEFAULT_COMPRESSION {
-            group.bench_function(format!("{name} 2 threads"), |b| b.iter(write));
-        }
+        eprintln!("exr {name}: {} bytes", size(&path));
+        group.bench_function(name, |b| b.iter_custom(|n| on_one_thread(&pool, n, write)));
     }
+    let path = dir.path().join("image-api.exr");
+    write_with_image_api(&path, &film, &labels);
+    eprintln!("exr ZIP, the exr crate's image API: {} bytes", size(&path));
+    group.bench_function("ZIP, the exr crate's image API", |b| {
+        b.iter_custom(|n| on_one_thread(&pool, n, || write_with_image_api(&path, &film, &labels)))
+    });
     group.finish();
 }
 
-/// The PNG encoder's settings on one model's tone-mapped frame, and the tone
-/// map itself.
+/// The tone map and the PNG encoder's settings on one model's frame.
 fn png(c: &mut Criterion) {
     let (scene, _, film) = frame();
+    let pool = one_thread();
     let tone = scene.output.tone_map();
     let model = 3; // torrance-sparrow: the highlight
     let encoder = tone.encoder();
     let rgb = png::model_rgb8(&film, model, &encoder);
-    let mut group = short(c, "png 512² one model");
+    let mut group = short(c, "png 512² one model, CPU");
+    group.bench_function("ToneMap::encoder (once a frame)", |b| {
+        b.iter_custom(|n| on_one_thread(&pool, n, || drop(black_box(tone.encoder()))))
+    });
     group.bench_function("tone map (model_rgb8)", |b| {
-        b.iter(|| png::model_rgb8(black_box(&film), model, &tone.encoder()))
+        b.iter_custom(|n| {
+            on_one_thread(&pool, n, || {
+                drop(png::model_rgb8(black_box(&film), model, &encoder))
+            })
+        })
+    });
+    group.bench_function("tone map per pixel (ToneMap::apply)", |b| {
+        let per_pixel = || {
+            let colors = film.color.iter().skip(model).step_by(film.models);
+            black_box(colors.map(|c| tone.apply(*c)).collect::<Vec<_>>());
+        };
+        b.iter_custom(|n| on_one_thread(&pool, n, per_pixel))
     });
     let settings = [
         ("Fast Adaptive", CompressionType::Fast, FilterType::Adaptive),
-        ("Fast Sub", CompressionType::Fast, FilterType::Sub),
         ("Fast Up", CompressionType::Fast, FilterType::Up),
-        ("Fast Paeth", CompressionType::Fast, FilterType::Paeth),
-        ("Fast NoFilter", CompressionType::Fast, FilterType::NoFilter),
+        ("Level(1) Up", CompressionType::Level(1), FilterType::Up),
+        (
+            "Level(1) Adaptive",
+            CompressionType::Level(1),
+            FilterType::Adaptive,
+        ),
+        ("Level(2) Up", CompressionType::Level(2), FilterType::Up),
         (
             "Default Adaptive",
             CompressionType::Default,
@@ -118,12 +199,19 @@ fn png(c: &mut Criterion) {
         let encode = || {
             let mut bytes = Vec::with_capacity(1 << 20);
             PngEncoder::new_with_quality(&mut bytes, compression, filter)
-                .write_image(&rgb, film.width, film.height, ExtendedColorType::Rgb8)
+                .write_image(
+                    &rgb,
+                    film.width,
+                    film.height,
+                    image::ExtendedColorType::Rgb8,
+                )
                 .expect("the frame encodes");
             bytes
         };
         eprintln!("png {name}: {} bytes", encode().len());
-        group.bench_function(name, |b| b.iter(encode));
+        group.bench_function(name, |b| {
+            b.iter_custom(|n| on_one_thread(&pool, n, || drop(encode())))
+        });
     }
     group.finish();
 }

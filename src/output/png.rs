@@ -1,27 +1,49 @@
 //! 8-bit sRGB PNG frames, one per model.
 
 use crate::film::{Encoder, Framebuffers};
+use glam::Vec3;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 
+/// One model's pixels of one row of the framebuffer (`models` colours a
+/// pixel) tone-mapped into `out`, 3 bytes a pixel.
+fn row_rgb8(row: &[Vec3], models: usize, model: usize, encoder: &Encoder, out: &mut [u8]) {
+    let colors = row.chunks_exact(models).map(|pixel| pixel[model]);
+    for (out, color) in out.chunks_exact_mut(3).zip(colors) {
+        out.copy_from_slice(&encoder.apply(color));
+    }
+}
+
 /// The tone-mapped RGB8 image of one model (`encoder` from
-/// [`ToneMap::encoder`](crate::film::ToneMap::encoder)).
+/// [`ToneMap::encoder`](crate::film::ToneMap::encoder)); black if there is
+/// no such model.
 pub fn model_rgb8(film: &Framebuffers, model: usize, encoder: &Encoder) -> Vec<u8> {
     let pixels = film.width as usize * film.height as usize;
     let mut rgb = vec![0; pixels * 3];
     if model < film.models {
-        let colors = film
-            .color
-            .chunks_exact(film.models)
-            .map(|pixel| pixel[model]);
-        for (out, color) in rgb.chunks_exact_mut(3).zip(colors) {
-            out.copy_from_slice(&encoder.apply(color));
-        }
+        row_rgb8(&film.color, film.models, model, encoder, &mut rgb);
     }
     rgb
+}
+
+/// The tone-mapped RGB8 images of every model, a row at a time: the row
+/// (24 KB at 512 pixels and 4 models) stays in cache for its models, so the
+/// framebuffer (12 MB) is read from memory once, not once per model, which
+/// is what a model's pass on its own waits on.
+pub fn models_rgb8(film: &Framebuffers, encoder: &Encoder) -> Vec<Vec<u8>> {
+    let (width, models) = (film.width as usize, film.models);
+    let pixels = width * film.height as usize;
+    let mut images = vec![vec![0; pixels * 3]; models];
+    for (y, row) in film.color.chunks_exact(width * models).enumerate() {
+        for (model, image) in images.iter_mut().enumerate() {
+            let out = &mut image[y * width * 3..(y + 1) * width * 3];
+            row_rgb8(row, models, model, encoder, out);
+        }
+    }
+    images
 }
 
 /// Write an RGB8 image as PNG: each row stored as its difference to the
@@ -44,4 +66,31 @@ pub fn write_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> image::Im
 pub fn read_size(path: &Path) -> image::ImageResult<(u32, u32)> {
     let image = image::open(path)?;
     Ok((image.width(), image.height()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::film::ToneMap;
+
+    #[test]
+    fn every_models_image_is_that_models_own() {
+        let mut film = Framebuffers::new(5, 3, 3);
+        for (i, c) in film.color.iter_mut().enumerate() {
+            *c = Vec3::new(i as f32 / 45.0, 0.5, 1.0 - i as f32 / 45.0);
+        }
+        let encoder = ToneMap::default().encoder();
+        let images = models_rgb8(&film, &encoder);
+        assert_eq!(images.len(), 3);
+        for (model, image) in images.iter().enumerate() {
+            assert_eq!(*image, model_rgb8(&film, model, &encoder));
+            // Pixel (4, 2) of this model, by hand from its index.
+            let color = film.pixel(model, 4, 2);
+            assert_eq!(
+                image[(2 * 5 + 4) * 3..][..3],
+                ToneMap::default().apply(color)
+            );
+        }
+        assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 45]);
+    }
 }

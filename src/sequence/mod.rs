@@ -318,10 +318,9 @@ fn write_frame(
         files.push(path);
     }
     if scene.output.png {
-        let encoder = scene.output.tone_map().encoder();
-        for (model, label) in plan.labels.iter().enumerate() {
+        let images = output::png::models_rgb8(film, &scene.output.tone_map().encoder());
+        for (label, rgb) in plan.labels.iter().zip(images) {
             let path = layout.png(label, frame.frame);
-            let rgb = output::png::model_rgb8(film, model, &encoder);
             output::write_atomically(&path, |temporary| {
                 output::png::write_rgb8(temporary, film.width, film.height, &rgb).map_err(
                     |source| Error::Image {
