@@ -80,14 +80,15 @@ impl Default for Scratch {
 /// Scan line `y` of the pixel-major colour as planes, one per model and
 /// component, in one sequential pass over the row.
 fn split_row(film: &Framebuffers, y: usize, planes: &mut Vec<f32>) {
-    let width = film.width as usize;
-    planes.resize(width * film.models * 3, 0.0);
-    let row = &film.color[y * width * film.models..(y + 1) * width * film.models];
-    for (x, pixel) in row.chunks_exact(film.models).enumerate() {
-        for (model, rgb) in pixel.iter().enumerate() {
-            for (component, value) in rgb.to_array().into_iter().enumerate() {
-                planes[(model * 3 + component) * width + x] = value;
-            }
+    let (width, models) = (film.width as usize, film.models);
+    planes.resize(width * models * 3, 0.0);
+    let row = &film.color[y * width * models..(y + 1) * width * models];
+    for (model, rgb) in planes.chunks_exact_mut(3 * width).enumerate() {
+        let (r, gb) = rgb.split_at_mut(width);
+        let (g, b) = gb.split_at_mut(width);
+        let colors = row.chunks_exact(models).map(|pixel| pixel[model]);
+        for (((r, g), b), color) in r.iter_mut().zip(g).zip(b).zip(colors) {
+            (*r, *g, *b) = (color.x, color.y, color.z);
         }
     }
 }
@@ -105,7 +106,9 @@ fn append_samples(values: &[f32], precision: ExrPrecision, words: &mut Vec<u16>)
             0
         }
         ExrPrecision::Half => {
-            let saturated = values.iter().filter(|v| **v > HALF_MAX).count();
+            // Counted in u32 lanes, which vectorise four to a register.
+            let above = values.iter().map(|v| u32::from(*v > HALF_MAX)).sum::<u32>();
+            let saturated = above as usize;
             let start = words.len();
             words.resize(start + values.len(), 0);
             let halves: &mut [f16] = words[start..].reinterpret_cast_mut();
