@@ -2,10 +2,11 @@
 //! framebuffer into the file's byte layout, then compressed.
 //!
 //! ZIP blocks are encoded here rather than by the `exr` crate, which
-//! deflates at miniz_oxide's level 4 after copying each block three times:
-//! the same OpenEXR ZIP format (bytes split into even and odd halves, each
-//! byte stored as its difference to the previous one plus 128, zlib) with
-//! zlib-rs at [`ZIP_LEVEL`] is 3× faster and as small (docs/speed.md).
+//! deflates at miniz_oxide's fixed level 4 after copying each block three
+//! times: the same OpenEXR ZIP format (bytes split into even and odd
+//! halves, each byte stored as its difference to the previous one plus
+//! 128, zlib) with zlib-rs at [`ZIP_LEVEL`] writes a 512² 4-model frame in
+//! a quarter of the CPU time for files a quarter larger (docs/speed.md).
 //! Every other compression is the crate's.
 
 use crate::film::Framebuffers;
@@ -21,8 +22,9 @@ use half::slice::{HalfBitsSliceExt, HalfFloatSliceExt};
 pub const HALF_MAX: f32 = 65504.0;
 
 /// zlib's level for ZIP blocks: level 2 is zlib-rs's fast match finder with
-/// dynamic Huffman codes; 1 (static codes) makes files 1.5× as large, 4
-/// and above cost twice the time for 10% less (docs/speed.md).
+/// dynamic Huffman codes; 1 (static codes) makes files 1.5× as large, 4 to
+/// 6 make them 24–32% smaller for 1.5–2.4× the deflate time, which the
+/// end-to-end goal cannot spare (docs/speed.md).
 pub const ZIP_LEVEL: u32 = 2;
 
 /// Where a channel's samples come from in the framebuffer.
