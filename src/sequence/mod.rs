@@ -266,11 +266,18 @@ fn write_frame(
         let path = layout.exr(frame.frame);
         let attributes = [metadata::exr_attribute(scene, plan, frame, hash)];
         output::write_atomically(&path, |temporary| {
-            let report = output::exr::write(temporary, film, &plan.labels, precision, &attributes)
-                .map_err(|source| Error::Exr {
-                    path: path.clone(),
-                    source,
-                })?;
+            let report = output::exr::write(
+                temporary,
+                film,
+                &plan.labels,
+                precision,
+                output::exr::DEFAULT_COMPRESSION,
+                &attributes,
+            )
+            .map_err(|source| Error::Exr {
+                path: path.clone(),
+                source,
+            })?;
             saturated = report.saturated;
             Ok::<(), Error>(())
         })
@@ -278,10 +285,9 @@ fn write_frame(
         files.push(path);
     }
     if scene.output.png {
-        let tone = scene.output.tone_map();
-        for (model, label) in plan.labels.iter().enumerate() {
+        let images = output::png::models_rgb8(film, &scene.output.tone_map().encoder());
+        for (label, rgb) in plan.labels.iter().zip(images) {
             let path = layout.png(label, frame.frame);
-            let rgb = output::png::model_rgb8(film, model, tone);
             output::write_atomically(&path, |temporary| {
                 output::png::write_rgb8(temporary, film.width, film.height, &rgb).map_err(
                     |source| Error::Image {
