@@ -1,5 +1,6 @@
 //! Framebuffers and the conversion of linear values to display values.
 
+mod buckets;
 mod tonemap;
 
 pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
