@@ -130,16 +130,70 @@ fn lane(x: f32, f: impl FnOnce(f32x8) -> f32x8) -> f32 {
     f(f32x8::splat(x)).to_array()[0]
 }
 
-impl Real for f32 {
-    type Mask = bool;
-    #[inline]
-    fn splat(x: f32) -> f32 {
-        x
-    }
-    #[inline]
-    fn sqrt(self) -> f32 {
-        f32::sqrt(self)
-    }
+/// The one-number trait methods: comparisons as `bool`, `sqrt`, `min`,
+/// `max` and `signum` the standard library's, and the rest given.
+macro_rules! scalar {
+    ($t:ty, { $($functions:item)* }) => {
+        impl Real for $t {
+            type Mask = bool;
+            #[inline]
+            fn splat(x: f32) -> $t {
+                <$t>::from(x)
+            }
+            #[inline]
+            fn sqrt(self) -> $t {
+                <$t>::sqrt(self)
+            }
+            #[inline]
+            fn signum(self) -> $t {
+                <$t>::signum(self)
+            }
+            #[inline]
+            fn min(self, other: $t) -> $t {
+                <$t>::min(self, other)
+            }
+            #[inline]
+            fn max(self, other: $t) -> $t {
+                <$t>::max(self, other)
+            }
+            #[inline]
+            fn lt(self, other: $t) -> bool {
+                self < other
+            }
+            #[inline]
+            fn le(self, other: $t) -> bool {
+                self <= other
+            }
+            #[inline]
+            fn gt(self, other: $t) -> bool {
+                self > other
+            }
+            #[inline]
+            fn ge(self, other: $t) -> bool {
+                self >= other
+            }
+            #[inline]
+            fn eq(self, other: $t) -> bool {
+                self == other
+            }
+            #[inline]
+            fn select(mask: bool, then: $t, otherwise: $t) -> $t {
+                if mask { then } else { otherwise }
+            }
+            #[inline]
+            fn all(mask: bool) -> bool {
+                mask
+            }
+            #[inline]
+            fn any(mask: bool) -> bool {
+                mask
+            }
+            $($functions)*
+        }
+    };
+}
+
+scalar!(f32, {
     #[inline]
     fn exp(self) -> f32 {
         lane(self, f32x8::exp)
@@ -152,62 +206,9 @@ impl Real for f32 {
     fn atan2(self, x: f32) -> f32 {
         lane(self, |y| y.atan2(f32x8::splat(x)))
     }
-    #[inline]
-    fn signum(self) -> f32 {
-        f32::signum(self)
-    }
-    #[inline]
-    fn min(self, other: f32) -> f32 {
-        f32::min(self, other)
-    }
-    #[inline]
-    fn max(self, other: f32) -> f32 {
-        f32::max(self, other)
-    }
-    #[inline]
-    fn lt(self, other: f32) -> bool {
-        self < other
-    }
-    #[inline]
-    fn le(self, other: f32) -> bool {
-        self <= other
-    }
-    #[inline]
-    fn gt(self, other: f32) -> bool {
-        self > other
-    }
-    #[inline]
-    fn ge(self, other: f32) -> bool {
-        self >= other
-    }
-    #[inline]
-    fn eq(self, other: f32) -> bool {
-        self == other
-    }
-    #[inline]
-    fn select(mask: bool, then: f32, otherwise: f32) -> f32 {
-        if mask { then } else { otherwise }
-    }
-    #[inline]
-    fn all(mask: bool) -> bool {
-        mask
-    }
-    #[inline]
-    fn any(mask: bool) -> bool {
-        mask
-    }
-}
+});
 
-impl Real for f64 {
-    type Mask = bool;
-    #[inline]
-    fn splat(x: f32) -> f64 {
-        f64::from(x)
-    }
-    #[inline]
-    fn sqrt(self) -> f64 {
-        f64::sqrt(self)
-    }
+scalar!(f64, {
     #[inline]
     fn exp(self) -> f64 {
         f64::exp(self)
@@ -220,50 +221,6 @@ impl Real for f64 {
     fn atan2(self, x: f64) -> f64 {
         f64::atan2(self, x)
     }
-    #[inline]
-    fn signum(self) -> f64 {
-        f64::signum(self)
-    }
-    #[inline]
-    fn min(self, other: f64) -> f64 {
-        f64::min(self, other)
-    }
-    #[inline]
-    fn max(self, other: f64) -> f64 {
-        f64::max(self, other)
-    }
-    #[inline]
-    fn lt(self, other: f64) -> bool {
-        self < other
-    }
-    #[inline]
-    fn le(self, other: f64) -> bool {
-        self <= other
-    }
-    #[inline]
-    fn gt(self, other: f64) -> bool {
-        self > other
-    }
-    #[inline]
-    fn ge(self, other: f64) -> bool {
-        self >= other
-    }
-    #[inline]
-    fn eq(self, other: f64) -> bool {
-        self == other
-    }
-    #[inline]
-    fn select(mask: bool, then: f64, otherwise: f64) -> f64 {
-        if mask { then } else { otherwise }
-    }
-    #[inline]
-    fn all(mask: bool) -> bool {
-        mask
-    }
-    #[inline]
-    fn any(mask: bool) -> bool {
-        mask
-    }
     /// The standard library's, correctly rounded to within an ulp.
     #[inline]
     fn ln_1p(self) -> f64 {
@@ -274,7 +231,7 @@ impl Real for f64 {
     fn powf(self, p: f64) -> f64 {
         f64::powf(self, p)
     }
-}
+});
 
 /// The SIMD packets' trait methods, which are `wide`'s own.
 macro_rules! lanes {
