@@ -14,8 +14,8 @@ use super::metadata::FrameRecord;
 use super::parts::{CompareSurvey, Part, parts};
 use super::shard::Shard;
 use super::{
-    FrameContext, ManifestInfo, RenderOptions, RenderSummary, frame_list, kept_records,
-    manifest_path, relative, render_frame, resume, run, with_path, write_manifest,
+    FrameContext, ManifestInfo, RenderOptions, RenderSummary, create_dir, frame_list, kept_records,
+    manifest_path, output_dir, relative, render_frame, resume, run, with_path, write_manifest,
 };
 use crate::brdf::Shader;
 use crate::compare::{CellSource, ComparePlan, frame_title, overlay_inset};
@@ -91,15 +91,12 @@ pub(super) fn render_compare(
     options: &RenderOptions,
 ) -> Result<RenderSummary> {
     let start = Instant::now();
-    let dir = (options.out.clone()).unwrap_or_else(|| scene.output.dir.clone());
+    let dir = output_dir(scene, options);
     let top = Layout::new(&dir, &scene.name, scene.frames);
     let parts = parts(scene, &dir);
     let tracks = tracks(&parts)?;
     let (selected, scope) = frame_list(scene, options)?;
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        path: dir.clone(),
-        source,
-    })?;
+    create_dir(&dir)?;
     let hash = resume::timeline_hash(scene);
     let survey = CompareSurvey::new(&parts, &top, &hash, &scope, options.force)?;
     let todo: Vec<u32> = (selected.iter().copied())

@@ -81,16 +81,10 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         source,
     })?;
     let renderer = Renderer::new(scene, plan);
-    let dir = options
-        .out
-        .clone()
-        .unwrap_or_else(|| scene.output.dir.clone());
+    let dir = output_dir(scene, options);
     let layout = Layout::new(&dir, &scene.name, scene.frames);
     let (selected, scope) = frame_list(scene, options)?;
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        path: dir.clone(),
-        source,
-    })?;
+    create_dir(&dir)?;
     let hash = resume::timeline_hash(scene);
     let labels = &renderer.plan().labels;
     let survey = resume::survey(scene, labels, &layout, &hash, &scope, options.force)?;
@@ -160,6 +154,19 @@ fn frame_list(scene: &Scene, options: &RenderOptions) -> Result<(Vec<u32>, Vec<u
     Ok(match options.shard {
         None => (selected, all),
         Some(shard) => (shard.select(&selected), shard.select(&all)),
+    })
+}
+
+/// The output directory: `--out`, else the timeline's `output.dir`.
+fn output_dir(scene: &Scene, options: &RenderOptions) -> PathBuf {
+    (options.out.clone()).unwrap_or_else(|| scene.output.dir.clone())
+}
+
+/// Create `dir` (and its parents) if missing.
+fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
     })
 }
 
