@@ -135,8 +135,18 @@ pub struct CheckArgs {
 /// `hilight movie`.
 #[derive(Debug, Args)]
 pub struct MovieArgs {
-    /// The output directory of a rendered comparison timeline.
+    /// The output directory of a render.
     pub dir: PathBuf,
+}
+
+/// `hilight view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// The output directory of a render (it holds index.html).
+    pub dir: PathBuf,
+    /// The port on 127.0.0.1; 0 picks a free one.
+    #[arg(long, default_value_t = 0)]
+    pub port: u16,
 }
 
 /// `hilight bench`.
@@ -193,10 +203,15 @@ pub enum Command {
     Check(CheckArgs),
     /// Measure the trace+shade core on a timeline, output off.
     Bench(BenchArgs),
-    /// Make a comparison timeline's movies and contact sheet again from the
-    /// frames on disk (the timeline is read from OUT_DIR/manifest.json, or
-    /// a shard's manifest); lists the frames to render if some are missing.
+    /// Make a render's movies, contact sheet, viewer page and differences
+    /// again from the frames on disk (the timeline is read from
+    /// OUT_DIR/manifest.json, or a shard's manifest); lists the frames to
+    /// render if some are missing.
     Movie(MovieArgs),
+    /// Serve a render's viewer page on 127.0.0.1 (for a remote or headless
+    /// machine: `ssh -L PORT:127.0.0.1:PORT`) and print its URL; files
+    /// outside OUT_DIR are never served.
+    View(ViewArgs),
     /// Measure speed against accuracy on one frame: a 256-sample reference
     /// shaded in f64, then fewer samples, Schlick's F, D1 and D2, the general
     /// kernel and f64 shading, each timed and compared with the reference

@@ -6,12 +6,12 @@
 use clap::Parser;
 use hilight::cli::{
     BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, MovieArgs, RenderArgs,
-    TradeoffArgs, VerifyArgs, exit_code,
+    TradeoffArgs, VerifyArgs, ViewArgs, exit_code,
 };
 use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
 use hilight::sequence::{interrupt, render_sequence, shard};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -34,6 +34,7 @@ fn main() -> ExitCode {
         Some(Command::Check(args)) => run_check(&args),
         Some(Command::Bench(args)) => run_bench(&args),
         Some(Command::Movie(args)) => run_movie(&args),
+        Some(Command::View(args)) => run_view(&args),
         Some(Command::Tradeoff(args)) => run_tradeoff(&args),
         Some(Command::Eval(args)) => run_eval(&args),
         Some(Command::Lobe(args)) => run_lobe(&args),
@@ -129,8 +130,11 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
         if summary.skipped > 0 {
             println!("{} frames were already done (--resume)", summary.skipped);
         }
-        for movie in &summary.movies {
-            println!("wrote {}", movie.display());
+        if scene.output.auto_exposure {
+            println!(
+                "exposure: auto, {:+.2} stops for every frame and model",
+                summary.exposure
+            );
         }
         println!(
             "{} frames × {} models in {:.2} s ({:.0} Mpixel/s) → {}",
@@ -140,8 +144,24 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
             summary.mpixels_per_s,
             summary.dir.display()
         );
+        print_watch(&summary.dir, &summary.movies);
     }
     Ok(())
+}
+
+/// What to open: the movies, then the viewer page (the last line).
+fn print_watch(dir: &Path, written: &[PathBuf]) {
+    let is = |path: &&PathBuf, extension: &str| path.extension().is_some_and(|e| e == extension);
+    for movie in written.iter().filter(|p| is(p, "mp4") || is(p, "gif")) {
+        println!("movie: {}", movie.display());
+    }
+    if let Some(page) = written.iter().find(|p| is(p, "html")) {
+        println!(
+            "open {} in a browser (or run `hilight view {}`)",
+            page.display(),
+            dir.display()
+        );
+    }
 }
 
 fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
@@ -245,10 +265,24 @@ fn run_merge(dir: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+fn run_view(args: &ViewArgs) -> anyhow::Result<()> {
+    let viewer = hilight::serve::Viewer::bind(&args.dir, args.port)?;
+    println!("serving {} at {}", args.dir.display(), viewer.url());
+    println!("press Ctrl-C to stop");
+    std::io::Write::flush(&mut std::io::stdout())?;
+    viewer.run();
+    Ok(())
+}
+
 fn run_movie(args: &MovieArgs) -> anyhow::Result<()> {
     let (scene, _) = hilight::verify::recorded_timeline(&args.dir)?;
-    for movie in hilight::sequence::finish::remake_movies(&scene, &args.dir)? {
-        println!("wrote {}", movie.display());
+    let (written, note) = hilight::sequence::finish::remake_movies(&scene, &args.dir)?;
+    if let Some(note) = note {
+        eprintln!("note: {note}");
     }
+    for file in &written {
+        println!("wrote {}", file.display());
+    }
+    print_watch(&args.dir, &written);
     Ok(())
 }

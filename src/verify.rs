@@ -194,6 +194,8 @@ enum Kind {
     /// A PNG; `recorded` when its timeline is known: its frame's EXR carries
     /// the hash, or a manifest of the timeline lists the frame.
     Png { recorded: bool },
+    /// The viewer's script of this frame (see [`output::viewer`]).
+    Viewer { frame: u32 },
 }
 
 /// The files of every frame of `part`'s sequence.
@@ -207,12 +209,13 @@ fn sequence_files(part: &Part<'_>) -> Vec<Expected> {
             let recorded = scene.output.exr.is_some() || listed.contains(&frame);
             let files = frame_files(scene, &part.labels, layout, frame);
             files.into_iter().map(move |path| {
-                let kind = match path.extension().is_some_and(|e| e == "exr") {
-                    true => Kind::Exr {
+                let kind = match path.extension().and_then(|e| e.to_str()) {
+                    Some("exr") => Kind::Exr {
                         channels,
                         hash: part.hash.clone(),
                     },
-                    false => Kind::Png { recorded },
+                    Some("js") => Kind::Viewer { frame },
+                    _ => Kind::Png { recorded },
                 };
                 Expected {
                     frame,
@@ -257,6 +260,13 @@ fn check(expected: &Expected) -> Option<Problem> {
         return Some(Problem::Missing);
     }
     let (channels, hash) = match &expected.kind {
+        Kind::Viewer { frame } => {
+            return match output::viewer::read_frame_number(path) {
+                Ok(found) if found == *frame => None,
+                Ok(found) => Some(Problem::Damaged(format!("holds frame {found}"))),
+                Err(error) => Some(Problem::Damaged(error)),
+            };
+        }
         Kind::Png { recorded } => {
             return match output::png::read_size(path) {
                 Err(error) => Some(Problem::Damaged(error.to_string())),

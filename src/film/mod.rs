@@ -1,8 +1,10 @@
 //! Framebuffers and the conversion of linear values to display values.
 
 mod buckets;
+mod differences;
 mod tonemap;
 
+pub use differences::{ModelDifference, differences};
 pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use glam::Vec3;

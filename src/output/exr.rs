@@ -11,6 +11,7 @@
 
 mod blocks;
 
+pub(crate) use blocks::append_samples;
 pub use blocks::{HALF_MAX, ZIP_LEVEL, zip_predict};
 
 use crate::film::Framebuffers;

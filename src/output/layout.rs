@@ -7,7 +7,11 @@
 //! DIR/png/compare/NAME.####.png  the comparison grid of each frame
 //! DIR/NAME-compare.mp4           the comparison movie (.gif without ffmpeg)
 //! DIR/NAME-contact.png           the contact sheet
-//! DIR/variants/VARIANT/...       each variant's exr/, png/ and manifest
+//! DIR/variants/VARIANT/...       each variant's exr/, png/, viewer/ and manifest
+//! DIR/viewer/NAME.####.js        each frame's linear values for the viewer page
+//! DIR/index.html                 the viewer page
+//! DIR/metrics.csv                the models' differences per frame
+//! DIR/NAME-differences.png       the same as a plot
 //! ```
 //! Frame numbers are zero-padded to at least 4 digits, and to as many as the
 //! last frame needs.
@@ -17,6 +21,9 @@ use std::path::{Path, PathBuf};
 /// The folder of the comparison frames under `png/` (`compare` is not a
 /// model label, so it never collides with a model's folder).
 pub const COMPARE_FOLDER: &str = "compare";
+
+/// The folder of the viewer's frame scripts.
+pub const VIEWER_FOLDER: &str = "viewer";
 
 /// The file names of one sequence.
 #[derive(Clone, Debug, PartialEq)]
@@ -70,6 +77,19 @@ impl Layout {
         self.dir.join("png").join(model).join(file)
     }
 
+    /// `DIR/viewer/NAME.####.js`, a frame's data for the viewer page.
+    pub fn viewer(&self, frame: u32) -> PathBuf {
+        self.dir
+            .join(VIEWER_FOLDER)
+            .join(self.frame_file(frame, "js"))
+    }
+
+    /// The viewer scripts' names before the frame number (`NAME.`), and the
+    /// number's digits.
+    pub fn viewer_prefix(&self) -> (String, usize) {
+        (format!("{}.", self.name), self.digits)
+    }
+
     /// `DIR/png/compare/NAME.####.png`, the comparison frames.
     pub fn compare_png(&self, frame: u32) -> PathBuf {
         self.png(COMPARE_FOLDER, frame)
@@ -101,6 +121,8 @@ mod tests {
         let long = Layout::new(Path::new("o"), "s", 123_456);
         assert_eq!(long.exr(12), Path::new("o/exr/s.000012.exr"));
         assert_eq!(long.manifest(), Path::new("o/manifest.json"));
+        assert_eq!(short.viewer(5), Path::new("out/x/viewer/orbit.0005.js"));
+        assert_eq!(long.viewer_prefix(), ("s.".to_owned(), 6));
         assert_eq!(
             short.compare_png(3),
             Path::new("out/x/png/compare/orbit.0003.png")

@@ -4,10 +4,13 @@
 //! renamed into place when complete, so an interrupted render never leaves a
 //! truncated file under a final name.
 
+pub mod differences_plot;
 pub mod exr;
 pub mod layout;
+pub mod metrics;
 pub mod movie;
 pub mod png;
+pub mod viewer;
 
 use std::fs;
 use std::io;

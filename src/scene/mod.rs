@@ -206,6 +206,27 @@ pub enum ExrPrecision {
     Float,
 }
 
+impl Scene {
+    /// The model the others are measured against in a frame's differences:
+    /// the second of `compare.difference`, else the last model.
+    pub fn reference_model(&self) -> usize {
+        match self.compare.and_then(|c| c.difference) {
+            Some(difference) => difference.b,
+            None => self.models.len().saturating_sub(1),
+        }
+    }
+}
+
+impl ExrPrecision {
+    /// The timeline's name of the precision (`output.exr`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ExrPrecision::Half => "half",
+            ExrPrecision::Float => "float",
+        }
+    }
+}
+
 /// Where and how frames are written.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Output {
@@ -215,14 +236,19 @@ pub struct Output {
     pub exr: Option<ExrPrecision>,
     /// PNG frames.
     pub png: bool,
-    /// Exposure in stops applied to PNG frames and movies.
+    /// Exposure in stops applied to PNG frames and movies (with
+    /// `auto_exposure`, the render chooses it instead).
     pub exposure: f32,
+    /// `exposure: "auto"`: one exposure chosen from the linear values.
+    pub auto_exposure: bool,
     /// The tone curve of PNG frames and movies.
     pub tonemap: Curve,
     /// Encode the comparison frames as a movie.
     pub movie: bool,
     /// Also encode one movie per model (and variant).
     pub movie_per_model: bool,
+    /// Measure the models' ꟻLIP differences on every frame.
+    pub flip: bool,
 }
 
 impl Output {

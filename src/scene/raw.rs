@@ -177,10 +177,11 @@
 //! | `dir` | string | the output directory | | `out/NAME` |
 //! | `exr` | string or bool | EXR frames: `"half"`, `"float"`, or `false` for none (`true` = `"half"`) | | `"half"` |
 //! | `png` | bool | PNG frames | not `false` together with `exr: false` | true |
-//! | `exposure` | number | exposure of the PNG frames and movies, stops | | 0 |
+//! | `exposure` | number or `"auto"` | exposure of the PNG frames, movies and viewer, stops; `"auto"`: one exposure for every frame and model, that puts the 99th percentile of the lit pixels' values at 1 (from a pass at 1/8 of the size, printed and recorded) | finite | 0 |
 //! | `tonemap` | string | `clip` (to [0, 1]) or `filmic` (unchanged up to 0.6, then a shoulder that keeps highlights above 1 apart) | | `filmic` |
 //! | `movie` | bool | encode the comparison frames as `DIR/NAME-compare.mp4` (GIF without ffmpeg) | | true |
 //! | `movie_per_model` | bool | also one movie per model (and variant): `DIR/NAME[-VARIANT]-MODEL.mp4` | | false |
+//! | `flip` | bool | also measure each model's ꟻLIP mean against the reference model on every frame, for `metrics.csv` and the viewer (about 60 ms of CPU per model and 512² frame) | | false |
 //!
 //! ## Variants
 //!
@@ -204,7 +205,9 @@
 //! With `compare` or `variants`, each frame is also written as a labelled
 //! grid, `DIR/png/compare/NAME.####.png`, with a title bar (name, frame,
 //! light angles), and a movie of them; with `contact_frames`, a contact sheet
-//! `DIR/NAME-contact.png`.
+//! `DIR/NAME-contact.png`. A timeline with neither but several models (and
+//! `output.movie` not false) gets the grid of its models side by side, as
+//! if it said `"compare": {"contact_frames": 0}`.
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
@@ -458,14 +461,25 @@ pub struct RawOutput {
     pub exr: Option<RawExr>,
     /// `png`.
     pub png: Option<bool>,
-    /// `exposure`, stops.
-    pub exposure: Option<f32>,
+    /// `exposure`, stops or `"auto"`.
+    pub exposure: Option<RawExposure>,
     /// `tonemap`.
     pub tonemap: Option<String>,
     /// `movie`.
     pub movie: Option<bool>,
     /// `movie_per_model`.
     pub movie_per_model: Option<bool>,
+    /// `flip`.
+    pub flip: Option<bool>,
+}
+
+/// `exposure`: stops or a name (`"auto"`).
+#[derive(Debug, PartialEq)]
+pub enum RawExposure {
+    /// A number of stops.
+    Stops(f64),
+    /// A string.
+    Name(String),
 }
 
 /// `exr`: a precision name or a boolean.
@@ -534,5 +548,38 @@ impl Visitor<'_> for ExrVisitor {
 impl<'de> Deserialize<'de> for RawExr {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         deserializer.deserialize_any(ExrVisitor)
+    }
+}
+
+/// Visits a number or a string.
+struct ExposureVisitor;
+
+impl Visitor<'_> for ExposureVisitor {
+    type Value = RawExposure;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a number of stops or \"auto\"")
+    }
+
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<Self::Value, E> {
+        Ok(RawExposure::Name(name.to_owned()))
+    }
+
+    fn visit_f64<E: de::Error>(self, stops: f64) -> Result<Self::Value, E> {
+        Ok(RawExposure::Stops(stops))
+    }
+
+    fn visit_i64<E: de::Error>(self, stops: i64) -> Result<Self::Value, E> {
+        Ok(RawExposure::Stops(stops as f64))
+    }
+
+    fn visit_u64<E: de::Error>(self, stops: u64) -> Result<Self::Value, E> {
+        Ok(RawExposure::Stops(stops as f64))
+    }
+}
+
+impl<'de> Deserialize<'de> for RawExposure {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(ExposureVisitor)
     }
 }

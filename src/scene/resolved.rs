@@ -2,8 +2,8 @@
 //! in full, angles back in degrees. It parses back to an equal [`Scene`].
 
 use super::{
-    Camera, Compare, DirectionKey, ExrPrecision, Interpolation, Light, LightKind, Object, Output,
-    Projection, Scene, variants,
+    Camera, Compare, DirectionKey, Interpolation, Light, LightKind, Object, Output, Projection,
+    Scene, variants,
 };
 use crate::brdf::{Material, ModelKind, ModelSpec, Shininess};
 use crate::trace::bezier::PatchSource;
@@ -247,17 +247,20 @@ fn model(spec: &ModelSpec) -> Value {
 
 fn output(output: &Output) -> Value {
     let exr = match output.exr {
-        Some(ExrPrecision::Half) => json!("half"),
-        Some(ExrPrecision::Float) => json!("float"),
+        Some(precision) => json!(precision.name()),
         None => json!(false),
     };
     json!({
         "dir": output.dir.to_string_lossy(),
         "exr": exr,
         "png": output.png,
-        "exposure": number(output.exposure),
+        "exposure": match output.auto_exposure {
+            true => json!("auto"),
+            false => number(output.exposure),
+        },
         "tonemap": output.tonemap.name(),
         "movie": output.movie,
         "movie_per_model": output.movie_per_model,
+        "flip": output.flip,
     })
 }

@@ -212,9 +212,12 @@ fn output_text(scene: &Scene) -> String {
     if output.png {
         formats.push("PNG");
     }
-    let exposure = output.exposure;
+    let exposure = match output.auto_exposure {
+        true => "auto".to_owned(),
+        false => format!("{} stops", output.exposure),
+    };
     format!(
-        "{} ({}), exposure {exposure} stops, tone curve {}",
+        "{} ({}), exposure {exposure}, tone curve {}",
         output.dir.display(),
         formats.join(" + "),
         output.tonemap.name()

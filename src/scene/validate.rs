@@ -10,7 +10,7 @@ mod objects;
 mod surfaces;
 
 use super::error::TimelineError;
-use super::raw::{NameOr, RawCamera, RawExr, RawModel, RawOutput, RawTimeline};
+use super::raw::{NameOr, RawCamera, RawExposure, RawExr, RawModel, RawOutput, RawTimeline};
 use super::{Camera, ExrPrecision, Output, Projection, Scene, variants};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::film::Curve;
@@ -288,7 +288,21 @@ fn output(c: &mut Checker, raw: Option<&RawOutput>, name: &str) -> Output {
         dir: PathBuf::from(dir),
         exr,
         png,
-        exposure: c.number("output.exposure", raw.exposure, 0.0, |_| true, "finite"),
+        exposure: match &raw.exposure {
+            Some(RawExposure::Stops(stops)) => {
+                let stops = Some(*stops as f32);
+                c.number("output.exposure", stops, 0.0, |_| true, "finite")
+            }
+            _ => 0.0,
+        },
+        auto_exposure: match &raw.exposure {
+            Some(RawExposure::Name(name)) => {
+                let auto = |n: &str| (n == "auto").then_some(true);
+                c.named("output.exposure", name, "exposure", &["auto"], auto)
+                    .unwrap_or(false)
+            }
+            _ => false,
+        },
         tonemap: match &raw.tonemap {
             None => Curve::Filmic,
             Some(name) => {
@@ -305,5 +319,6 @@ fn output(c: &mut Checker, raw: Option<&RawOutput>, name: &str) -> Output {
         },
         movie: raw.movie.unwrap_or(true),
         movie_per_model: raw.movie_per_model.unwrap_or(false),
+        flip: raw.flip.unwrap_or(false),
     }
 }

@@ -20,7 +20,7 @@ use super::{
 use crate::brdf::Shader;
 use crate::compare::{CellSource, ComparePlan, frame_title, overlay_inset};
 use crate::error::{Error, Result};
-use crate::film::Framebuffers;
+use crate::film::{Framebuffers, ToneMap};
 use crate::inspect::{lobe, plot};
 use crate::output::{self, layout::Layout};
 use crate::plan::SequencePlan;
@@ -35,6 +35,12 @@ use std::time::{Duration, Instant};
 struct Track<'a, 's> {
     part: &'a Part<'s>,
     renderer: Renderer<'s>,
+    /// The part's index.
+    index: usize,
+    /// The timeline's reference model, which its variants share.
+    reference: usize,
+    /// The display images' tone map.
+    tone: ToneMap,
 }
 
 impl Track<'_, '_> {
@@ -44,6 +50,9 @@ impl Track<'_, '_> {
             renderer: &self.renderer,
             layout: &self.part.layout,
             hash: &self.part.hash,
+            part: self.index,
+            reference: self.reference,
+            tone: self.tone,
         }
     }
 }
@@ -64,9 +73,13 @@ struct CompareFrame {
 }
 
 /// The parts, ready to render.
-fn tracks<'a, 's>(parts: &'a [Part<'s>]) -> Result<Vec<Track<'a, 's>>> {
-    (parts.iter())
-        .map(|part| {
+fn tracks<'a, 's>(
+    scene: &Scene,
+    parts: &'a [Part<'s>],
+    tone: ToneMap,
+) -> Result<Vec<Track<'a, 's>>> {
+    (parts.iter().enumerate())
+        .map(|(index, part)| {
             let plan = SequencePlan::new(part.scene).map_err(|source| Error::Parameter {
                 context: match part.name.as_str() {
                     "" => part.scene.name.clone(),
@@ -77,6 +90,9 @@ fn tracks<'a, 's>(parts: &'a [Part<'s>]) -> Result<Vec<Track<'a, 's>>> {
             Ok(Track {
                 renderer: Renderer::new(part.scene, plan),
                 part,
+                index,
+                reference: scene.reference_model(),
+                tone,
             })
         })
         .collect()
@@ -94,7 +110,16 @@ pub(super) fn render_compare(
     let dir = output_dir(scene, options);
     let top = Layout::new(&dir, &scene.name, scene.frames);
     let parts = parts(scene, &dir);
-    let tracks = tracks(&parts)?;
+    let exposure = super::exposure::resolve(scene, &parts)?;
+    let tone = ToneMap {
+        exposure,
+        curve: scene.output.tonemap,
+    };
+    let grid = &ComparePlan {
+        tone,
+        ..grid.clone()
+    };
+    let tracks = tracks(scene, &parts, tone)?;
     let (selected, scope) = frame_list(scene, options)?;
     create_dir(&dir)?;
     let hash = resume::timeline_hash(scene);
@@ -124,7 +149,7 @@ pub(super) fn render_compare(
     let written = comparison.write_manifests(&manifests, &survey, &ran.done);
     ran.outcome(&dir, written)?;
     let (movies, note) =
-        super::finish::if_complete(scene, grid, &parts, &top, &hash, options.force)?;
+        super::finish::if_complete(scene, Some(grid), &parts, &top, options.force, exposure)?;
     let records: Vec<&FrameRecord> = ran.done.iter().map(|f| &f.top).collect();
     let shaded = records.len() as f64
         * f64::from(scene.width * scene.height)
@@ -136,6 +161,7 @@ pub(super) fn render_compare(
         wall,
         mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
         saturated: records.iter().map(|r| r.saturated).sum(),
+        exposure,
         skipped: selected.len() - todo.len(),
         movies,
         note,
@@ -247,6 +273,12 @@ impl Comparison<'_, '_> {
             render_ms: variants.iter().map(|r| r.render_ms).sum(),
             write_ms: variants.iter().map(|r| r.write_ms).sum::<f64>() + grid_ms,
             saturated: variants.iter().map(|r| r.saturated).sum(),
+            // Without variants the comparison's manifest is the timeline's
+            // own; with them, each variant's lists its differences.
+            differences: match self.scene.variants.is_empty() {
+                true => variants.first().and_then(|r| r.differences.clone()),
+                false => None,
+            },
             resumed: variants.iter().all(|r| r.resumed),
         }
     }

@@ -8,7 +8,7 @@
 use super::compare::write_png;
 use super::frames::FrameRanges;
 use super::parts::{CompareSurvey, Part, parts};
-use super::resume::timeline_hash;
+use super::resume::{self, timeline_hash};
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
 use crate::output::layout::{COMPARE_FOLDER, Layout};
@@ -17,30 +17,56 @@ use crate::scene::Scene;
 use image::RgbImage;
 use std::path::{Path, PathBuf};
 
-/// The frames of the comparison timeline (`parts`, `top`, `hash`) not
-/// complete on disk.
-fn missing(parts: &[Part<'_>], top: &Layout, hash: &str, force: bool) -> Result<Vec<u32>> {
-    let all: Vec<u32> = (1..=parts.first().map_or(0, |p| p.scene.frames)).collect();
-    let survey = CompareSurvey::new(parts, top, hash, &all, force)?;
-    Ok(all.into_iter().filter(|&f| !survey.done(f)).collect())
-}
-
-/// After a render: the movies and contact sheet if every frame is complete
-/// on disk, else a note saying how they will be made.
-pub(super) fn if_complete(
-    scene: &Scene,
-    grid: &ComparePlan,
+/// The frames of the timeline (`parts`, `top`, `hash`, its grid `grid`)
+/// not complete on disk.
+fn missing(
+    grid: Option<&ComparePlan>,
     parts: &[Part<'_>],
     top: &Layout,
     hash: &str,
     force: bool,
+) -> Result<Vec<u32>> {
+    let all: Vec<u32> = (1..=parts.first().map_or(0, |p| p.scene.frames)).collect();
+    let done: Vec<bool> = match grid {
+        Some(_) => {
+            let survey = CompareSurvey::new(parts, top, hash, &all, force)?;
+            all.iter().map(|&f| survey.done(f)).collect()
+        }
+        None => {
+            let part = &parts[0];
+            let survey = resume::survey(
+                part.scene,
+                &part.labels,
+                &part.layout,
+                &part.hash,
+                &all,
+                force,
+            )?;
+            all.iter().map(|f| survey.done.contains_key(f)).collect()
+        }
+    };
+    Ok((all.iter().zip(done))
+        .filter_map(|(&f, done)| (!done).then_some(f))
+        .collect())
+}
+
+/// After a render: the movies, the contact sheet, the viewer page and the
+/// differences if every frame is complete on disk, else a note saying how
+/// they will be made.
+pub(super) fn if_complete(
+    scene: &Scene,
+    grid: Option<&ComparePlan>,
+    parts: &[Part<'_>],
+    top: &Layout,
+    force: bool,
+    exposure: f32,
 ) -> Result<(Vec<PathBuf>, Option<String>)> {
-    let missing = missing(parts, top, hash, force)?;
+    let missing = missing(grid, parts, top, &timeline_hash(scene), force)?;
     if missing.is_empty() {
-        return write_all(scene, grid, parts, top);
+        return write_all(scene, grid, parts, top, exposure);
     }
     let note = format!(
-        "the movie and contact sheet need every frame, and frames {} are not on disk yet: \
+        "the movies and the viewer page need every frame, and frames {} are not on disk yet: \
          the render that completes them makes them, or `hilight movie {}` once they are there",
         FrameRanges::covering(&missing),
         top.dir().display()
@@ -48,43 +74,44 @@ pub(super) fn if_complete(
     Ok((Vec::new(), Some(note)))
 }
 
-/// Make the movies and the contact sheet of the comparison timeline
-/// `scene` again from the frames on disk in `dir` alone (after frames were
-/// re-rendered with `--frames`, or after shards): every frame must be
-/// complete there, else the error lists the frames to render.
-pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<Vec<PathBuf>> {
-    let Some(grid) = ComparePlan::new(scene) else {
-        return Err(Error::Input(format!(
-            "{}: the timeline {} has neither `variants` nor `compare`, so it has no \
-             comparison movie",
-            dir.display(),
-            scene.name
-        )));
-    };
+/// Make the movies, the contact sheet and the viewer page of `scene` again
+/// from the files on disk in `dir` alone (after frames were re-rendered
+/// with `--frames`, or after shards): every frame must be complete there,
+/// else the error lists the frames to render. Returns the files written
+/// and a note (a GIF made for want of ffmpeg).
+pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<(Vec<PathBuf>, Option<String>)> {
+    let grid = ComparePlan::new(scene);
     let top = Layout::new(dir, &scene.name, scene.frames);
     let parts = parts(scene, dir);
     // Another timeline's files count as missing frames, not as an error.
-    let missing = missing(&parts, &top, &timeline_hash(scene), true)?;
+    let missing = missing(grid.as_ref(), &parts, &top, &timeline_hash(scene), true)?;
     if !missing.is_empty() {
         return Err(Error::Input(format!(
-            "{}: {} comparison frames are missing; render them with --frames {}",
+            "{}: {} frames are missing; render them with --frames {} --resume",
             dir.display(),
             missing.len(),
             FrameRanges::covering(&missing)
         )));
     }
-    Ok(write_all(scene, &grid, &parts, &top)?.0)
+    let exposure = super::exposure::resolve(scene, &parts)?;
+    write_all(scene, grid.as_ref(), &parts, &top, exposure)
 }
 
-/// The movies and the contact sheet, from the frames on disk.
+/// The movies, the contact sheet, the viewer page and the differences,
+/// from the frames on disk.
 fn write_all(
     scene: &Scene,
-    grid: &ComparePlan,
+    grid: Option<&ComparePlan>,
     parts: &[Part<'_>],
     top: &Layout,
+    exposure: f32,
 ) -> Result<(Vec<PathBuf>, Option<String>)> {
-    let (mut written, note) = write_movies(scene, parts, top)?;
-    written.extend(write_contact_sheet(scene, grid, top)?);
+    let (mut written, note) = write_movies(scene, grid.is_some(), parts, top)?;
+    if let Some(grid) = grid {
+        written.extend(write_contact_sheet(scene, grid, top)?);
+    }
+    let page = super::watch::write(scene, parts, top, exposure, &written)?;
+    written.extend(page);
     Ok((written, note))
 }
 
@@ -124,10 +151,12 @@ fn write_contact_sheet(scene: &Scene, grid: &ComparePlan, top: &Layout) -> Resul
     Ok(Some(path))
 }
 
-/// The comparison movie (and one per model and variant on request): MP4
-/// through ffmpeg, or GIF with a note when ffmpeg is not on PATH.
+/// The comparison movie, if there is a grid, and one per model and variant
+/// on request or when there is no grid: MP4 through ffmpeg, or GIF with a
+/// note when ffmpeg is not on PATH.
 fn write_movies(
     scene: &Scene,
+    has_grid: bool,
     parts: &[Part<'_>],
     top: &Layout,
 ) -> Result<(Vec<PathBuf>, Option<String>)> {
@@ -141,11 +170,14 @@ fn write_movies(
         last: scene.frames,
         fps: scene.fps,
     };
-    let mut jobs = vec![(
-        top.png_pattern(COMPARE_FOLDER),
-        top.beside("compare", "mp4"),
-    )];
-    if scene.output.movie_per_model && scene.output.png {
+    let mut jobs = Vec::new();
+    if has_grid {
+        jobs.push((
+            top.png_pattern(COMPARE_FOLDER),
+            top.beside("compare", "mp4"),
+        ));
+    }
+    if (scene.output.movie_per_model || !has_grid) && scene.output.png {
         for part in parts {
             for label in &part.labels {
                 let suffix = match part.slug.as_str() {
@@ -163,7 +195,8 @@ fn write_movies(
                 .map_err(|source| Error::Io { path: stem, source })
         })
         .collect::<Result<Vec<_>>>()?;
-    Ok((written, ffmpeg.is_none().then(|| NO_FFMPEG_NOTE.to_owned())))
+    let gif = ffmpeg.is_none() && !written.is_empty();
+    Ok((written, gif.then(|| NO_FFMPEG_NOTE.to_owned())))
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! and the manifest, as JSON.
 
 use crate::brdf::{Facets, Fresnel, Shader, SpecularLobe};
+use crate::film::ModelDifference;
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::Scene;
 use crate::scene::resolved::{number, vector};
@@ -104,6 +105,9 @@ pub struct FrameRecord {
     pub write_ms: f64,
     /// Half-float samples clamped.
     pub saturated: usize,
+    /// Each model against the reference model (None for one model, or when
+    /// an earlier run did not record them).
+    pub differences: Option<FrameDifferences>,
     /// Done by an earlier run and kept (`--resume`): no timings.
     pub resumed: bool,
 }
@@ -124,6 +128,9 @@ pub fn manifest(scene: &Scene, plan: &SequencePlan, records: &[FrameRecord], wal
                 "render_ms": r.render_ms,
                 "write_ms": r.write_ms,
             });
+            if let Some(differences) = &r.differences {
+                entry["differences"] = differences.to_json(&plan.labels);
+            }
             if r.resumed {
                 entry["render_ms"] = Value::Null;
                 entry["write_ms"] = Value::Null;
@@ -141,4 +148,41 @@ pub fn manifest(scene: &Scene, plan: &SequencePlan, records: &[FrameRecord], wal
         "frames": frames,
         "timings": {"wall_s": wall_s, "threads": rayon::current_num_threads()},
     })
+}
+
+/// One frame's differences between its models.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameDifferences {
+    /// The model measured against.
+    pub reference: usize,
+    /// Every model against it, in model order (the reference's are zeros).
+    pub models: Vec<ModelDifference>,
+}
+
+impl FrameDifferences {
+    /// As the manifest lists them: `{"reference": MODEL, "models": {MODEL:
+    /// {mean_abs, max_abs, flip_mean}}}` for every model but the reference.
+    fn to_json(&self, labels: &[String]) -> Value {
+        let models: serde_json::Map<String, Value> = (labels.iter().zip(&self.models).enumerate())
+            .filter(|(model, _)| *model != self.reference)
+            .map(|(_, (label, d))| (label.clone(), json!(d)))
+            .collect();
+        json!({"reference": labels.get(self.reference), "models": models})
+    }
+
+    /// The differences of a manifest `entry` of a frame with models
+    /// `labels`, if it has them.
+    pub fn from_entry(entry: Option<&Value>, labels: &[String]) -> Option<FrameDifferences> {
+        let listed = entry?.get("differences")?;
+        let reference = listed["reference"].as_str()?;
+        let reference = labels.iter().position(|l| l == reference)?;
+        let models = (labels.iter())
+            .map(|label| {
+                (listed["models"].get(label).cloned())
+                    .and_then(|v| serde_json::from_value(v).ok())
+                    .unwrap_or_default()
+            })
+            .collect();
+        Some(FrameDifferences { reference, models })
+    }
 }

@@ -2,6 +2,7 @@
 //! progress bar, the manifest.
 
 pub mod compare;
+mod exposure;
 pub mod finish;
 pub mod frames;
 pub mod interrupt;
@@ -10,16 +11,17 @@ pub mod parts;
 pub mod resume;
 mod run;
 pub mod shard;
+mod watch;
 
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
-use crate::film::Framebuffers;
+use crate::film::{self, Framebuffers, ToneMap};
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
-use crate::scene::Scene;
+use crate::scene::{ExrPrecision, Scene};
 use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use metadata::FrameRecord;
+use metadata::{FrameDifferences, FrameRecord};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -58,7 +60,10 @@ pub struct RenderSummary {
     pub mpixels_per_s: f64,
     /// Half-float samples clamped at 65504.
     pub saturated: usize,
-    /// Movies and contact sheets written.
+    /// The exposure the display images got, stops (chosen with
+    /// `exposure: "auto"`).
+    pub exposure: f32,
+    /// Movies, contact sheets, the viewer page and the differences written.
     pub movies: Vec<PathBuf>,
     /// Something the user should know (a GIF written for want of ffmpeg).
     pub note: Option<String>,
@@ -83,6 +88,8 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     let renderer = Renderer::new(scene, plan);
     let dir = output_dir(scene, options);
     let layout = Layout::new(&dir, &scene.name, scene.frames);
+    let own = parts::parts(scene, &dir);
+    let exposure = exposure::resolve(scene, &own)?;
     let (selected, scope) = frame_list(scene, options)?;
     create_dir(&dir)?;
     let hash = resume::timeline_hash(scene);
@@ -104,6 +111,12 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         renderer: &renderer,
         layout: &layout,
         hash: &hash,
+        part: 0,
+        reference: scene.reference_model(),
+        tone: ToneMap {
+            exposure,
+            curve: scene.output.tonemap,
+        },
     };
     let mut ran = run::run_frames(
         &todo,
@@ -121,6 +134,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     };
     let written = write_manifest(scene, renderer.plan(), &info, &all, wall);
     ran.outcome(&dir, written)?;
+    let (movies, note) = finish::if_complete(scene, None, &own, &layout, options.force, exposure)?;
     let records = ran.done;
     let shaded =
         records.len() as f64 * f64::from(scene.width * scene.height) * scene.models.len() as f64;
@@ -132,8 +146,9 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         wall,
         mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
         saturated: records.iter().map(|r| r.saturated).sum(),
-        movies: Vec::new(),
-        note: None,
+        exposure,
+        movies,
+        note,
     })
 }
 
@@ -189,6 +204,8 @@ fn kept_records(
         .filter(|frame| !rendered.iter().any(|r| r.frame == **frame))
         .map(|&frame| {
             let plan = context.renderer.plan().frame(context.scene, frame);
+            let listed = survey.done.get(&frame).cloned().flatten();
+            let differences = FrameDifferences::from_entry(listed.as_ref(), labels);
             let files = resume::frame_files(context.scene, labels, context.layout, frame);
             FrameRecord {
                 frame,
@@ -200,6 +217,7 @@ fn kept_records(
                 render_ms: 0.0,
                 write_ms: 0.0,
                 saturated: 0,
+                differences,
                 resumed: true,
             }
         })
@@ -228,6 +246,14 @@ struct FrameContext<'a> {
     renderer: &'a Renderer<'a>,
     layout: &'a Layout,
     hash: &'a str,
+    /// This part's index on the viewer page.
+    part: usize,
+    /// The model the others are measured against ([`Scene::reference_model`]
+    /// of the timeline, whose variants share its models).
+    reference: usize,
+    /// The display images' tone map (the timeline's, or its chosen
+    /// exposure with `exposure: "auto"`).
+    tone: ToneMap,
 }
 
 /// Render `frame` over `film` and write its files.
@@ -236,37 +262,46 @@ fn render_frame(
     frame: u32,
     film: &mut Framebuffers,
 ) -> Result<FrameRecord> {
-    let FrameContext {
-        scene,
-        renderer,
-        layout,
-        hash,
-    } = *context;
     let started = Instant::now();
-    let plan = renderer.plan().frame(scene, frame);
-    renderer.render_into(&plan, film);
+    let plan = context.renderer.plan().frame(context.scene, frame);
+    context.renderer.render_into(&plan, film);
     let rendered = Instant::now();
-    let (files, saturated) = write_frame(scene, renderer.plan(), layout, &plan, film, hash)?;
+    let written = write_frame(context, &plan, film)?;
     let record = FrameRecord {
         frame,
         lights: metadata::lights(&plan),
-        files: files.iter().map(|f| relative(f, layout.dir())).collect(),
+        files: (written.files.iter())
+            .map(|f| relative(f, context.layout.dir()))
+            .collect(),
         render_ms: (rendered - started).as_secs_f64() * 1e3,
         write_ms: rendered.elapsed().as_secs_f64() * 1e3,
-        saturated,
+        saturated: written.saturated,
+        differences: written.differences,
         resumed: false,
     };
     Ok(record)
 }
 
-fn write_frame(
-    scene: &Scene,
-    plan: &SequencePlan,
-    layout: &Layout,
-    frame: &FramePlan,
-    film: &Framebuffers,
-    hash: &str,
-) -> Result<(Vec<PathBuf>, usize)> {
+/// What writing a frame left.
+struct Written {
+    files: Vec<PathBuf>,
+    /// Half-float samples clamped.
+    saturated: usize,
+    /// Each model against the reference.
+    differences: Option<FrameDifferences>,
+}
+
+/// Write `film`, frame `frame` of `context`'s part: its EXR, its PNGs and
+/// its viewer script; measure its models' differences.
+fn write_frame(context: &FrameContext, frame: &FramePlan, film: &Framebuffers) -> Result<Written> {
+    let FrameContext {
+        scene,
+        renderer,
+        layout,
+        hash,
+        ..
+    } = *context;
+    let plan = renderer.plan();
     let mut files = Vec::new();
     let mut saturated = 0;
     if let Some(precision) = scene.output.exr {
@@ -291,23 +326,48 @@ fn write_frame(
         .map_err(|e| with_path(e, &path))?;
         files.push(path);
     }
+    let measured = plan.labels.len() > 1;
+    let images = match scene.output.png || (measured && scene.output.flip) {
+        true => output::png::models_rgb8(film, &context.tone.encoder()),
+        false => Vec::new(),
+    };
+    let differences = measured.then(|| FrameDifferences {
+        reference: context.reference,
+        models: match scene.output.flip {
+            true => film::differences(film, context.reference, &images),
+            false => film::differences(film, context.reference, &[]),
+        },
+    });
     if scene.output.png {
-        let images = output::png::models_rgb8(film, &scene.output.tone_map().encoder());
-        for (label, rgb) in plan.labels.iter().zip(images) {
+        for (label, rgb) in plan.labels.iter().zip(&images) {
             let path = layout.png(label, frame.frame);
             output::write_atomically(&path, |temporary| {
-                output::png::write_rgb8(temporary, film.width, film.height, &rgb).map_err(
-                    |source| Error::Image {
+                output::png::write_rgb8(temporary, film.width, film.height, rgb).map_err(|source| {
+                    Error::Image {
                         path: path.clone(),
                         source,
-                    },
-                )
+                    }
+                })
             })
             .map_err(|e| with_path(e, &path))?;
             files.push(path);
         }
     }
-    Ok((files, saturated))
+    let path = layout.viewer(frame.frame);
+    let precision = scene.output.exr.unwrap_or(ExrPrecision::Half);
+    let script = output::viewer::frame::script(film, context.part, frame.frame, precision);
+    output::write_atomically(&path, |temporary| std::fs::write(temporary, &script)).map_err(
+        |source| Error::Io {
+            path: path.clone(),
+            source,
+        },
+    )?;
+    files.push(path);
+    Ok(Written {
+        files,
+        saturated,
+        differences,
+    })
 }
 
 /// An I/O error from creating a directory or renaming names the final file.

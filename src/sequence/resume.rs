@@ -38,14 +38,16 @@ pub fn timeline_hash(scene: &Scene) -> String {
         .collect()
 }
 
-/// The files frame `frame` of `scene` is written to, EXR first.
+/// The files frame `frame` of `scene` is written to, EXR first, the
+/// viewer's script last.
 pub fn frame_files(scene: &Scene, labels: &[String], layout: &Layout, frame: u32) -> Vec<PathBuf> {
     let exr = scene.output.exr.map(|_| layout.exr(frame));
     let pngs = labels
         .iter()
         .filter(|_| scene.output.png)
         .map(|label| layout.png(label, frame));
-    exr.into_iter().chain(pngs).collect()
+    let viewer = std::iter::once(layout.viewer(frame));
+    exr.into_iter().chain(pngs).chain(viewer).collect()
 }
 
 /// The timeline hash recorded in the EXR at `path`, if it can be read.

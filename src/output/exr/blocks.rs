@@ -100,7 +100,11 @@ fn split_row(film: &Framebuffers, y: usize, planes: &mut Vec<f32>) {
 /// high half. Half floats are clamped to [`HALF_MAX`] (returned: how many
 /// were) and converted a slice at a time, with the CPU's F16C instructions
 /// where it has them.
-fn append_samples(values: &[f32], precision: ExrPrecision, words: &mut Vec<u16>) -> usize {
+pub(crate) fn append_samples(
+    values: &[f32],
+    precision: ExrPrecision,
+    words: &mut Vec<u16>,
+) -> usize {
     match precision {
         ExrPrecision::Float => {
             let split = |v: &f32| [v.to_bits() as u16, (v.to_bits() >> 16) as u16];
