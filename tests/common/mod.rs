@@ -1,7 +1,9 @@
 //! The binary as a child process, and the files it leaves: shared by the
-//! robustness tests of plain and comparison timelines.
+//! robustness tests of plain and comparison timelines and the farm tests.
 // Each test crate uses some of these.
 #![allow(dead_code)]
+
+pub mod farm;
 
 use hilight::scene;
 use hilight::verify::{Problem, verify};
@@ -161,4 +163,12 @@ pub fn manifest_frames(path: &Path) -> (Vec<u64>, usize) {
         .collect();
     let resumed = frames.iter().filter(|f| f["resumed"] == true).count();
     (numbers, resumed)
+}
+
+/// A test's external tool or service is missing: in CI (`CI=true`) the test
+/// fails, naming it; elsewhere it says why and passes as skipped.
+pub fn unavailable(reason: &str) {
+    let in_ci = std::env::var("CI").is_ok_and(|value| value == "true");
+    assert!(!in_ci, "CI=true and {reason}");
+    eprintln!("skipped: {reason}");
 }
