@@ -83,11 +83,14 @@ start() {
         fail "munged did not start"
 
     node=$(hostname -s)
+    ctld_port=$(free_port)
+    slurmd_port=$(free_port)
+    while [ "$slurmd_port" = "$ctld_port" ]; do slurmd_port=$(free_port); done
     cat >"$dir/slurm.conf" <<EOF
 ClusterName=hilight-test
 SlurmctldHost=$node(127.0.0.1)
-SlurmctldPort=$(free_port)
-SlurmdPort=$(free_port)
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket=$dir/munge-run/munge.socket
@@ -107,13 +110,14 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 MpiDefault=none
 ReturnToService=2
+# SIGTERM, then 10 s (default 30) for the frames in flight, then SIGKILL.
 KillWait=10
 NodeName=$node NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=test Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF
     export SLURM_CONF="$dir/slurm.conf"
     slurmctld -i || fail "slurmctld did not start"
-    slurmd || fail "slurmd did not start"
+    slurmd -N "$node" || fail "slurmd did not start"
     for _ in $(seq 150); do
         state=$(sinfo --noheader --nodes="$node" --format=%t 2>/dev/null || true)
         [ "$state" = idle ] && return
