@@ -10,7 +10,7 @@ pub mod grid;
 pub mod text;
 
 use crate::film::{Framebuffers, ToneMap};
-use crate::scene::{CompareRows, Difference, Scene};
+use crate::scene::{Compare, CompareRows, Difference, Scene};
 use ab_glyph::FontRef;
 use grid::{GAP, GridLayout, Rect};
 use image::{Rgb, RgbImage, imageops};
@@ -69,9 +69,13 @@ pub struct ComparePlan {
 }
 
 impl ComparePlan {
-    /// The grid of `scene`, or None when it asks for none.
+    /// The grid of `scene`, or None when it asks for none. A plain timeline
+    /// of several models gets the grid of its models side by side, so that
+    /// its movie compares them, unless it writes no movie.
     pub fn new(scene: &Scene) -> Option<ComparePlan> {
-        let compare = scene.compare?;
+        let side_by_side =
+            scene.variants.is_empty() && scene.models.len() > 1 && scene.output.movie;
+        let compare = scene.compare.or(side_by_side.then(Compare::default))?;
         let variants: Vec<String> = if scene.variants.is_empty() {
             vec![String::new()]
         } else {

@@ -3,7 +3,7 @@
 
 use super::error::TimelineError;
 use super::raw::RawTimeline;
-use super::{Compare, Scene, validate, variants};
+use super::{Scene, validate, variants};
 use std::path::Path;
 
 /// Read, parse and validate the timeline at `path`.
@@ -24,21 +24,7 @@ pub fn load(path: &Path) -> Result<Scene, TimelineError> {
 pub fn parse(json: &str, origin: &str) -> Result<Scene, TimelineError> {
     let raw = parse_raw(json, origin)?;
     let scene = validate::validate(&raw, origin)?;
-    let scene = variants::expand(json, &raw, scene, origin)?;
-    Ok(with_models_side_by_side(scene))
-}
-
-/// A plain timeline of several models gets the grid of its models side by
-/// side, so that its movie compares them, unless it writes no movie.
-fn with_models_side_by_side(scene: Scene) -> Scene {
-    let plain = scene.compare.is_none() && scene.variants.is_empty();
-    if !(plain && scene.models.len() > 1 && scene.output.movie) {
-        return scene;
-    }
-    Scene {
-        compare: Some(Compare::default()),
-        ..scene
-    }
+    variants::expand(json, &raw, scene, origin)
 }
 
 /// Parse a timeline without validating it.

@@ -247,6 +247,8 @@ pub struct Output {
     pub movie: bool,
     /// Also encode one movie per model (and variant).
     pub movie_per_model: bool,
+    /// Write the viewer page and each frame's data for it.
+    pub viewer: bool,
     /// Measure the models' ꟻLIP differences on every frame.
     pub flip: bool,
 }

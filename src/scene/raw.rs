@@ -181,6 +181,7 @@
 //! | `tonemap` | string | `clip` (to [0, 1]) or `filmic` (unchanged up to 0.6, then a shoulder that keeps highlights above 1 apart) | | `filmic` |
 //! | `movie` | bool | encode the comparison frames as `DIR/NAME-compare.mp4` (GIF without ffmpeg) | | true |
 //! | `movie_per_model` | bool | also one movie per model (and variant): `DIR/NAME[-VARIANT]-MODEL.mp4` | | false |
+//! | `viewer` | bool | write the viewer page `DIR/index.html` and each frame's data for it, `DIR/viewer/NAME.####.js`, and measure the models' differences per frame into `DIR/metrics.csv`, the manifest and the plot `DIR/NAME-differences.png` | | true |
 //! | `flip` | bool | also measure each model's ꟻLIP mean against the reference model on every frame, for `metrics.csv` and the viewer (about 60 ms of CPU per model and 512² frame) | | false |
 //!
 //! ## Variants
@@ -469,6 +470,8 @@ pub struct RawOutput {
     pub movie: Option<bool>,
     /// `movie_per_model`.
     pub movie_per_model: Option<bool>,
+    /// `viewer`.
+    pub viewer: Option<bool>,
     /// `flip`.
     pub flip: Option<bool>,
 }

@@ -261,6 +261,7 @@ fn output(output: &Output) -> Value {
         "tonemap": output.tonemap.name(),
         "movie": output.movie,
         "movie_per_model": output.movie_per_model,
+        "viewer": output.viewer,
         "flip": output.flip,
     })
 }

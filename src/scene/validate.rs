@@ -319,6 +319,7 @@ fn output(c: &mut Checker, raw: Option<&RawOutput>, name: &str) -> Output {
         },
         movie: raw.movie.unwrap_or(true),
         movie_per_model: raw.movie_per_model.unwrap_or(false),
+        viewer: raw.viewer.unwrap_or(true),
         flip: raw.flip.unwrap_or(false),
     }
 }

@@ -145,6 +145,7 @@ pub(super) fn render_compare(
         hash: &hash,
         shard: options.shard,
         wall,
+        exposure,
     };
     let written = comparison.write_manifests(&manifests, &survey, &ran.done);
     ran.outcome(&dir, written)?;
@@ -195,6 +196,8 @@ struct Manifests<'a> {
     hash: &'a str,
     shard: Option<Shard>,
     wall: Duration,
+    /// The display images' exposure, stops.
+    exposure: f32,
 }
 
 impl Comparison<'_, '_> {
@@ -218,6 +221,7 @@ impl Comparison<'_, '_> {
                     hash: &track.part.hash,
                     shard: manifests.shard,
                     path: &path,
+                    exposure: manifests.exposure,
                 };
                 let all: Vec<FrameRecord> = rendered.iter().chain(&kept).cloned().collect();
                 let plan = track.renderer.plan();
@@ -243,6 +247,7 @@ impl Comparison<'_, '_> {
             hash: manifests.hash,
             shard: manifests.shard,
             path: &path,
+            exposure: manifests.exposure,
         };
         write_manifest(self.scene, plan, &info, &all, manifests.wall)
     }

@@ -22,6 +22,7 @@ use crate::scene::{ExrPrecision, Scene};
 use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::{FrameDifferences, FrameRecord};
+use serde_json::json;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -131,6 +132,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         hash: &hash,
         shard: options.shard,
         path: &manifest,
+        exposure,
     };
     let written = write_manifest(scene, renderer.plan(), &info, &all, wall);
     ran.outcome(&dir, written)?;
@@ -326,7 +328,7 @@ fn write_frame(context: &FrameContext, frame: &FramePlan, film: &Framebuffers) -
         .map_err(|e| with_path(e, &path))?;
         files.push(path);
     }
-    let measured = plan.labels.len() > 1;
+    let measured = plan.labels.len() > 1 && scene.output.viewer;
     let images = match scene.output.png || (measured && scene.output.flip) {
         true => output::png::models_rgb8(film, &context.tone.encoder()),
         false => Vec::new(),
@@ -353,16 +355,18 @@ fn write_frame(context: &FrameContext, frame: &FramePlan, film: &Framebuffers) -
             files.push(path);
         }
     }
-    let path = layout.viewer(frame.frame);
-    let precision = scene.output.exr.unwrap_or(ExrPrecision::Half);
-    let script = output::viewer::frame::script(film, context.part, frame.frame, precision);
-    output::write_atomically(&path, |temporary| std::fs::write(temporary, &script)).map_err(
-        |source| Error::Io {
-            path: path.clone(),
-            source,
-        },
-    )?;
-    files.push(path);
+    if scene.output.viewer {
+        let path = layout.viewer(frame.frame);
+        let precision = scene.output.exr.unwrap_or(ExrPrecision::Half);
+        let script = output::viewer::frame::script(film, context.part, frame.frame, precision);
+        output::write_atomically(&path, |temporary| std::fs::write(temporary, &script)).map_err(
+            |source| Error::Io {
+                path: path.clone(),
+                source,
+            },
+        )?;
+        files.push(path);
+    }
     Ok(Written {
         files,
         saturated,
@@ -393,6 +397,8 @@ struct ManifestInfo<'a> {
     hash: &'a str,
     shard: Option<shard::Shard>,
     path: &'a Path,
+    /// The display images' exposure, stops (chosen, with `exposure: "auto"`).
+    exposure: f32,
 }
 
 fn write_manifest(
@@ -405,6 +411,8 @@ fn write_manifest(
     let mut manifest = metadata::manifest(scene, plan, records, wall.as_secs_f64());
     if let Some(object) = manifest.as_object_mut() {
         object.insert("timeline_hash".into(), info.hash.into());
+        let exposure = json!({"stops": info.exposure, "auto": scene.output.auto_exposure});
+        object.insert("exposure".into(), exposure);
         if let Some(shard) = info.shard {
             object.insert("shard".into(), shard.to_json());
         }

@@ -46,7 +46,7 @@ pub fn frame_files(scene: &Scene, labels: &[String], layout: &Layout, frame: u32
         .iter()
         .filter(|_| scene.output.png)
         .map(|label| layout.png(label, frame));
-    let viewer = std::iter::once(layout.viewer(frame));
+    let viewer = scene.output.viewer.then(|| layout.viewer(frame));
     exr.into_iter().chain(pngs).chain(viewer).collect()
 }
 

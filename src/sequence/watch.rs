@@ -59,6 +59,9 @@ pub(super) fn write(
             .map(|i| crate::compare::false_colour(i as f32 / 255.0, 1.0))
             .collect(),
     };
+    if !scene.output.viewer {
+        return Ok(Vec::new());
+    }
     let mut written = Vec::new();
     let index = top.dir().join("index.html");
     viewer::write(&index, &page).map_err(|source| io_error(&index, source))?;

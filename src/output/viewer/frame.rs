@@ -85,12 +85,13 @@ pub fn script(film: &Framebuffers, part: usize, frame: u32, precision: ExrPrecis
 /// The frame number of a complete frame script, None if `text` is not one
 /// (say, truncated by a full disk).
 pub fn frame_number(text: &str) -> Option<u32> {
-    let (header, rest) = text.strip_prefix("hilight.frame(")?.split_once(",\"")?;
+    let (header, rest) = text.strip_prefix("hilight.frame(")?.split_once("},\"")?;
+    let header = format!("{header}}}");
     let data = rest.strip_suffix("\");\n")?;
     let valid = data
         .bytes()
         .all(|b| b.is_ascii_alphanumeric() || b"+/=".contains(&b));
-    let header: serde_json::Value = serde_json::from_str(header).ok()?;
+    let header: serde_json::Value = serde_json::from_str(&header).ok()?;
     let frame = header["frame"]
         .as_u64()
         .and_then(|f| u32::try_from(f).ok())?;
@@ -108,8 +109,9 @@ mod tests {
     fn words_of(script: &str) -> (serde_json::Value, Vec<u16>) {
         let (header, rest) = script
             .strip_prefix("hilight.frame(")
-            .and_then(|s| s.split_once(",\""))
+            .and_then(|s| s.split_once("},\""))
             .unwrap();
+        let header = format!("{header}}}");
         let data = rest.strip_suffix("\");\n").unwrap();
         let bytes = base64::engine::general_purpose::STANDARD
             .decode(data)
@@ -126,7 +128,7 @@ mod tests {
         let words = (0..n)
             .map(|i| u16::from_le_bytes([raw[i], raw[n + i]]))
             .collect();
-        (serde_json::from_str(header).unwrap(), words)
+        (serde_json::from_str(&header).unwrap(), words)
     }
 
     #[test]

@@ -55,6 +55,15 @@
     mode: "flip", wipe: 0.5, differenceScale: M.difference_scale, cursor: null,
   };
   if (M.difference) { state.a = M.difference.a; state.b = M.difference.b; }
+  // A link can say where to start: index.html#frame=22&exposure=-1&curve=heat&mode=wipe&a=1&b=3
+  for (const [name, text] of new URLSearchParams(location.hash.slice(1))) {
+    const number = Number(text);
+    if (name === "frame" && number >= 1 && number <= M.frames) state.frame = Math.round(number);
+    if (name === "exposure" && Number.isFinite(number)) state.exposure = number;
+    if (name === "curve" && ["clip", "filmic", "heat"].includes(text)) state.curve = text;
+    if (name === "mode" && ["flip", "wipe", "difference"].includes(text)) state.mode = text;
+    if ((name === "a" || name === "b") && number >= 0 && number < cells.length) state[name] = number;
+  }
 
   // ---- frames: scripts beside the page, decoded on demand ----------------
   const arrived = new Map(); // "part:frame" -> {header, data}
@@ -509,6 +518,7 @@
   $("scrubber").max = M.frames;
   $("reference").textContent = M.metrics.reference;
   $("difference-scale").value = state.differenceScale;
+  syncMode();
   $("movies").innerHTML = "";
   for (const movie of M.movies) {
     const a = document.createElement("a");
@@ -516,6 +526,10 @@
     $("movies").append(a, " ");
   }
   $("curves-box").hidden = M.metrics.series.length === 0;
+  // ꟻLIP is measured only when the timeline asks for it (output.flip).
+  if (M.metrics.series.every((s) => s.flip_mean.every((v) => v === null))) {
+    $("metric").querySelector("option[value=flip_mean]").remove();
+  }
   $("ab-box").hidden = cells.length < 2;
   const started = performance.now();
   draw().then(() => {
