@@ -1,6 +1,6 @@
 //! The geometry of a comparison grid: a title bar, then rows of cells, each
 //! a label strip over an image, and an optional footer for the scale bar.
-//! Pure arithmetic; [`super::compose`] draws into it.
+//! Pure arithmetic; [`ComparePlan::compose`](super::ComparePlan::compose) draws into it.
 //!
 //! ```text
 //! ┌──────────────── title ────────────────┐
