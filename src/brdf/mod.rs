@@ -11,12 +11,12 @@
 //! doc comments: sin²α is taken from |N×H|², 1 − R·E from |R − E|²/2, and
 //! powers near 1 as exp(c·ln_1p(−x)).
 
-mod attenuation;
 mod blinn_phong;
 mod combine;
 mod distribution;
+mod dot_products;
 mod fresnel;
-mod geometry;
+mod geometrical_attenuation;
 mod lambert;
 mod material;
 mod model;
@@ -26,17 +26,17 @@ mod shininess;
 mod torrance_sparrow;
 mod vector;
 
-pub use attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use blinn_phong::blinn_phong;
 pub use combine::{Shader, intensity};
 pub use distribution::{
     C3_FLOOR, Distribution, Facets, gaussian, phong_distribution, textured_c3, trowbridge_reitz,
     trowbridge_reitz_textured,
 };
+pub use dot_products::{Geometry, GeometryError, HalfVector};
 pub use fresnel::{
     Fresnel, FresnelKind, fresnel_dielectric, fresnel_schlick, normal_incidence_reflectance,
 };
-pub use geometry::{Geometry, GeometryError, HalfVector};
+pub use geometrical_attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use lambert::lambert;
 pub use material::{Material, PRESETS};
 pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};
