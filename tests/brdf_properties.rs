@@ -448,7 +448,7 @@ proptest! {
 // ---------------------------------------------------------------------------
 // Shininess conversions.
 
-/// d ln c / d ln β for each conversion (f64, from MODELS.md's formulas).
+/// d ln c / d ln β for each conversion (f64, from docs/models.md (18)–(20)).
 fn log_slopes(beta: f64) -> (f64, f64, f64) {
     let (sin, cos) = (beta.sin(), beta.cos());
     // c1 = −ln 2/ln cos β: d ln c1/d ln β = β tan β / (−ln cos β).

@@ -1,5 +1,5 @@
 //! The crate's f32 models against an independent f64 reference written from
-//! /work/shared/MODELS.md in the naive textbook form (acos, powf, no K1/K2, no
+//! the numbered formulas of docs/models.md in the naive textbook form (acos, powf, no K1/K2, no
 //! stable rewrites), over hand-worked values and over sweeps of the extremes.
 //!
 //! `cargo test --test brdf_reference -- --nocapture` prints the measured errors.
@@ -83,7 +83,7 @@ const THROUGH_EXP: [bool; M] = [
 /// Absolute floor: values below this are zero to an f32 renderer.
 const TINY: f64 = 1e-30;
 
-/// The reference: MODELS.md's formulas, literally, in f64.
+/// The reference: docs/models.md's numbered formulas, literally, in f64.
 mod reference {
     use glam::DVec3;
     use std::f64::consts::{FRAC_PI_2, LN_2, SQRT_2};
@@ -132,7 +132,7 @@ mod reference {
         }
     }
 
-    /// D1 = cos(α)^c1.
+    /// D1 = cos(α)^c1, docs/models.md (8).
     pub fn d1(alpha: f64, c1: f64) -> f64 {
         if alpha >= FRAC_PI_2 {
             0.0
@@ -141,7 +141,7 @@ mod reference {
         }
     }
 
-    /// D2 = exp(−(c2·α)²).
+    /// D2 = exp(−(c2·α)²), (9).
     pub fn d2(alpha: f64, c2: f64) -> f64 {
         if alpha >= FRAC_PI_2 {
             0.0
@@ -150,7 +150,7 @@ mod reference {
         }
     }
 
-    /// D3 = (c3² / (cos²α·(c3² − 1) + 1))².
+    /// D3 = (c3² / (cos²α·(c3² − 1) + 1))², (10).
     pub fn d3(alpha: f64, c3: f64) -> f64 {
         if alpha >= FRAC_PI_2 {
             0.0
@@ -160,13 +160,13 @@ mod reference {
         }
     }
 
-    /// G = min(1, 2(N·H)(N·E)/(E·H), 2(N·H)(N·L)/(E·H)).
+    /// G = min(1, 2(N·H)(N·E)/(E·H), 2(N·H)(N·L)/(E·H)), (11)–(14).
     pub fn g(n_dot_h: f64, n_dot_e: f64, n_dot_l: f64, e_dot_h: f64) -> f64 {
         1f64.min(2.0 * n_dot_h * n_dot_e / e_dot_h)
             .min(2.0 * n_dot_h * n_dot_l / e_dot_h)
     }
 
-    /// F = ½·(g − c)²/(g + c)²·(1 + (c(g + c) − 1)²/(c(g − c) + 1)²), g² = n² + c² − 1.
+    /// F = ½·(g − c)²/(g + c)²·(1 + (c(g + c) − 1)²/(c(g − c) + 1)²), g² = n² + c² − 1, (15).
     pub fn fresnel(c: f64, n: f64) -> f64 {
         // g² summed as (n² − 1) + c²: at n = 1, g = √(c²) = c exactly and F = 0,
         // where n² + c² − 1 would leave g − c ≈ 1e-17 and F ≈ 1e-27.
@@ -178,7 +178,7 @@ mod reference {
             * (1.0 + ((c * (g + c) - 1.0) / (c * (g - c) + 1.0)).powi(2))
     }
 
-    /// Phong: s = max(0, R·E)^c1.
+    /// Phong: s = max(0, R·E)^c1, (6).
     pub fn phong(g: &Geometry, c1: f64) -> f64 {
         if g.n_dot_l > 0.0 && g.n_dot_e > 0.0 && g.r_dot_e > 0.0 {
             g.r_dot_e.powf(c1)
@@ -187,7 +187,7 @@ mod reference {
         }
     }
 
-    /// Blinn's "Phong": s = (N·H)^c1.
+    /// Blinn's "Phong": s = (N·H)^c1, (5).
     pub fn blinn_phong(g: &Geometry, c1: f64) -> f64 {
         if g.lit_and_seen() {
             g.n_dot_h.powf(c1)
@@ -196,7 +196,7 @@ mod reference {
         }
     }
 
-    /// Torrance-Sparrow: s = D·G·F/(N·E), for the D already evaluated at α.
+    /// Torrance-Sparrow: s = D·G·F/(N·E), (7), for the D already evaluated at α.
     pub fn torrance_sparrow(g: &Geometry, d: f64, n: f64) -> f64 {
         if g.lit_and_seen() {
             d * self::g(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h) * fresnel(g.e_dot_h, n)
@@ -206,28 +206,28 @@ mod reference {
         }
     }
 
-    /// c1 = −ln 2 / ln(cos β).
+    /// c1 = −ln 2 / ln(cos β), (18).
     pub fn c1_from_beta(beta: f64) -> f64 {
         -LN_2 / beta.cos().ln()
     }
 
-    /// c2 = √(ln 2) / β.
+    /// c2 = √(ln 2) / β, (19).
     pub fn c2_from_beta(beta: f64) -> f64 {
         LN_2.sqrt() / beta
     }
 
-    /// c3 = √((cos²β − 1) / (cos²β − √2)).
+    /// c3 = √((cos²β − 1) / (cos²β − √2)), (20).
     pub fn c3_from_beta(beta: f64) -> f64 {
         let cos2 = beta.cos().powi(2);
         ((cos2 - 1.0) / (cos2 - SQRT_2)).sqrt()
     }
 
-    /// β = acos(2^(−1/c1)).
+    /// β = acos(2^(−1/c1)), (18) solved for β.
     pub fn beta_from_c1(c1: f64) -> f64 {
         2f64.powf(-1.0 / c1).acos()
     }
 
-    /// β = acos(√((1 − √2·c3²)/(1 − c3²))), from solving c3² = (cos²β − 1)/(cos²β − √2).
+    /// β = acos(√((1 − √2·c3²)/(1 − c3²))), from solving (20), c3² = (cos²β − 1)/(cos²β − √2).
     pub fn beta_from_c3(c3: f64) -> f64 {
         let c3_2 = c3 * c3;
         ((1.0 - SQRT_2 * c3_2) / (1.0 - c3_2)).sqrt().acos()

@@ -1,5 +1,5 @@
 //! The paper's qualitative facts about the reflection lobes in the plane of
-//! incidence (Blinn 1977, Figures 5 and 6; MODELS.md, "What one should see"),
+//! incidence (Blinn 1977, Figures 5 and 6; docs/models.md, "What one should see"),
 //! computed from the crate's models for the paper's measured materials.
 //!
 //! N = (0, 0, 1), L = (−sin θi, 0, cos θi), E = (sin θe, 0, cos θe), θe from
@@ -83,7 +83,7 @@ fn compare(theta_i: f64, m: &Material) -> (f64, (f64, f64), (f64, f64)) {
     (difference / p_bp.1.max(p_ts.1), p_bp, p_ts)
 }
 
-/// F, D3 and the grazing-exit limit of s in f64, from MODELS.md, for checks
+/// F (15), D3 (10) and the grazing-exit limit of s in f64, from docs/models.md, for checks
 /// that do not go through the crate.
 mod exact {
     pub fn fresnel(c: f64, n: f64) -> f64 {
@@ -264,7 +264,7 @@ fn mgo_overtakes_aluminum_only_at_grazing_incidence() {
         "mgo's torrance-sparrow peak overtakes aluminum's at θi = {crossing:.4}° \
          (f64 grazing-exit limits: {lo:.4}°)"
     );
-    // MODELS.md: "near 77°". Measured 76.867° (f64 limits: 76.8669°).
+    // docs/models.md, "What one should see": 76.87°. Measured 76.867° (f64 limits: 76.8669°).
     assert!((crossing - lo).abs() < 0.005, "{crossing} vs {lo}");
     assert!((crossing - 76.867).abs() < 0.01, "{crossing}");
     // Below it, MgO's peak is lower at every incidence; above it, higher.

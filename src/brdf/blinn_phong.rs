@@ -7,7 +7,7 @@
 
 use super::{Geometry, Real, phong_distribution};
 
-/// s = (N·H)^c1 (Blinn 1977, eq. 3): Phong's idea with H in place of R, which
+/// s = (N·H)^c1 (docs/models.md (5)): Phong's idea with H in place of R, which
 /// is the distribution D1 on its own, without G, F or 1/(N·E). 0 when the
 /// light or the eye is below the surface.
 #[inline]

@@ -3,7 +3,7 @@
 use super::{Material, ModelSpec, ParameterError, Real, SpecularLobe, Vector3};
 use glam::Vec3;
 
-/// i = pa + pd·d + ps·s (Blinn 1977, eq. 1 with the specular term added).
+/// i = pa + pd·d + ps·s (docs/models.md (2)).
 #[inline]
 pub fn intensity(pa: f32, pd: f32, ps: f32, d: f32, s: f32) -> f32 {
     pa + pd * d + ps * s
@@ -36,7 +36,8 @@ impl Shader {
 
     /// The diffuse and specular parts for a white light of intensity 1:
     /// pd·d·colour + ps·s·specular colour. Only the diffuse part takes the
-    /// object's colour, so highlights stay white (the paper's rule).
+    /// object's colour, so highlights stay white (the paper's rule,
+    /// docs/models.md (3)).
     #[inline]
     pub fn reflected<R: Real>(&self, d: R, s: R) -> Vector3<R> {
         let m = &self.material;

@@ -1,4 +1,4 @@
-//! The facet distributions D of the Torrance-Sparrow model (Blinn 1977, eqs. 4–6).
+//! The facet distributions D of the Torrance-Sparrow model (docs/models.md (8)–(10)).
 //!
 //! Each D is the fraction of facets whose normal lies along H, as a function
 //! of α, the angle between N and H, and each has its peak value 1 at α = 0
@@ -6,9 +6,9 @@
 //!
 //! | name | formula | parameter | range |
 //! |---|---|---|---|
-//! | `d1` | cos(α)^c1 (Phong) | `c1` exponent | (0, ∞) |
-//! | `d2` | exp(−(c2·α)²) (Torrance-Sparrow's Gaussian, α in radians) | `c2` | (0, ∞) |
-//! | `d3` | (c3² / (cos²α·(c3² − 1) + 1))² (Trowbridge-Reitz) | `c3` eccentricity | [1e-4, 1]: 0 shiny, 1 dull |
+//! | `d1` | (8) cos(α)^c1 (Phong) | `c1` exponent | (0, ∞) |
+//! | `d2` | (9) exp(−(c2·α)²) (Torrance-Sparrow's Gaussian, α in radians) | `c2` | (0, ∞) |
+//! | `d3` | (10) (c3² / (cos²α·(c3² − 1) + 1))² (Trowbridge-Reitz) | `c3` eccentricity | [1e-4, 1]: 0 shiny, 1 dull |
 //!
 //! D3 is the paper's choice and the default; D3 = π·c3²·D_GGX with the GGX
 //! roughness α_g = c3.
@@ -17,7 +17,7 @@ use super::shininess::{ParameterError, Shininess};
 use super::{Real, pow_one_minus};
 use std::fmt;
 
-/// D1 = cos(α)^c1, computed as (1 − sin²α)^(c1/2) so that a large c1 does
+/// D1 = cos(α)^c1 (8), computed as (1 − sin²α)^(c1/2) (8a) so that a large c1 does
 /// not amplify the rounding of cos α near 1. 0 for α ≥ 90°.
 #[inline]
 pub fn phong_distribution<R: Real>(n_dot_h: R, sin2_alpha: R, c1: R) -> R {
@@ -33,7 +33,7 @@ pub fn phong_distribution<R: Real>(n_dot_h: R, sin2_alpha: R, c1: R) -> R {
     R::select(n_dot_h.le(zero), zero, power)
 }
 
-/// D2 = exp(−(c2·α)²), with α = atan2(sin α, cos α), which unlike acos(N·H)
+/// D2 = exp(−(c2·α)²) (9), with α = atan2(sin α, cos α) (9a), which unlike acos(N·H)
 /// keeps its digits near α = 0. 0 for α ≥ 90°.
 #[inline]
 pub fn gaussian<R: Real>(n_dot_h: R, sin2_alpha: R, c2: R) -> R {
@@ -43,9 +43,9 @@ pub fn gaussian<R: Real>(n_dot_h: R, sin2_alpha: R, c2: R) -> R {
     R::select(n_dot_h.le(zero), zero, (-c2_alpha * c2_alpha).exp())
 }
 
-/// D3 = (c3² / (cos²α·(c3² − 1) + 1))², computed with the equal denominator
-/// sin²α + c3²·cos²α, which has no cancellation at the peak of a shiny
-/// surface (nor near c3 = 1). 0 for α ≥ 90°.
+/// D3 = (c3² / (cos²α·(c3² − 1) + 1))² (10), computed with the equal denominator
+/// sin²α + c3²·cos²α (10a), which has no cancellation at the peak of a shiny
+/// surface (nor near c3 = 1), unlike the paper's K1/K2 form (17). 0 for α ≥ 90°.
 #[inline]
 pub fn trowbridge_reitz<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R) -> R {
     let zero = R::splat(0.0);
@@ -53,7 +53,7 @@ pub fn trowbridge_reitz<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R) -> R {
     R::select(n_dot_h.le(zero), zero, d)
 }
 
-/// Texture-mapped D3 (Blinn 1977, Figure 8): the eccentricity c3 varies over
+/// Texture-mapped D3 (docs/models.md (22), Figure 8): the eccentricity c3 varies over
 /// the surface but the normalisation uses its minimum `c_min`, constant over
 /// the object: D3 = (c_min² / (sin²α + c3²·cos²α))², ≤ 1 for c3 ≥ c_min.
 /// Both are raised to [`C3_FLOOR`] first (and c3 to at least c_min), so
@@ -78,8 +78,8 @@ fn trowbridge_reitz_ratio<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R, c_min: R) -
 /// underflow, and the highlight is already narrower than any pixel.
 pub const C3_FLOOR: f32 = 1e-4;
 
-/// The texture-mapped eccentricity c3 = c_min + (1 − c_min)·t (Blinn 1977,
-/// Figure 8) for a texel t, clamped into [0, 1], and c3 kept ≥ [`C3_FLOOR`].
+/// The texture-mapped eccentricity c3 = c_min + (1 − c_min)·t (docs/models.md
+/// (21), Figure 8) for a texel t, clamped into [0, 1], and c3 kept ≥ [`C3_FLOOR`].
 #[inline]
 pub fn textured_c3(c_min: f32, t: f32) -> f32 {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };

@@ -22,11 +22,11 @@ pub struct Geometry<R: Real = f32> {
     pub n_dot_h: R,
     /// E·H = L·H: cosine of the incidence on a facet oriented along H (the Fresnel angle).
     pub e_dot_h: R,
-    /// sin²α = |N×H|², exact near α = 0 where 1 − (N·H)² cancels.
+    /// sin²α = |N×H|² (docs/models.md (4b)), exact near α = 0 where 1 − (N·H)² cancels.
     pub sin2_alpha: R,
     /// R·E, R = 2(N·L)N − L the mirror direction of L (Phong 1975).
     pub r_dot_e: R,
-    /// 1 − R·E = |R − E|²/2, exact near the mirror direction.
+    /// 1 − R·E = |R − E|²/2 (docs/models.md (4c)), exact near the mirror direction.
     pub one_minus_r_dot_e: R,
     /// L + E is (nearly) zero: H is undefined and no specular term exists.
     pub opposite: R::Mask,
@@ -69,7 +69,8 @@ fn unit(v: Vec3, name: &'static str) -> Result<Vec3, GeometryError> {
     }
 }
 
-/// H = normalize(L + E) and E·H, which depend on L and E only.
+/// H = normalize(L + E) and E·H (docs/models.md (4) and (4a)), which depend
+/// on L and E only.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HalfVector<R: Real = f32> {
     /// H (0 where `opposite`).

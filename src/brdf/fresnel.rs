@@ -1,4 +1,4 @@
-//! F, the Fresnel reflection of a facet (Blinn 1977, eq. 11).
+//! F, the Fresnel reflection of a facet (docs/models.md (15)).
 //!
 //! | parameter | meaning | range |
 //! |---|---|---|
@@ -13,7 +13,7 @@ use std::fmt;
 ///
 /// F = ½·(g − c)²/(g + c)²·(1 + (c(g + c) − 1)²/(c(g − c) + 1)²), g² = n² + c² − 1,
 ///
-/// with c = E·H. g − c is computed as (n² − 1)/(g + c), which keeps its digits
+/// with c = E·H (15). g − c is computed as (n² − 1)/(g + c) (15a), which keeps its digits
 /// for n near 1, and n² − 1 as (n − 1)(n + 1).
 #[inline]
 pub fn fresnel_dielectric<R: Real>(e_dot_h: R, ior: R) -> R {
@@ -29,14 +29,14 @@ pub fn fresnel_dielectric<R: Real>(e_dot_h: R, ior: R) -> R {
     R::select(n2_minus_1.le(R::splat(0.0)), R::splat(0.0), f)
 }
 
-/// F₀ = ((n − 1)/(n + 1))², the reflectance at normal incidence.
+/// F₀ = ((n − 1)/(n + 1))², the reflectance at normal incidence (docs/models.md (23)).
 #[inline]
 pub fn normal_incidence_reflectance(ior: f32) -> f32 {
     let r = (ior - 1.0) / (ior + 1.0);
     r * r
 }
 
-/// Schlick's approximation F = F₀ + (1 − F₀)(1 − c)⁵.
+/// Schlick's approximation F = F₀ + (1 − F₀)(1 − c)⁵ (docs/models.md (24)).
 #[inline]
 pub fn fresnel_schlick<R: Real>(e_dot_h: R, f0: R) -> R {
     let one = R::splat(1.0);

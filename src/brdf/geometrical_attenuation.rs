@@ -1,11 +1,12 @@
 //! G, the geometrical attenuation of facets modelled as symmetric V grooves
-//! that shadow and mask each other (Blinn 1977, eqs. 7–10).
+//! that shadow and mask each other (docs/models.md (11)–(14), the paper's
+//! Figures 1–4).
 
 use super::Real;
 
-/// G = min(1, 2(N·H)(N·E)/(E·H), 2(N·H)(N·L)/(E·H)): the fraction of a
-/// facet's area that is both lit and seen. Defined as 0 for E·H ≤ 0 (no facet
-/// can reflect L into E).
+/// G = min(Ga, Gb, Gc) = min(1, 2(N·H)(N·E)/(E·H), 2(N·H)(N·L)/(E·H)) (14):
+/// the fraction of a facet's area that is both lit and seen. Defined as 0
+/// for E·H ≤ 0 (no facet can reflect L into E).
 #[inline]
 pub fn attenuation<R: Real>(n_dot_h: R, n_dot_e: R, n_dot_l: R, e_dot_h: R) -> R {
     let (zero, two) = (R::splat(0.0), R::splat(2.0));
@@ -15,7 +16,7 @@ pub fn attenuation<R: Real>(n_dot_h: R, n_dot_e: R, n_dot_l: R, e_dot_h: R) -> R
     R::select(e_dot_h.le(zero), zero, g)
 }
 
-/// G/(N·E) = min(1/(N·E), 2(N·H)/(E·H), 2(N·H)(N·L)/((E·H)(N·E))): the paper's
+/// G/(N·E) = min(1/(N·E), 2(N·H)/(E·H), 2(N·H)(N·L)/((E·H)(N·E))) (16): the paper's
 /// combination, which takes the minimum before dividing so that nothing
 /// divides by zero at grazing eye angles (the middle term stays finite as
 /// N·E → 0). Defined as 0 when N·E ≤ 0 or E·H ≤ 0.

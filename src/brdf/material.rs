@@ -14,7 +14,7 @@
 use super::{ParameterError, Shininess};
 use glam::Vec3;
 
-/// The names of the paper's measured materials (Figure 7).
+/// The names of the paper's measured materials (Figure 7; docs/models.md).
 pub const PRESETS: [&str; 2] = ["aluminum", "mgo"];
 
 /// A surface's reflection parameters.

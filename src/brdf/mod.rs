@@ -10,6 +10,10 @@
 //! step of 1), the functions use an equivalent stable form, named in their
 //! doc comments: sin²α is taken from |N×H|², 1 − R·E from |R − E|²/2, and
 //! powers near 1 as exp(c·ln_1p(−x)).
+//!
+//! The paper numbers no equations; the numbers cited here, as "(10a)", are
+//! those of `docs/models.md`, which gives each formula with the section and
+//! figure of the paper it comes from.
 
 mod blinn_phong;
 mod combine;
@@ -49,7 +53,7 @@ pub use shininess::{
 pub use torrance_sparrow::{facet_fresnel, torrance_sparrow};
 pub use vector::Vector3;
 
-/// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)): exact when 1 − x rounds
+/// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)) (the form (8a)): exact when 1 − x rounds
 /// to 1 in f32, which `powf(1.0 - x, p)` is not (its error grows as p·ε).
 #[inline]
 pub(crate) fn pow_one_minus<R: Real>(x: R, p: R) -> R {

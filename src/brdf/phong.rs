@@ -5,14 +5,14 @@
 //! | `c1` | exponent: shininess | (0, ∞), paper: 50–60 |
 //!
 //! Given a half-falloff angle β, hilight uses the exponent whose R·E half
-//! falloff is 2β ([`crate::brdf::Shininess::phong_c1`]): the angle between R
+//! falloff is 2β ((25), [`crate::brdf::Shininess::phong_c1`]): the angle between R
 //! and E is about twice the angle between N and H, so the highlight is then
 //! the same size as the N·H models'.
 
 use super::{Geometry, Real, pow_one_minus};
 
-/// s = max(0, R·E)^c1, R = 2(N·L)N − L (Blinn 1977, eq. 2), computed as
-/// (1 − (1 − R·E))^c1 with 1 − R·E = |R − E|²/2 so that a shiny peak keeps
+/// s = max(0, R·E)^c1, R = 2(N·L)N − L (docs/models.md (6)), computed as
+/// (1 − (1 − R·E))^c1 with 1 − R·E = |R − E|²/2 (4c) so that a shiny peak keeps
 /// its digits. 0 when the light or the eye is below the surface.
 #[inline]
 pub fn phong<R: Real>(geometry: &Geometry<R>, c1: R) -> R {

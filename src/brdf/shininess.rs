@@ -8,11 +8,13 @@
 //!
 //! | from β | formula | stable form used |
 //! |---|---|---|
-//! | c1 | −ln 2 / ln(cos β) | −ln 2 / ln_1p(−2 sin²(β/2)) |
-//! | c2 | √(ln 2) / β | the same |
-//! | c3 | √((cos²β − 1) / (cos²β − √2)) | sin β / √(√2 − 1 + sin²β) |
+//! | c1 (18) | −ln 2 / ln(cos β) | −ln 2 / ln_1p(−2 sin²(β/2)) |
+//! | c2 (19) | √(ln 2) / β | the same |
+//! | c3 (20) | √((cos²β − 1) / (cos²β − √2)) | sin β / √(√2 − 1 + sin²β) |
 //!
-//! D3 has a β only while c3 < 2^(−1/4) ≈ 0.841: a duller D3 never falls to 1/2.
+//! The numbers are those of `docs/models.md`, which also gives the inverses
+//! (18b), (20b). D3 has a β only while c3 < 2^(−1/4) ≈ 0.841: a duller D3
+//! never falls to 1/2.
 
 use std::f64::consts::{LN_2, SQRT_2};
 use std::fmt;
@@ -20,36 +22,39 @@ use std::fmt;
 /// D3 reaches 1/2 (has a half-falloff angle) only for c3 below 2^(−1/4).
 pub const C3_WITH_HALF_FALLOFF: f32 = 0.840_896_4;
 
-/// c1 = −ln 2 / ln(cos β): the exponent at which cos(α)^c1 is 1/2 at α = β.
+/// c1 = −ln 2 / ln(cos β) (18), computed as (18a): the exponent at which
+/// cos(α)^c1 is 1/2 at α = β.
 pub fn c1_from_beta(beta: f32) -> f32 {
     let half = 0.5 * f64::from(beta);
     // ln(cos β) = ln(1 − 2 sin²(β/2)) without the cancellation of cos β − 1.
     (-LN_2 / (-2.0 * half.sin().powi(2)).ln_1p()) as f32
 }
 
-/// β = acos(2^(−1/c1)), computed as 2·asin(√((1 − 2^(−1/c1))/2)).
+/// β = acos(2^(−1/c1)), computed as (18b) 2·asin(√((1 − 2^(−1/c1))/2)).
 pub fn beta_from_c1(c1: f32) -> f32 {
     let one_minus_cos = -(-LN_2 / f64::from(c1)).exp_m1();
     (2.0 * (0.5 * one_minus_cos).sqrt().asin()) as f32
 }
 
-/// c2 = √(ln 2) / β: the Gaussian exp(−(c2·α)²) is 1/2 at α = β.
+/// c2 = √(ln 2) / β (19): the Gaussian exp(−(c2·α)²) is 1/2 at α = β.
 pub fn c2_from_beta(beta: f32) -> f32 {
     (LN_2.sqrt() / f64::from(beta)) as f32
 }
 
-/// β = √(ln 2) / c2.
+/// β = √(ln 2) / c2 (19).
 pub fn beta_from_c2(c2: f32) -> f32 {
     (LN_2.sqrt() / f64::from(c2)) as f32
 }
 
-/// c3 = √((cos²β − 1)/(cos²β − √2)) = sin β / √(√2 − 1 + sin²β): D3 is 1/2 at α = β.
+/// c3 = √((cos²β − 1)/(cos²β − √2)) (20) = sin β / √(√2 − 1 + sin²β) (20a): D3
+/// is 1/2 at α = β.
 pub fn c3_from_beta(beta: f32) -> f32 {
     let sin = f64::from(beta).sin();
     (sin / (SQRT_2 - 1.0 + sin * sin).sqrt()) as f32
 }
 
-/// β = asin(√(c3²(√2 − 1)/(1 − c3²))), or None when c3 ≥ 2^(−1/4) and D3 has no β.
+/// β = asin(√(c3²(√2 − 1)/(1 − c3²))) (20b), or None when c3 ≥ 2^(−1/4) and
+/// D3 has no β.
 pub fn beta_from_c3(c3: f32) -> Option<f32> {
     let c3_2 = f64::from(c3).powi(2);
     let sin2 = c3_2 * (SQRT_2 - 1.0) / (1.0 - c3_2);
@@ -194,7 +199,7 @@ impl Shininess {
         }
     }
 
-    /// Phong's exponent: the c1 whose half falloff is 2β, since the angle
+    /// Phong's exponent (docs/models.md (25)): the c1 whose half falloff is 2β, since the angle
     /// between R and E is about twice the angle between N and H.
     pub fn phong_c1(self) -> Result<f32, ParameterError> {
         let beta = self.beta()?;

@@ -8,8 +8,8 @@
 
 use super::{Facets, Fresnel, Geometry, Real, attenuation_over_n_dot_e};
 
-/// s = D·G·F/(N·E) (Blinn 1977, eq. 4), with G/(N·E) combined before the
-/// division and F passed in, since with light and eye at infinity it is a
+/// s = D·G·F/(N·E) (docs/models.md (7)), with G/(N·E) combined before the
+/// division (16) and F passed in, since with light and eye at infinity it is a
 /// constant of the frame. 0 when the light or the eye is below the surface or
 /// H is undefined.
 #[inline]
