@@ -833,17 +833,28 @@ fn read(relative: &str) -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(relative)).unwrap()
 }
 
-/// The README's timeline-format section: between its markers.
-fn readme_timeline_section() -> String {
-    let readme = read("README.md");
-    let begin = readme.find("<!-- timeline-format:begin").unwrap();
-    let begin = begin + readme[begin..].find('\n').unwrap() + 1;
-    let end = readme.find("<!-- timeline-format:end -->").unwrap();
-    readme[begin..end].to_string()
+/// docs/timeline.md holds the format between these markers, generated from
+/// the module doc of src/scene/raw.rs.
+const BEGIN: &str = "<!-- timeline-format:begin (generated from the module doc of src/scene/raw.rs by \
+                     tests/timeline.rs; to regenerate: HILIGHT_WRITE_DOCS=1 cargo test --release --test timeline) -->\n";
+const END: &str = "<!-- timeline-format:end -->";
+
+/// docs/timeline.md's timeline-format section: between its markers.
+fn documented_timeline_section() -> String {
+    let doc = read("docs/timeline.md");
+    let begin = doc
+        .find(BEGIN)
+        .expect("docs/timeline.md lacks its begin marker")
+        + BEGIN.len();
+    let end = doc
+        .find(END)
+        .expect("docs/timeline.md lacks its end marker");
+    doc[begin..end].to_string()
 }
 
-#[test]
-fn the_readme_documents_the_format_of_the_raw_module() {
+/// The format section of src/scene/raw.rs's module doc, with its headings
+/// nested one level deeper (outside code), as docs/timeline.md holds it.
+fn raw_module_timeline_section() -> String {
     let source = read("src/scene/raw.rs");
     let doc: Vec<String> = source
         .lines()
@@ -852,7 +863,6 @@ fn the_readme_documents_the_format_of_the_raw_module() {
         .collect();
     let doc = doc.join("\n");
     let format = &doc[doc.find("# The timeline format").unwrap()..];
-    // The README nests the module's headings one level deeper (outside code).
     let mut fence = false;
     let nested: Vec<String> = format
         .lines()
@@ -866,19 +876,34 @@ fn the_readme_documents_the_format_of_the_raw_module() {
             }
         })
         .collect();
+    format!("{}\n", nested.join("\n").trim_end())
+}
+
+#[test]
+fn docs_timeline_md_documents_the_format_of_the_raw_module() {
+    let expected = raw_module_timeline_section();
+    if std::env::var_os("HILIGHT_WRITE_DOCS").is_some() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/timeline.md");
+        let doc = read("docs/timeline.md");
+        let begin = doc.find(BEGIN).unwrap() + BEGIN.len();
+        let end = doc.find(END).unwrap();
+        let regenerated = format!("{}{expected}{}", &doc[..begin], &doc[end..]);
+        std::fs::write(&path, regenerated).unwrap();
+    }
     assert_eq!(
-        readme_timeline_section().trim_end(),
-        nested.join("\n").trim_end(),
-        "regenerate the README's timeline section from src/scene/raw.rs"
+        documented_timeline_section(),
+        expected,
+        "docs/timeline.md differs from src/scene/raw.rs: regenerate it with \
+         HILIGHT_WRITE_DOCS=1 cargo test --release --test timeline"
     );
 }
 
 #[test]
 fn the_documentation_example_loads() {
-    let doc = readme_timeline_section();
+    let doc = documented_timeline_section();
     let start = doc.find("```json\n").unwrap() + "```json\n".len();
     let end = start + doc[start..].find("```").unwrap();
-    let scene = parse(&doc[start..end], "README.md").unwrap_or_else(|e| panic!("{e}"));
+    let scene = parse(&doc[start..end], "docs/timeline.md").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.name, "orbit");
 }
 
