@@ -2,7 +2,7 @@
 //! default filled in and every value checked.
 //!
 //! The timeline format itself (the JSON keys) is documented in [`raw`] and
-//! in the README; `validate.rs` turns the raw form into these types, with
+//! in docs/timeline.md, generated from it; `validate.rs` turns the raw form into these types, with
 //! errors that name the JSON path of the offending value ([`TimelineError`]).
 //!
 //! ```no_run
