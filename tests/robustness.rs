@@ -35,8 +35,9 @@ fn reference(work: &Path, timeline: &Path) -> std::collections::BTreeMap<PathBuf
     let files = output_files(&out);
     assert_eq!(
         files.len(),
-        FRAMES as usize * 5,
-        "one EXR and four PNGs a frame"
+        FRAMES as usize * 7 + 4,
+        "one EXR, four PNGs, the viewer's script and the grid a frame; the movie, the page, \
+         metrics.csv and the differences plot"
     );
     files
 }

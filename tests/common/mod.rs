@@ -3,6 +3,7 @@
 // Each test crate uses some of these.
 #![allow(dead_code)]
 
+pub mod exr;
 pub mod farm;
 
 use hilight::scene;
