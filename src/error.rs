@@ -54,6 +54,9 @@ pub enum Error {
         /// The frames not started.
         left: crate::sequence::frames::FrameRanges,
     },
+    /// Another render holds the output directory's lock.
+    #[error("{0}")]
+    Busy(String),
     /// `hilight verify` found the sequence incomplete.
     #[error("{0}")]
     Incomplete(String),
@@ -69,7 +72,8 @@ pub enum Error {
 
 impl Error {
     /// 2 for bad input (the user's to fix), 3 for an incomplete sequence
-    /// (`hilight verify`), 128 + the signal for an interrupted render (130
+    /// (`hilight verify`, `manifest merge`, a damaged manifest), 1 for a
+    /// directory another render holds (retry later), 128 + the signal for an interrupted render (130
     /// for SIGINT, 143 for SIGTERM), 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {

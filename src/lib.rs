@@ -16,6 +16,7 @@ pub mod cli;
 pub mod compare;
 pub mod error;
 pub mod film;
+pub mod input;
 pub mod inspect;
 pub mod output;
 pub mod plan;

@@ -22,7 +22,9 @@ use crate::output::{self, layout::Layout};
 use crate::scene::{self, Scene};
 use crate::sequence::frames::FrameRanges;
 use crate::sequence::parts::{Part, parts, variant_folders};
-use crate::sequence::resume::{frame_files, listed_frames, timeline_hash};
+use crate::sequence::resume::{
+    ExpectedExr, ExrCheck, check_exr, complete_png, frame_files, listed_frames, timeline_hash,
+};
 use crate::sequence::shard::{read_manifest, shard_manifests};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -123,18 +125,39 @@ fn more(f: &mut fmt::Formatter<'_>, count: usize) -> fmt::Result {
 
 /// The timeline recorded in `dir`'s manifest (`manifest.json`, else a shard
 /// manifest), with the hash the manifest gives it.
+///
+/// A directory that is not there is bad input ([`Error::Input`], exit 2);
+/// one without a manifest, or with a damaged one, holds the output of a
+/// render cut short (killed, or on a full disk): [`Error::Incomplete`]
+/// (exit 3), to be finished with `render --resume`.
 pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
+    if !dir.is_dir() {
+        return Err(Error::Input(format!(
+            "{} is not a directory: give the output directory of a render",
+            dir.display()
+        )));
+    }
     let merged = dir.join("manifest.json");
-    let path = match merged.is_file() {
+    let path = match merged.exists() {
         true => merged,
         false => shard_manifests(dir)?.into_iter().next().ok_or_else(|| {
-            Error::Input(format!(
-                "{} holds no manifest: pass the timeline with --timeline FILE",
+            Error::Incomplete(format!(
+                "{} holds no manifest: the render was cut short before writing it (finish it \
+                 with `hilight render TIMELINE --out {} --resume`), or pass the timeline with \
+                 --timeline FILE",
+                dir.display(),
                 dir.display()
             ))
         })?,
     };
-    let manifest = read_manifest(&path)?;
+    let manifest = read_manifest(&path).map_err(|error| match error {
+        Error::Incomplete(why) => Error::Incomplete(format!(
+            "{why}: pass the timeline with --timeline FILE, or rebuild the manifest with \
+             `hilight render TIMELINE --out {} --resume`",
+            dir.display()
+        )),
+        other => other,
+    })?;
     let origin = path.display().to_string();
     let scene = scene::parse(&manifest["timeline"].to_string(), &origin)?;
     let hash = match manifest["timeline_hash"].as_str() {
@@ -189,8 +212,8 @@ struct Expected {
 }
 
 enum Kind {
-    /// An EXR with this many channels, carrying this timeline hash.
-    Exr { channels: usize, hash: String },
+    /// An EXR with the layers of these labels, carrying this timeline hash.
+    Exr { labels: Vec<String>, hash: String },
     /// A PNG; `recorded` when its timeline is known: its frame's EXR carries
     /// the hash, or a manifest of the timeline lists the frame.
     Png { recorded: bool },
@@ -201,7 +224,6 @@ fn sequence_files(part: &Part<'_>) -> Vec<Expected> {
     let (scene, layout) = (part.scene, &part.layout);
     let listed = listed(layout.dir(), &part.hash);
     let size = (scene.width as usize, scene.height as usize);
-    let channels = part.labels.len() * 4;
     (1..=scene.frames)
         .flat_map(|frame| {
             let recorded = scene.output.exr.is_some() || listed.contains(&frame);
@@ -209,7 +231,7 @@ fn sequence_files(part: &Part<'_>) -> Vec<Expected> {
             files.into_iter().map(move |path| {
                 let kind = match path.extension().is_some_and(|e| e == "exr") {
                     true => Kind::Exr {
-                        channels,
+                        labels: part.labels.clone(),
                         hash: part.hash.clone(),
                     },
                     false => Kind::Png { recorded },
@@ -256,7 +278,7 @@ fn check(expected: &Expected) -> Option<Problem> {
     if !path.is_file() {
         return Some(Problem::Missing);
     }
-    let (channels, hash) = match &expected.kind {
+    let (labels, hash) = match &expected.kind {
         Kind::Png { recorded } => {
             return match output::png::read_size(path) {
                 Err(error) => Some(Problem::Damaged(error.to_string())),
@@ -264,30 +286,34 @@ fn check(expected: &Expected) -> Option<Problem> {
                     "{w}×{h}, not {}×{}",
                     size.0, size.1
                 ))),
+                Ok(_) if !complete_png(path) => Some(Problem::Damaged(
+                    "bytes follow its end (the IEND chunk)".into(),
+                )),
                 Ok(_) => (!recorded).then_some(Problem::Unrecorded),
             };
         }
-        Kind::Exr { channels, hash } => (*channels, hash),
+        Kind::Exr { labels, hash } => (labels, hash),
     };
-    let contents = match output::exr::read_whole(path, "hilight") {
-        Err(error) => return Some(Problem::Damaged(error.to_string())),
-        Ok(contents) => contents,
+    let exr = ExpectedExr {
+        size,
+        labels,
+        frame: expected.frame,
+        hash,
     };
-    if contents.size != size || contents.channels.len() != channels {
-        let (w, h) = contents.size;
-        let found = contents.channels.len();
-        return Some(Problem::Damaged(format!(
-            "{w}×{h} with {found} channels, not {}×{} with {channels}",
-            size.0, size.1
-        )));
+    match check_exr(path, &exr) {
+        ExrCheck::Damaged(why) => return Some(Problem::Damaged(why)),
+        ExrCheck::OtherTimeline => return Some(Problem::Stale),
+        ExrCheck::Frame => {}
     }
-    let found = (contents.attribute.as_deref())
-        .and_then(|text| serde_json::from_str::<serde_json::Value>(text).ok())
-        .and_then(|value| value["timeline_hash"].as_str().map(str::to_owned));
-    (found.as_deref() != Some(hash.as_str())).then_some(Problem::Stale)
+    // The header and block table are right: are the pixels?
+    output::exr::read_whole(path, "hilight")
+        .err()
+        .map(|error| Problem::Damaged(error.to_string()))
 }
 
-/// Files in `DIR/exr` and `DIR/png/*` of each folder that are not `expected`.
+/// Files in `DIR/exr` and `DIR/png/*` of each folder that are not
+/// `expected`, and temporary files in `DIR` itself (a movie, contact sheet
+/// or manifest whose writing was killed).
 fn extra_files(folders: &[PathBuf], expected: &BTreeSet<PathBuf>) -> Vec<PathBuf> {
     let list = |folder: &Path| -> Vec<PathBuf> {
         std::fs::read_dir(folder)
@@ -300,7 +326,14 @@ fn extra_files(folders: &[PathBuf], expected: &BTreeSet<PathBuf>) -> Vec<PathBuf
             true => list(&model),
             false => vec![model],
         });
-        list(&dir.join("exr")).into_iter().chain(pngs)
+        let temporaries = list(dir).into_iter().filter(|file| {
+            (file.file_name().and_then(|n| n.to_str()))
+                .is_some_and(|n| output::temporary_target(n).is_some())
+        });
+        list(&dir.join("exr"))
+            .into_iter()
+            .chain(pngs)
+            .chain(temporaries)
     });
     let mut extra: Vec<PathBuf> = files.filter(|f| !expected.contains(f)).collect();
     extra.sort();

@@ -24,7 +24,7 @@ use exr::meta::header::{Header, LayerAttributes};
 use exr::prelude::*;
 use rayon::prelude::*;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufReader, BufWriter};
 use std::path::Path;
 
 /// The compression of hilight's EXR frames: ZIP in blocks of 16 lines,
@@ -147,6 +147,67 @@ pub fn read_text_attribute(path: &Path, name: &str) -> exr::error::Result<Option
             .chain(&h.shared_attributes.other)
     });
     Ok(find_text(attributes, name))
+}
+
+/// The channel names [`write`] gives a frame of `labels`, sorted.
+pub fn channel_names(labels: &[String]) -> Vec<String> {
+    (blocks::channels(labels).into_iter())
+        .map(|(name, _)| name)
+        .collect()
+}
+
+/// What a frame's header says, and how its bytes end, read without
+/// decoding a pixel (cheap enough for `--resume` to check every frame).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FrameHeader {
+    /// Width and height in pixels.
+    pub size: (usize, usize),
+    /// The channel names.
+    pub channels: Vec<String>,
+    /// The requested text attribute.
+    pub attribute: Option<String>,
+    /// Bytes after the end of the last block: 0 in a file as written.
+    pub trailing: u64,
+}
+
+/// The header of the single-part scan-line EXR at `path` (as [`write`]
+/// makes them) with its text attribute `name`, and where its last block
+/// ends: a file cut short is an error.
+pub fn read_header(path: &Path, name: &str) -> exr::error::Result<FrameHeader> {
+    use exr::io::PeekRead;
+    use std::io::{Read, Seek, SeekFrom};
+    let mut file = BufReader::new(File::open(path)?);
+    let length = file.get_ref().metadata()?.len();
+    let mut read = PeekRead::new(&mut file);
+    exr::meta::magic_number::validate_exr(&mut read)?;
+    let requirements = exr::meta::Requirements::read(&mut read)?;
+    let headers = Header::read_all(&mut read, &requirements, false)?;
+    let tables = exr::meta::MetaData::read_offset_tables(&mut read, &headers)?;
+    let (Some(header), 1) = (headers.first(), headers.len()) else {
+        return Err(Error::Invalid("not a single-part file".into()));
+    };
+    // A block is its first line (i32), its byte count (u32) and its bytes;
+    // the block at the largest offset ends the file.
+    let last =
+        (tables.iter().flatten().copied().max()).ok_or(Error::Invalid("no blocks".into()))?;
+    file.seek(SeekFrom::Start(last.saturating_add(4)))?;
+    let mut count = [0; 4];
+    file.read_exact(&mut count)?;
+    let end = last + 8 + u64::from(u32::from_le_bytes(count));
+    if end > length {
+        return Err(Error::Invalid(
+            "cut short: its last block ends past the file's end".into(),
+        ));
+    }
+    let attributes = (header.own_attributes.other.iter()).chain(&header.shared_attributes.other);
+    Ok(FrameHeader {
+        size: (header.layer_size.0, header.layer_size.1),
+        channels: (header.channels.list.iter())
+            .map(|c| c.name.to_string())
+            .collect(),
+        attribute: find_text(attributes, name),
+        trailing: length - end,
+    })
 }
 
 /// What [`read_whole`] found in a file.

@@ -68,6 +68,24 @@ pub fn read_size(path: &Path) -> image::ImageResult<(u32, u32)> {
     Ok((image.width(), image.height()))
 }
 
+/// The last 12 bytes of every PNG: its empty IEND chunk.
+const IEND: [u8; 12] = [0, 0, 0, 0, b'I', b'E', b'N', b'D', 0xAE, 0x42, 0x60, 0x82];
+
+/// Whether the file at `path` ends with a PNG's IEND chunk, as every PNG
+/// written whole does: one cut short or with bytes appended (which decoders
+/// ignore) does not.
+pub fn ends_cleanly(path: &Path) -> std::io::Result<bool> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut file = File::open(path)?;
+    if file.metadata()?.len() < IEND.len() as u64 {
+        return Ok(false);
+    }
+    file.seek(SeekFrom::End(-(IEND.len() as i64)))?;
+    let mut tail = [0; IEND.len()];
+    file.read_exact(&mut tail)?;
+    Ok(tail == IEND)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,6 +14,8 @@ pub enum TimelineError {
         /// The cause.
         source: std::io::Error,
     },
+    /// The file is not a regular file, or is too large (see [`crate::input`]).
+    Refused(crate::input::ReadError),
     /// The text is not JSON.
     Syntax {
         /// The file name (or what the text came from).
@@ -83,6 +85,7 @@ impl fmt::Display for TimelineError {
             TimelineError::Io { path, source } => {
                 write!(f, "cannot read {}: {source}", path.display())
             }
+            TimelineError::Refused(error) => write!(f, "{error}"),
             TimelineError::Syntax {
                 origin,
                 line,

@@ -4,14 +4,17 @@
 use super::error::TimelineError;
 use super::raw::RawTimeline;
 use super::{Scene, validate, variants};
+use crate::input::{self, ReadError};
+use serde_json::Value;
 use std::path::Path;
 
 /// Read, parse and validate the timeline at `path`.
 pub fn load(path: &Path) -> Result<Scene, TimelineError> {
-    let json = std::fs::read_to_string(path).map_err(|source| TimelineError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let json =
+        input::read_text(path, input::TIMELINE_LIMIT, "a timeline").map_err(|e| match e {
+            ReadError::Io { path, source } => TimelineError::Io { path, source },
+            refused => TimelineError::Refused(refused),
+        })?;
     let origin = path.file_name().map_or_else(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
@@ -35,7 +38,35 @@ pub fn parse_raw(json: &str, origin: &str) -> Result<RawTimeline, TimelineError>
     deserializer
         .end()
         .map_err(|e| syntax_error(&e, json, origin))?;
+    let value: Value = serde_json::from_str(json).map_err(|e| syntax_error(&e, json, origin))?;
+    if let Some(path) = first_null(&value, "") {
+        return Err(TimelineError::Invalid {
+            origin: origin.to_owned(),
+            path,
+            message: "`null` is not a value: leave the key out for its default".into(),
+        });
+    }
     Ok(raw)
+}
+
+/// The path of the first `null` in `value` (at `path`). A timeline gives a
+/// key or leaves it out, so that `"fps": null` cannot silently mean the
+/// default; only a variant's `override`, a merge patch (RFC 7386), uses
+/// `null`, to remove a key.
+fn first_null(value: &Value, path: &str) -> Option<String> {
+    let join = |key: &str| match path {
+        "" => key.to_owned(),
+        _ => format!("{path}.{key}"),
+    };
+    match value {
+        Value::Null => Some(path.to_owned()),
+        Value::Array(items) => (items.iter().enumerate())
+            .find_map(|(index, item)| first_null(item, &format!("{path}[{index}]"))),
+        Value::Object(map) => (map.iter())
+            .filter(|(key, _)| !(key.as_str() == "override" && path.starts_with("variants[")))
+            .find_map(|(key, item)| first_null(item, &join(key))),
+        _ => None,
+    }
 }
 
 /// A serde error as a syntax error (with line and column) or as a type error

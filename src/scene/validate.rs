@@ -29,21 +29,43 @@ pub const MAX_SAMPLES: u32 = 1024;
 /// thread, and encoding needs about as much again.
 pub const MAX_FRAME_BYTES: u64 = 1 << 30;
 
+/// The largest reflection coefficient (`pa`, `pd`, `ps`, `ambient`), light
+/// `intensity` and colour component: 1e6. Physical values are at most 1;
+/// the bound keeps every sum of samples finite in f32 (at 1e38 four samples
+/// summed to +Inf).
+pub const MAX_COEFFICIENT: f32 = 1e6;
+/// The slowest and fastest frame rates: what ffmpeg encodes (it refuses
+/// 1e-38 and 1e30).
+pub const FPS_RANGE: (f32, f32) = (0.01, 1000.0);
+/// The longest `name`: 100 bytes. With a variant's folder name (also at
+/// most 100) and a model label, the longest file name a render makes, a
+/// movie's temporary `.NAME-VARIANT-MODEL.mp4.PID.tmp`, stays within the
+/// 255 bytes file systems allow.
+pub const MAX_NAME_BYTES: usize = 100;
+
 /// Check `raw` and build the [`Scene`] it describes; `origin` names the file
 /// in the messages.
 pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError> {
     let mut c = Checker::new(origin);
     check_name(&mut c, &raw.name);
     let frames = count(&mut c, "frames", Some(raw.frames), 1, 1..=MAX_FRAMES);
-    let fps = c.number("fps", raw.fps, 24.0, |v| v > 0.0, "> 0");
+    let (slowest, fastest) = FPS_RANGE;
+    let fps = c.number(
+        "fps",
+        raw.fps,
+        24.0,
+        |v| (slowest..=fastest).contains(&v),
+        &format!("in {slowest}..={fastest} (what ffmpeg encodes)"),
+    );
     let [width, height] = raw.resolution.unwrap_or([512, 512]);
     let width = count(&mut c, "resolution[0]", Some(width), 512, 1..=MAX_SIDE);
     let height = count(&mut c, "resolution[1]", Some(height), 512, 1..=MAX_SIDE);
     let samples = count(&mut c, "samples", raw.samples, 1, 1..=MAX_SAMPLES);
-    let ambient = c.number("ambient", raw.ambient, 0.0, |v| v >= 0.0, "≥ 0");
+    let ambient = c.number("ambient", raw.ambient, 0.0, coefficient, COEFFICIENT_RANGE);
     let camera = camera(&mut c, raw.camera.as_ref());
     let models = models(&mut c, raw.models.as_deref());
-    check_memory(&mut c, width, height, models.len());
+    let variants = raw.variants.as_ref().map_or(1, |v| v.len().max(1));
+    check_memory(&mut c, width, height, models.len(), variants);
     let objects = objects::objects(&mut c, &raw.objects, ambient, &models);
     let lights = lights::lights(&mut c, &raw.lights, frames, &camera.basis());
     let scene = Scene {
@@ -68,6 +90,15 @@ pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError>
     c.finish(Scene { compare, ..scene })
 }
 
+/// Whether `value` is a valid `ambient`, light `intensity` or colour
+/// component: in [0, [`MAX_COEFFICIENT`]].
+pub(crate) fn coefficient(value: f32) -> bool {
+    (0.0..=MAX_COEFFICIENT).contains(&value)
+}
+
+/// The range [`coefficient`] accepts, for messages.
+pub(crate) const COEFFICIENT_RANGE: &str = "in 0..=1e6 (sums of samples must stay finite)";
+
 /// An integer in `range` (`default` when absent or out of range).
 fn count(
     c: &mut Checker,
@@ -91,16 +122,24 @@ fn count(
 }
 
 /// The framebuffers of one frame (RGB f32 per model and one f32 alpha per
-/// pixel, as `film::Framebuffers` stores them) must fit in [`MAX_FRAME_BYTES`].
-fn check_memory(c: &mut Checker, width: u32, height: u32, models: usize) {
-    let bytes = u64::from(width) * u64::from(height) * (12 * models as u64 + 4);
+/// pixel, as `film::Framebuffers` stores them), for every variant (a
+/// comparison frame holds all its variants' at once), must fit in
+/// [`MAX_FRAME_BYTES`].
+fn check_memory(c: &mut Checker, width: u32, height: u32, models: usize, variants: usize) {
+    let per_variant = u64::from(width) * u64::from(height) * (12 * models as u64 + 4);
+    let bytes = per_variant * variants as u64;
     if bytes > MAX_FRAME_BYTES {
         let gib = |b: u64| b as f64 / f64::from(1u32 << 30);
+        let times = match variants {
+            1 => String::new(),
+            n => format!(" × {n} variants"),
+        };
         c.fail(
             "resolution",
             format!(
-                "{width}×{height} pixels × {models} models need {:.2} GiB of framebuffers per \
-                 frame (at most {:.0} GiB): lower the resolution or render fewer models",
+                "{width}×{height} pixels × {models} models{times} need {:.2} GiB of \
+                 framebuffers per frame (at most {:.0} GiB; a render holds one frame per \
+                 thread): lower the resolution or render fewer models or variants",
                 gib(bytes),
                 gib(MAX_FRAME_BYTES)
             ),
@@ -120,6 +159,15 @@ fn check_name(c: &mut Checker, name: &str) {
         );
     } else if name.starts_with('.') {
         c.fail("name", format!("`{name}` must not start with `.`"));
+    } else if name.len() > MAX_NAME_BYTES {
+        c.fail(
+            "name",
+            format!(
+                "is {} characters long, at most {MAX_NAME_BYTES} (it becomes file names, \
+                 which may have 255 bytes)",
+                name.len()
+            ),
+        );
     }
 }
 

@@ -242,6 +242,13 @@ pub(super) fn expand(
         if slug.is_empty() {
             let message = format!("`{}` has no letter or digit to name its folder", entry.name);
             c.fail(&format!("{path}.name"), message);
+        } else if slug.len() > super::validate::MAX_NAME_BYTES {
+            let message = format!(
+                "its folder name is {} characters long, at most {} (it becomes file names)",
+                slug.len(),
+                super::validate::MAX_NAME_BYTES
+            );
+            c.fail(&format!("{path}.name"), message);
         } else if let Some(first) = slugs.iter().position(|s| *s == slug) {
             let message = format!(
                 "`{}` names the same folder `{slug}` as variants[{first}]",

@@ -97,12 +97,13 @@ pub(super) fn render_compare(
     let tracks = tracks(&parts)?;
     let (selected, scope) = frame_list(scene, options)?;
     create_dir(&dir)?;
+    let _claim = super::guard::lock(&manifest_path(&top, options.shard))?;
     let hash = resume::timeline_hash(scene);
     let survey = CompareSurvey::new(&parts, &top, &hash, &scope, options.force)?;
     let todo: Vec<u32> = (selected.iter().copied())
         .filter(|&f| !(options.resume && survey.done(f)))
         .collect();
-    remove_leftovers(&tracks, &top, &scope, options);
+    remove_leftovers(&tracks, &top, &scope, options)?;
     let comparison = Comparison {
         scene,
         grid,
@@ -143,15 +144,21 @@ pub(super) fn render_compare(
 }
 
 /// Remove the temporary files a killed render left beside this render's
-/// frames (every variant's and the grid's) and manifests.
+/// frames (every variant's and the grid's), manifests, comparison movie
+/// and contact sheet, once their folders are known to be real ones.
 fn remove_leftovers(
     tracks: &[Track<'_, '_>],
     top: &Layout,
     scope: &[u32],
     options: &RenderOptions,
-) {
+) -> Result<()> {
     let mut files: Vec<PathBuf> = scope.iter().map(|&f| top.compare_png(f)).collect();
     files.push(manifest_path(top, options.shard));
+    files.extend([
+        top.beside("compare", "mp4"),
+        top.beside("compare", "gif"),
+        top.beside("contact", "png"),
+    ]);
     for track in tracks {
         let part = &track.part;
         files.extend(
@@ -160,7 +167,9 @@ fn remove_leftovers(
         );
         files.push(manifest_path(&part.layout, options.shard));
     }
+    super::guard::check_folders(top.dir(), &files)?;
     resume::remove_leftovers(&files);
+    Ok(())
 }
 
 /// What the manifests of one render record besides its frames.

@@ -4,6 +4,7 @@
 pub mod compare;
 pub mod finish;
 pub mod frames;
+pub mod guard;
 pub mod interrupt;
 mod metadata;
 pub mod parts;
@@ -85,19 +86,21 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     let layout = Layout::new(&dir, &scene.name, scene.frames);
     let (selected, scope) = frame_list(scene, options)?;
     create_dir(&dir)?;
+    let manifest = manifest_path(&layout, options.shard);
+    let _claim = guard::lock(&manifest)?;
     let hash = resume::timeline_hash(scene);
     let labels = &renderer.plan().labels;
     let survey = resume::survey(scene, labels, &layout, &hash, &scope, options.force)?;
     let todo: Vec<u32> = (selected.iter().copied())
         .filter(|f| !(options.resume && survey.done.contains_key(f)))
         .collect();
-    let manifest = manifest_path(&layout, options.shard);
     // Every frame of the scope is this process's (a shard's scope is its own
     // part), so a temporary file beside any of them is a killed run's.
     let mut leftovers: Vec<PathBuf> = (scope.iter())
         .flat_map(|&f| resume::frame_files(scene, labels, &layout, f))
         .collect();
     leftovers.push(manifest.clone());
+    guard::check_folders(&dir, &leftovers)?;
     resume::remove_leftovers(&leftovers);
     let context = FrameContext {
         scene,

@@ -48,11 +48,71 @@ pub fn frame_files(scene: &Scene, labels: &[String], layout: &Layout, frame: u32
     exr.into_iter().chain(pngs).collect()
 }
 
-/// The timeline hash recorded in the EXR at `path`, if it can be read.
-pub fn exr_hash(path: &Path) -> Option<String> {
-    let text = output::exr::read_text_attribute(path, "hilight").ok()??;
-    let value: Value = serde_json::from_str(&text).ok()?;
-    value["timeline_hash"].as_str().map(str::to_owned)
+/// What an EXR must be to count as frame `frame` of a timeline.
+pub struct ExpectedExr<'a> {
+    /// Width and height in pixels.
+    pub size: (usize, usize),
+    /// The model labels, whose layers it holds.
+    pub labels: &'a [String],
+    /// The frame number its name says.
+    pub frame: u32,
+    /// The timeline hash its header must carry.
+    pub hash: &'a str,
+}
+
+/// What the header of an EXR says it is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExrCheck {
+    /// The expected frame, whole (as far as the header and the block table
+    /// tell: the pixels are not decoded).
+    Frame,
+    /// A frame made from another timeline (its header carries another hash).
+    OtherTimeline,
+    /// Not the expected frame: unreadable, cut short, bytes appended, other
+    /// channels or size, or another frame's header (a file renamed).
+    Damaged(String),
+}
+
+/// Check the EXR at `path` against `expected` from its header alone.
+pub fn check_exr(path: &Path, expected: &ExpectedExr) -> ExrCheck {
+    let header = match output::exr::read_header(path, "hilight") {
+        Ok(header) => header,
+        Err(error) => return ExrCheck::Damaged(error.to_string()),
+    };
+    let value: Value = (header.attribute.as_deref())
+        .and_then(|text| serde_json::from_str(text).ok())
+        .unwrap_or_default();
+    match value["timeline_hash"].as_str() {
+        None => return ExrCheck::Damaged("its header carries no timeline hash".into()),
+        Some(found) if found != expected.hash => return ExrCheck::OtherTimeline,
+        Some(_) => {}
+    }
+    let channels = output::exr::channel_names(expected.labels);
+    let (w, h) = header.size;
+    let (width, height) = expected.size;
+    if header.size != expected.size || header.channels != channels {
+        return ExrCheck::Damaged(format!(
+            "{w}×{h} with channels {}, not {width}×{height} with {}",
+            header.channels.join(" "),
+            channels.join(" ")
+        ));
+    }
+    if value["frame"].as_u64() != Some(u64::from(expected.frame)) {
+        return ExrCheck::Damaged(format!(
+            "its header says frame {}, not {}",
+            value["frame"], expected.frame
+        ));
+    }
+    if header.trailing > 0 {
+        return ExrCheck::Damaged(format!("{} bytes follow its last block", header.trailing));
+    }
+    ExrCheck::Frame
+}
+
+/// Whether the PNG at `path` is there and ends as a PNG written whole does
+/// (no bytes appended).
+pub fn complete_png(path: &Path) -> bool {
+    output::png::ends_cleanly(path).unwrap_or(false)
 }
 
 /// What a directory holds of one timeline.
@@ -78,19 +138,29 @@ pub fn survey(
     let mut survey = Survey::default();
     for &frame in scope {
         let files = frame_files(scene, labels, layout, frame);
+        let expected = ExpectedExr {
+            size: (scene.width as usize, scene.height as usize),
+            labels,
+            frame,
+            hash,
+        };
         let made_here = match scene.output.exr {
-            Some(_) => match files
-                .first()
-                .filter(|p| p.is_file())
-                .map(|p| (p, exr_hash(p)))
-            {
-                Some((_, Some(found))) if found == hash => true,
-                Some((path, Some(_))) if !force => return Err(conflict(layout.dir(), path)),
-                _ => false,
+            Some(_) => match files.first().filter(|p| p.is_file()) {
+                Some(path) => match check_exr(path, &expected) {
+                    ExrCheck::Frame => true,
+                    ExrCheck::OtherTimeline if !force => {
+                        return Err(conflict(layout.dir(), path));
+                    }
+                    _ => false,
+                },
+                None => false,
             },
             None => listed.contains_key(&frame),
         };
-        if made_here && files.iter().all(|f| f.is_file()) {
+        let pngs = files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == "png"));
+        if made_here && pngs.into_iter().all(|f| complete_png(f)) {
             survey.done.insert(frame, listed.get(&frame).cloned());
         }
     }
@@ -104,8 +174,22 @@ pub fn listed_frames(dir: &Path, hash: &str, force: bool) -> Result<BTreeMap<u32
     let mut paths = super::shard::shard_manifests(dir).unwrap_or_default();
     paths.push(dir.join("manifest.json"));
     let mut entries = BTreeMap::new();
-    for path in paths.iter().filter(|p| p.is_file()) {
-        let manifest = super::shard::read_manifest(path).unwrap_or(Value::Null);
+    for path in paths.iter().filter(|p| p.exists()) {
+        let manifest = match super::shard::read_manifest(path) {
+            Ok(manifest) => manifest,
+            // Cut short (a full disk): passed over, its frames found again
+            // from their files, and written anew by the render.
+            Err(Error::Incomplete(why)) => {
+                if !force {
+                    eprintln!(
+                        "warning: {why}: it is rebuilt from the frames on disk (their EXR \
+                         headers say which timeline made them)"
+                    );
+                }
+                continue;
+            }
+            Err(error) => return Err(error),
+        };
         if manifest["timeline_hash"].as_str() != Some(hash) {
             if force {
                 continue;

@@ -11,7 +11,7 @@
 //! contiguous chunks. Either way each frame belongs to exactly one shard.
 
 use crate::error::{Error, Result};
-use crate::output;
+use crate::{input, output};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -94,10 +94,16 @@ impl FromStr for Shard {
 
 /// Whether `name` is a shard's manifest file name.
 pub fn is_shard_manifest(name: &str) -> bool {
-    name.strip_prefix("manifest.shard-")
-        .and_then(|rest| rest.strip_suffix(".json"))
-        .and_then(|rest| rest.split_once("-of-"))
-        .is_some_and(|(k, n)| k.parse::<u32>().is_ok() && n.parse::<u32>().is_ok())
+    shard_of_manifest(name).is_some()
+}
+
+/// The shard (K, N) whose manifest file name is `name`, if it is one.
+fn shard_of_manifest(name: &str) -> Option<(u32, u32)> {
+    let (k, n) = name
+        .strip_prefix("manifest.shard-")?
+        .strip_suffix(".json")?
+        .split_once("-of-")?;
+    Some((k.parse().ok()?, n.parse().ok()?))
 }
 
 /// The shard manifests in `dir`, sorted by name.
@@ -119,13 +125,60 @@ pub fn shard_manifests(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(paths)
 }
 
-/// Read a manifest as JSON.
+/// Read a manifest as JSON. A manifest that is not JSON is damaged
+/// ([`Error::Incomplete`]: a render was cut short, the output is to be
+/// made again); one that is not a regular file or too large is bad input.
 pub fn read_manifest(path: &Path) -> Result<Value> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    serde_json::from_str(&text).map_err(|e| Error::Input(format!("{}: {e}", path.display())))
+    let text =
+        input::read_text(path, input::MANIFEST_LIMIT, "a manifest").map_err(|e| match e {
+            input::ReadError::Io { path, source } => Error::Io { path, source },
+            refused => Error::Input(refused.to_string()),
+        })?;
+    serde_json::from_str(&text).map_err(|e| {
+        Error::Incomplete(format!(
+            "{} is damaged (it is not JSON: {e})",
+            path.display()
+        ))
+    })
+}
+
+/// The shard manifests `paths` must be every shard of one shard count:
+/// manifests of two counts (a stray one of an earlier render), or a shard
+/// missing, make a merged manifest that lies ([`Error::Incomplete`]).
+fn check_complete_shards(dir: &Path, paths: &[PathBuf]) -> Result<()> {
+    let shards: Vec<(u32, u32)> = (paths.iter())
+        .filter_map(|p| shard_of_manifest(p.file_name()?.to_str()?))
+        .collect();
+    let counts: std::collections::BTreeSet<u32> = shards.iter().map(|s| s.1).collect();
+    if counts.len() > 1 {
+        let names: Vec<String> = (paths.iter())
+            .filter_map(|p| Some(p.file_name()?.to_string_lossy().into_owned()))
+            .collect();
+        return Err(Error::Incomplete(format!(
+            "{} holds shard manifests of {} different shard counts ({}): remove those of \
+             the other render, then merge",
+            dir.display(),
+            counts.len(),
+            names.join(", ")
+        )));
+    }
+    let Some(&count) = counts.first() else {
+        return Ok(());
+    };
+    let missing: Vec<String> = (1..=count)
+        .filter(|k| !shards.contains(&(*k, count)))
+        .map(|k| format!("manifest.shard-{k}-of-{count}.json"))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(Error::Incomplete(format!(
+        "{} lacks {} of its {count} shard manifests ({}): render those shards (with \
+         --resume), then merge",
+        dir.display(),
+        missing.len(),
+        missing.join(", ")
+    )))
 }
 
 /// What a merge did.
@@ -166,6 +219,7 @@ fn merge_directory(dir: &Path) -> Result<MergeReport> {
             dir.display()
         )));
     }
+    check_complete_shards(dir, &inputs)?;
     if target.is_file() {
         inputs.insert(0, target.clone());
     }

@@ -61,8 +61,8 @@ impl PatchSource {
         match self {
             PatchSource::Teapot => parse_bpt(TEAPOT_BPT),
             PatchSource::File(path) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| PatchError(format!("cannot read {}: {e}", path.display())))?;
+                let text = crate::input::read_text(path, crate::input::BPT_LIMIT, "a BPT file")
+                    .map_err(|e| PatchError(e.to_string()))?;
                 parse_bpt(&text).map_err(|e| PatchError(format!("{}: {}", path.display(), e.0)))
             }
         }
@@ -216,6 +216,14 @@ pub fn parse_bpt(text: &str) -> Result<Vec<Patch>, PatchError> {
             *point = DVec3::new(next(&what)?, next(&what)?, next(&what)?);
         }
         patches.push(Patch { points });
+    }
+    // More patches than the count declares, or any other text, means the
+    // file is not what its count says: refused rather than half read.
+    if let Some(token) = tokens.next() {
+        return Err(PatchError(format!(
+            "`{token}` after the last of the {count} patches the file declares: \
+             the count (the first number) must match the patches given"
+        )));
     }
     Ok(patches)
 }

@@ -14,7 +14,7 @@ use super::ray::{Hit, Ray};
 use super::transform::{NormalMap, Transform};
 use super::triangle::{TriangleHit, Triangles};
 use glam::{DVec3, Vec2, Vec3};
-use std::io::BufReader;
+use std::io::Cursor;
 use std::path::Path;
 
 /// A triangle mesh ready to intersect.
@@ -30,14 +30,9 @@ pub struct Mesh {
 /// Why a mesh could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
-    /// The file could not be read.
-    #[error("cannot read {path}: {source}")]
-    Io {
-        /// The file.
-        path: String,
-        /// Why.
-        source: std::io::Error,
-    },
+    /// The file could not be read, or is not a regular file of a sane size.
+    #[error("{0}")]
+    Read(#[from] crate::input::ReadError),
     /// The OBJ parser refused it.
     #[error("{path} is not a valid OBJ file: {reason}")]
     Obj {
@@ -56,10 +51,7 @@ impl Mesh {
     /// per vertex) and apply `transform` to its vertices and normals.
     pub fn load(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
         let name = path.display().to_string();
-        let file = std::fs::File::open(path).map_err(|source| MeshError::Io {
-            path: name.clone(),
-            source,
-        })?;
+        let bytes = crate::input::read_bounded(path, crate::input::OBJ_LIMIT, "an OBJ file")?;
         let options = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
@@ -68,7 +60,7 @@ impl Mesh {
         };
         // Materials (.mtl) are not used: the timeline gives the material.
         let no_materials = |_: &Path| Err(tobj::LoadError::GenericFailure);
-        let (models, _) = tobj::load_obj_buf(&mut BufReader::new(file), &options, no_materials)
+        let (models, _) = tobj::load_obj_buf(&mut Cursor::new(bytes), &options, no_materials)
             .map_err(|e| MeshError::Obj {
                 path: name.clone(),
                 reason: e.to_string(),
@@ -306,7 +298,7 @@ mod tests {
     #[test]
     fn bad_files_are_clear_errors() {
         let missing = Mesh::load(Path::new("/no/such.obj"), &Transform::default());
-        assert!(matches!(missing, Err(MeshError::Io { .. })));
+        assert!(matches!(missing, Err(MeshError::Read(_))));
         let no_faces = load("v 0 0 0\n", &Transform::default()).unwrap_err();
         assert!(no_faces.to_string().contains("no faces"), "{no_faces}");
         let bad_index = load("v 0 0 0\nf 1 2 3\n", &Transform::default()).unwrap_err();

@@ -30,10 +30,32 @@ pub struct Image {
 }
 
 impl Image {
-    /// Read any format the `image` crate decodes; t is its luminance.
+    /// Read any format the `image` crate decodes; t is its luminance. The
+    /// file and the decoded picture are bounded ([`crate::input`]): a small
+    /// file can claim a huge picture.
     pub fn load(path: &Path) -> Result<Image, String> {
-        let picture =
-            image::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        use crate::input::{IMAGE_DECODE_LIMIT, IMAGE_FILE_LIMIT, IMAGE_SIDE_LIMIT};
+        let bytes = crate::input::read_bounded(path, IMAGE_FILE_LIMIT, "a texture image")
+            .map_err(|e| e.to_string())?;
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(IMAGE_SIDE_LIMIT);
+        limits.max_image_height = Some(IMAGE_SIDE_LIMIT);
+        limits.max_alloc = Some(IMAGE_DECODE_LIMIT);
+        let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes));
+        // The extension names the format where the content does not (TGA).
+        if let Ok(format) = image::ImageFormat::from_path(path) {
+            reader.set_format(format);
+        }
+        let mut reader = reader
+            .with_guessed_format()
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        reader.limits(limits);
+        let picture = reader.decode().map_err(|e| {
+            format!(
+                "cannot read {}: {e} (at most {IMAGE_SIDE_LIMIT}×{IMAGE_SIDE_LIMIT} pixels)",
+                path.display()
+            )
+        })?;
         let grey = picture.to_luma32f();
         Image::new(
             grey.width() as usize,

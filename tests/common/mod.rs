@@ -40,8 +40,9 @@ pub fn stderr(output: &Output) -> String {
 }
 
 /// Every file under `dir` but the manifests (whose timings differ from run
-/// to run), relative path → bytes: frames, movies, contact sheets, and any
-/// temporary file left behind.
+/// to run) and their empty lock files (one per shard), relative path →
+/// bytes: frames, movies, contact sheets, and any temporary file left
+/// behind.
 pub fn output_files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let mut files = BTreeMap::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -50,7 +51,7 @@ pub fn output_files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
             let path = entry.unwrap().path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.extension().is_none_or(|e| e != "json") {
+            } else if path.extension().is_none_or(|e| e != "json" && e != "lock") {
                 let relative = path.strip_prefix(dir).unwrap().to_path_buf();
                 files.insert(relative, std::fs::read(&path).unwrap());
             }

@@ -110,8 +110,9 @@ impl<'a> Checker<'a> {
     /// A colour: finite, non-negative components, white when absent.
     pub(crate) fn colour(&mut self, path: &str, value: Option<RawVec3>) -> Vec3 {
         let colour = self.vector(path, value, Vec3::ONE);
-        if let Some(index) = colour.to_array().iter().position(|c| *c < 0.0) {
-            self.fail(&format!("{path}[{index}]"), "colour components must be ≥ 0");
+        if let Some(index) = (colour.to_array().iter()).position(|c| !super::coefficient(*c)) {
+            let message = format!("colour components must be {}", super::COEFFICIENT_RANGE);
+            self.fail(&format!("{path}[{index}]"), message);
             return Vec3::ONE;
         }
         colour

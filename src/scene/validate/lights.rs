@@ -41,7 +41,13 @@ fn light(c: &mut Checker, path: &str, raw: &RawLight, frames: u32, basis: &Basis
             LightKind::Directional
         }
     };
-    let intensity = c.number(&at("intensity"), raw.intensity, 1.0, |v| v >= 0.0, "≥ 0");
+    let intensity = c.number(
+        &at("intensity"),
+        raw.intensity,
+        1.0,
+        super::coefficient,
+        super::COEFFICIENT_RANGE,
+    );
     let color = c.colour(&at("color"), raw.color);
     if !(intensity * color).is_finite() {
         // An infinite radiance times a zero cosine would shade as NaN.

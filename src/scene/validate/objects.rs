@@ -3,6 +3,7 @@
 
 use super::super::Object;
 use super::super::raw::{NameOr, RawMaterial, RawObject, RawVec3};
+use super::MAX_COEFFICIENT;
 use super::checker::Checker;
 use super::surfaces;
 use crate::brdf::{Material, ModelSpec, PRESETS, ParameterError, Shininess};
@@ -227,13 +228,20 @@ fn overrides(
         None => base_material(ambient),
     };
     let at = |key: &str| format!("{path}.{key}");
-    let finite = |c: &mut Checker, key: &str, value: Option<f32>, default: f32| {
-        c.number(&at(key), value, default, |_| true, "finite")
+    let bounded = |c: &mut Checker, key: &str, value: Option<f32>, default: f32| {
+        let range = "at most 1e6 in size (sums of samples must stay finite)";
+        c.number(
+            &at(key),
+            value,
+            default,
+            |v| v.abs() <= MAX_COEFFICIENT,
+            range,
+        )
     };
-    m.pa = finite(c, "pa", raw.pa, m.pa);
-    m.pd = finite(c, "pd", raw.pd, m.pd);
-    m.ps = finite(c, "ps", raw.ps, m.ps);
-    m.ior = finite(c, "ior", raw.ior, m.ior);
+    m.pa = bounded(c, "pa", raw.pa, m.pa);
+    m.pd = bounded(c, "pd", raw.pd, m.pd);
+    m.ps = bounded(c, "ps", raw.ps, m.ps);
+    m.ior = c.number(&at("ior"), raw.ior, m.ior, |_| true, "finite");
     if raw.color.is_some() {
         m.color = c.colour(&at("color"), raw.color);
     }
