@@ -64,12 +64,15 @@ pub struct Report {
     pub extra: Vec<PathBuf>,
     /// The frames to render again.
     pub rerender: FrameRanges,
+    /// The comparison movie or contact sheet, where it is there but damaged,
+    /// and why (`hilight movie DIR` makes them again).
+    pub finished: Vec<(PathBuf, String)>,
 }
 
 impl Report {
     /// Whether the sequence is complete and nothing else is there.
     pub fn is_complete(&self) -> bool {
-        self.problems.is_empty() && self.extra.is_empty()
+        self.problems.is_empty() && self.extra.is_empty() && self.finished.is_empty()
     }
 }
 
@@ -102,6 +105,14 @@ impl fmt::Display for Report {
             }
         }
         more(f, self.problems.len())?;
+        for (path, why) in &self.finished {
+            writeln!(
+                f,
+                "damaged: {}: {why} (make it again with `hilight movie {}`)",
+                path.display(),
+                self.dir.display()
+            )?;
+        }
         for path in self.extra.iter().take(LISTED) {
             writeln!(f, "extra: {}", path.display())?;
         }
@@ -178,7 +189,9 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
         .flat_map(sequence_files)
         .collect();
     let mut folders = vec![dir.to_path_buf()];
+    let mut finished = Vec::new();
     if let Some(grid) = ComparePlan::new(scene) {
+        finished = finished_problems(scene, &layout);
         expected.extend(grid_files(scene, &grid, &layout, hash));
         // Every variant folder, this timeline's or not: frames of a variant
         // no longer in the timeline are extra.
@@ -200,7 +213,32 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
         problems: problems.into_iter().map(|(_, p, why)| (p, why)).collect(),
         extra: extra_files(&folders, &expected),
         rerender: FrameRanges::covering(&rerender),
+        finished,
     }
+}
+
+/// The comparison movie (its frame count, by ffprobe where it is on PATH)
+/// and contact sheet of `scene` in `top`, where they are there: a render
+/// that does not complete the frames makes neither.
+fn finished_problems(scene: &Scene, top: &Layout) -> Vec<(PathBuf, String)> {
+    let mut problems = Vec::new();
+    let movie = top.beside("compare", "mp4");
+    if let (true, Some(ffprobe)) = (movie.is_file(), output::movie::find_program("ffprobe")) {
+        match output::movie::count_frames(&ffprobe, &movie) {
+            Ok(count) if count == u64::from(scene.frames) => {}
+            Ok(count) => problems.push((movie, format!("{count} frames, not {}", scene.frames))),
+            Err(error) => problems.push((movie, error.to_string())),
+        }
+    }
+    let sheet = top.beside("contact", "png");
+    if sheet.is_file() {
+        if let Err(error) = output::png::read_size(&sheet) {
+            problems.push((sheet, error.to_string()));
+        } else if !complete_png(&sheet) {
+            problems.push((sheet, "bytes follow its end (the IEND chunk)".into()));
+        }
+    }
+    problems
 }
 
 /// One file a complete sequence has, and what it must be.

@@ -356,6 +356,34 @@ fn a_movie_left_by_a_kill_is_reported_and_removed() {
     assert!(render(&timeline, &out, &["--resume"]).status.success());
     assert!(!leftover.exists());
     assert_verified(&out);
+    // A movie cut short under its final name, and a contact sheet with
+    // bytes appended, are damaged.
+    let movie = out.join("c-compare.mp4");
+    if movie.exists() && hilight::output::movie::find_program("ffprobe").is_some() {
+        let bytes = std::fs::read(&movie).unwrap();
+        std::fs::write(&movie, &bytes[..bytes.len() / 2]).unwrap();
+        let check = run(&["verify", path(&out)]);
+        let report = String::from_utf8_lossy(&check.stdout);
+        assert_eq!(check.status.code(), Some(3), "{report}");
+        assert!(
+            report.contains("damaged: ") && report.contains("c-compare.mp4"),
+            "{report}"
+        );
+        assert!(run(&["movie", path(&out)]).status.success());
+    } else {
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must have ffmpeg and ffprobe"
+        );
+        eprintln!("skipping the movie check: no ffmpeg or ffprobe on PATH");
+    }
+    let sheet = out.join("c-contact.png");
+    let mut bytes = std::fs::read(&sheet).unwrap();
+    bytes.extend_from_slice(b"appended");
+    std::fs::write(&sheet, bytes).unwrap();
+    let check = run(&["verify", path(&out)]);
+    assert_eq!(check.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&check.stdout).contains("c-contact.png"));
 }
 
 #[test]

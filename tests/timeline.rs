@@ -533,7 +533,7 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "light-overflow.json",
         "lights[0].intensity",
-        "× color overflows f32",
+        "it must be in 0..=1e6",
     ),
     (
         "duplicate-models.json",
@@ -584,7 +584,7 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "many-errors.json",
         "fps",
-        "0 is out of range: it must be > 0",
+        "0 is out of range: it must be in 0.01..=1000",
     ),
     (
         "distribution-on-phong.json",
@@ -594,7 +594,7 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "resolution-too-large.json",
         "resolution",
-        "8192×8192 pixels × 4 models need 3.25 GiB of framebuffers per frame (at most 1 GiB)",
+        "8192×8192 pixels × 4 models need 3.25 GiB of framebuffers per frame (at most 1 GiB; a render holds one frame per thread)",
     ),
     (
         "samples-zero.json",
@@ -609,7 +609,7 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "negative-colour.json",
         "objects[0].material.color[1]",
-        "colour components must be ≥ 0",
+        "colour components must be in 0..=1e6",
     ),
     (
         "c3-zero.json",
@@ -646,7 +646,7 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "negative-intensity.json",
         "lights[0].intensity",
-        "-1 is out of range: it must be ≥ 0",
+        "-1 is out of range: it must be in 0..=1e6",
     ),
     (
         "fov-180.json",

@@ -104,15 +104,44 @@ fn mp4(ffmpeg: &Path, frames: &FrameSequence, out: &Path) -> io::Result<()> {
         .arg(out)
         .stdin(std::process::Stdio::null())
         .output()?;
-    if output.status.success() {
-        return Ok(());
+    if !output.status.success() {
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        return Err(io::Error::other(format!(
+            "ffmpeg failed ({}): {}",
+            output.status,
+            stderr.trim()
+        )));
     }
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    Err(io::Error::other(format!(
-        "ffmpeg failed ({}): {}",
-        output.status,
-        stderr.trim()
-    )))
+    // ffmpeg can succeed and leave a movie cut short (a disk filling up):
+    // the movie is renamed into place only once ffprobe counts its frames.
+    match find_program("ffprobe") {
+        Some(ffprobe) => match count_frames(&ffprobe, out)? {
+            found if found == u64::from(count) => Ok(()),
+            found => Err(io::Error::other(format!(
+                "ffprobe counts {found} frames in the movie ffmpeg wrote, not {count}"
+            ))),
+        },
+        None => Ok(()),
+    }
+}
+
+/// The video frames of the movie at `path`, counted by `ffprobe` (which
+/// decodes them: a movie cut short is an error or a lower count).
+pub fn count_frames(ffprobe: &Path, path: &Path) -> io::Result<u64> {
+    let output = Command::new(ffprobe)
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args(["-show_entries", "stream=nb_read_frames", "-of", "csv=p=0"])
+        .arg(path)
+        .stdin(std::process::Stdio::null())
+        .output()?;
+    let text = String::from_utf8_lossy(&output.stdout);
+    match (output.status.success(), text.trim().parse()) {
+        (true, Ok(count)) => Ok(count),
+        _ => Err(io::Error::other(format!(
+            "ffprobe cannot read the movie: {}",
+            String::from_utf8_lossy(&output.stderr).trim()
+        ))),
+    }
 }
 
 /// An endlessly looping GIF; each frame lasts 1/fps s (GIF counts in 10 ms).

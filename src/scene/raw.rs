@@ -9,6 +9,10 @@
 //!
 //! A timeline is one JSON object. Angles are in degrees, frames are numbered
 //! from 1, vectors are `[x, y, z]` arrays and colours `[r, g, b]` (linear).
+//! A key is given or left out: `null` is refused, not read as the default
+//! (only a variant's `override`, a merge patch, uses `null`, to remove a
+//! key). Files named here must be regular files within the size limits of
+//! `docs/limits.md`.
 //!
 //! ```json
 //! {
@@ -28,14 +32,14 @@
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
-//! | `name` | string | the sequence's name, used in file names | letters, digits, `-`, `_`, `.`; not starting with `.` | required |
+//! | `name` | string | the sequence's name, used in file names | letters, digits, `-`, `_`, `.`; not starting with `.`; at most 100 | required |
 //! | `frames` | integer | number of frames, numbered 1..=frames | 1..=100000 | required |
-//! | `fps` | number | frames per second of the movies | > 0 | 24 |
+//! | `fps` | number | frames per second of the movies | 0.01..=1000 | 24 |
 //! | `resolution` | [w, h] | image size in pixels | each 1..=8192 | [512, 512] |
 //! | `samples` | integer | samples per pixel, stratified (1 = pixel centre) | 1..=1024 | 1 |
 //! | `seed` | integer | seed of the sample positions | 0..=2⁶⁴−1 | 0 |
 //! | `seed_per_frame` | bool | change the seed every frame (moving noise) | | false |
-//! | `ambient` | number | the `pa` of every material that does not set its own | ≥ 0 | 0 |
+//! | `ambient` | number | the `pa` of every material that does not set its own | 0..=1e6 | 0 |
 //! | `camera` | object | see Camera | | orthographic, eye [0, 0, 5] |
 //! | `objects` | array | see Objects | at least 1 | required |
 //! | `lights` | array | see Lights | at least 1 | required |
@@ -98,16 +102,16 @@
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
 //! | `preset` | string | start from `aluminum` or `mgo` (Blinn 1977, Figure 7) | | none |
-//! | `pa` | number | ambient proportion | ≥ 0 | the timeline's `ambient` |
-//! | `pd` | number | diffuse proportion | ≥ 0 | preset's, or 1 |
-//! | `ps` | number | specular proportion | ≥ 0 | preset's, or 0 |
+//! | `pa` | number | ambient proportion | ≥ 0, at most 1e6 | the timeline's `ambient` |
+//! | `pd` | number | diffuse proportion | ≥ 0, at most 1e6 | preset's, or 1 |
+//! | `ps` | number | specular proportion | ≥ 0, at most 1e6 | preset's, or 0 |
 //! | `ior` | number | index of refraction n | 1..=1e6 | preset's, or 1.5 |
 //! | `c1` | number | shininess as the D1 / Phong exponent | (0, 1e9] | |
 //! | `c2` | number | shininess as the D2 Gaussian's c2, per radian | (0, 1e9] | |
 //! | `c3` | number | shininess as the D3 eccentricity | [1e-4, 1] | |
 //! | `beta` | number | shininess as the half-falloff angle, degrees | (0, 90) | preset's, or 10 |
-//! | `color` | colour | scales the ambient and diffuse parts | each ≥ 0 | [1, 1, 1] |
-//! | `specular_color` | colour | scales the specular part | each ≥ 0 | [1, 1, 1] |
+//! | `color` | colour | scales the ambient and diffuse parts | each 0..=1e6 | [1, 1, 1] |
+//! | `specular_color` | colour | scales the specular part | each 0..=1e6 | [1, 1, 1] |
 //! | `roughness_texture` | object | see Roughness texture | | none |
 //!
 //! At most one of `c1`, `c2`, `c3`, `beta` may be given. Every model of the
@@ -128,7 +132,7 @@
 //! |---|---|---|---|---|
 //! | `pattern` | string | `checker`, `stripes` (along u), `rings` (about uv (0.5, 0.5)), `noise` (value noise) or `image` | | required |
 //! | `scale` | number | repeats per unit of u and v | > 0 | 8 (`image`: 1) |
-//! | `file` | string | image only: a picture whose luminance is t, wrapped, filtered bilinearly | | required for `image` |
+//! | `file` | string | image only: a picture whose luminance is t, wrapped, filtered bilinearly | at most 8192 pixels a side | required for `image` |
 //!
 //! ## Lights
 //!
@@ -136,8 +140,8 @@
 //! |---|---|---|---|---|
 //! | `type` | string | `directional` (at infinity) or `point` | | `directional` |
 //! | `distance` | number | point only: distance from the camera target | > 0 | 10 |
-//! | `intensity` | number | scales the diffuse and specular parts | ≥ 0 | 1 |
-//! | `color` | colour | the light's colour | each ≥ 0 | [1, 1, 1] |
+//! | `intensity` | number | scales the diffuse and specular parts | 0..=1e6 | 1 |
+//! | `color` | colour | the light's colour | each 0..=1e6 | [1, 1, 1] |
 //! | `keys` | array | the direction towards the light at some frames; see Keys | at least 1 | required |
 //! | `interpolate` | string | `linear` or `smooth` (in the angles) or `slerp` (of the vectors) | | `linear` for angle keys, `slerp` for direction keys |
 //!
@@ -196,7 +200,7 @@
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
-//! | `name` | string | the variant's label | not empty; unique in lower case | required |
+//! | `name` | string | the variant's label | not empty; unique in lower case; its folder name at most 100 | required |
 //! | `override` | object | the merge patch | | required |
 //!
 //! ## Compare

@@ -49,13 +49,6 @@ fn light(c: &mut Checker, path: &str, raw: &RawLight, frames: u32, basis: &Basis
         super::COEFFICIENT_RANGE,
     );
     let color = c.colour(&at("color"), raw.color);
-    if !(intensity * color).is_finite() {
-        // An infinite radiance times a zero cosine would shade as NaN.
-        c.fail(
-            &at("intensity"),
-            format!("intensity {intensity} × color overflows f32"),
-        );
-    }
     Light {
         kind,
         intensity,
