@@ -338,6 +338,34 @@ fn comparison(dir: &Path) -> PathBuf {
     write_timeline(dir, "c", 2, extra)
 }
 
+/// A grid frame with bytes appended: verify finds it damaged, and
+/// --resume renders it again.
+#[test]
+fn a_damaged_grid_frame_is_found_and_rendered_again() {
+    let work = tempfile::tempdir().unwrap();
+    let timeline = comparison(work.path());
+    let out = work.path().join("out");
+    assert!(render(&timeline, &out, &[]).status.success());
+    let grid = out.join("png/compare/c.0001.png");
+    let whole = std::fs::read(&grid).unwrap();
+    let mut bytes = whole.clone();
+    bytes.extend_from_slice(b"appended");
+    std::fs::write(&grid, bytes).unwrap();
+    let check = run(&["verify", path(&out)]);
+    let report = String::from_utf8_lossy(&check.stdout);
+    assert_eq!(check.status.code(), Some(3), "{report}");
+    assert!(
+        report.contains("damaged: ") && report.contains("c.0001.png"),
+        "{report}"
+    );
+    assert!(render(&timeline, &out, &["--resume"]).status.success());
+    assert!(
+        std::fs::read(&grid).unwrap() == whole,
+        "--resume kept the damaged grid frame"
+    );
+    assert_verified(&out);
+}
+
 /// A kill during the movie step leaves the movie's temporary file: verify
 /// reports it, and --resume removes it.
 #[test]

@@ -99,7 +99,7 @@ impl CompareSurvey {
             .collect::<Result<Vec<_>>>()?;
         let listed = resume::listed_frames(top.dir(), hash, force)?;
         let grids = (scope.iter().copied())
-            .filter(|f| listed.contains_key(f) && top.compare_png(*f).is_file())
+            .filter(|f| listed.contains_key(f) && resume::complete_png(&top.compare_png(*f)))
             .collect();
         Ok(CompareSurvey {
             parts: surveys,
