@@ -1,7 +1,8 @@
 //! The `hilight` binary: parses the command line, runs the subcommand from
 //! the library and prints its result; errors go to stderr as `error: ...`
 //! with their causes, and set the exit code (0 ok, 2 bad input, 3 incomplete
-//! sequence, 130 interrupted by SIGINT and 143 by SIGTERM, 1 other).
+//! output, 130 interrupted by SIGINT and 143 by SIGTERM, 1 other, among them
+//! a directory another render holds; docs/limits.md).
 
 use clap::Parser;
 use hilight::cli::{
