@@ -27,10 +27,12 @@ cp "$out/default/default-differences.png" "$img/default-differences.png"
 cp "$out/figure7-mgo/png/compare/figure7-mgo.0024.png" "$img/figure7-mgo.png"
 cp "$out/figure7-mgo/figure7-mgo-contact.png" "$img/figure7-mgo-contact.png"
 cp "$out/figure7-mgo/figure7-mgo-differences.png" "$img/figure7-mgo-differences.png"
+"$hilight" render sequences/figure7-aluminum.json --out "$out/figure7-aluminum" --frames 24 --quiet
+cp "$out/figure7-aluminum/png/compare/figure7-aluminum.0024.png" "$img/figure7-aluminum.png"
 
-# The teapot (frame 12 of its orbit) and Figure 8's textured shininess.
-"$hilight" render sequences/teapot-orbit.json --out "$out/teapot" --frames 12 --quiet
-cp "$out/teapot/png/compare/teapot-orbit.0012.png" "$img/teapot.png"
+# The teapot (frame 14 of its orbit) and Figure 8's textured shininess.
+"$hilight" render sequences/teapot-orbit.json --out "$out/teapot" --frames 14 --quiet
+cp "$out/teapot/png/compare/teapot-orbit.0014.png" "$img/teapot.png"
 "$hilight" render sequences/figure8-shininess.json --out "$out/figure8" --frames 12 --quiet
 cp "$out/figure8/png/compare/figure8-shininess.0012.png" "$img/figure8.png"
 

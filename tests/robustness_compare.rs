@@ -36,8 +36,8 @@ fn timeline(dir: &Path, frames: u32) -> PathBuf {
     path
 }
 
-/// Per frame: each variant's EXR and two PNGs, and the grid.
-const FILES_PER_FRAME: usize = 2 * 3 + 1;
+/// Per frame: each variant's EXR, two PNGs and viewer script, and the grid.
+const FILES_PER_FRAME: usize = 2 * 4 + 1;
 
 /// An uninterrupted single-process render, the reference: its frames, its
 /// movie and its contact sheet.
@@ -51,7 +51,8 @@ fn reference(work: &Path, timeline: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
         .filter(|name| files.contains_key(Path::new(name)))
         .count();
     assert_eq!(movies, 2, "the contact sheet and one movie");
-    assert_eq!(files.len(), FRAMES as usize * FILES_PER_FRAME + movies);
+    // And the viewer page, metrics.csv and the differences plot.
+    assert_eq!(files.len(), FRAMES as usize * FILES_PER_FRAME + movies + 3);
     files
 }
 

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{path, run, unavailable};
-use fantoccini::actions::{KeyAction, KeyActions, MouseActions, PointerAction};
+use fantoccini::actions::{InputSource, KeyAction, KeyActions, MouseActions, PointerAction};
 use fantoccini::{Client, ClientBuilder, Locator};
 use hilight::film::{Curve, ToneMap};
 use serde_json::{Value, json};
@@ -16,11 +16,11 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 const TIMELINE: &str = r#"{
-  "name": "vb", "frames": 6, "fps": 24, "resolution": [64, 48], "samples": 1,
+  "name": "vb", "frames": 6, "fps": 24, "resolution": [64, 48], "samples": 1, "ambient": 0.05,
   "camera": {"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2.5},
   "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "aluminum"}],
-  "lights": [{"type": "directional", "keys": [{"frame": 1, "azimuth": 150, "elevation": 10},
-                                              {"frame": 6, "azimuth": 170, "elevation": 10}]}],
+  "lights": [{"type": "directional", "keys": [{"frame": 1, "azimuth": 110, "elevation": 10},
+                                              {"frame": 6, "azimuth": 150, "elevation": 10}]}],
   "models": ["lambert", "phong", "blinn-phong", "torrance-sparrow"],
   "output": {"exr": "half", "png": true, "tonemap": "filmic"}
 }"#;
@@ -170,14 +170,24 @@ async fn screenshot(client: &Client, name: &str) {
     std::fs::write(dir.join(name), client.screenshot().await.unwrap()).unwrap();
 }
 
-/// The picture pixel the readout names after the pointer moved over cell
-/// `cell` at (dx, dy) from its centre, and the readout's rows.
+/// The picture pixel the readout names after the pointer moved over
+/// picture pixel (px, py) of cell `cell`, and the readout's rows.
 async fn hover(
     client: &Client,
     cell: usize,
-    dx: i64,
-    dy: i64,
+    px: i64,
+    py: i64,
 ) -> ((usize, usize), Vec<Vec<String>>) {
+    // From the picture pixel to CSS pixels from the canvas's centre.
+    let scale = eval(client, "return window.hilightViewer.state.scale").await;
+    let scale = scale.as_f64().unwrap();
+    let size = format!(
+        "const c = document.querySelector(\"canvas[data-cell='{cell}']\"); return [c.width, c.height]"
+    );
+    let size = eval(client, &size).await;
+    let (w, h) = (size[0].as_f64().unwrap(), size[1].as_f64().unwrap());
+    let dx = ((px as f64 + 0.5) * scale - w / 2.0).round();
+    let dy = ((py as f64 + 0.5) * scale - h / 2.0).round();
     let canvas = client
         .find(Locator::Css(&format!("canvas[data-cell='{cell}']")))
         .await
@@ -185,8 +195,8 @@ async fn hover(
     let mouse = MouseActions::new("mouse".into()).then(PointerAction::MoveToElement {
         element: canvas,
         duration: Some(Duration::from_millis(10)),
-        x: dx as f64,
-        y: dy as f64,
+        x: dx,
+        y: dy,
     });
     client.perform_actions(mouse).await.unwrap();
     client.release_actions().await.unwrap();
@@ -285,8 +295,10 @@ async fn exercise(client: &Client, driver: &Driver, url: &str, out: &Path, shot:
     let exr = out.join(format!("exr/vb.{shown_frame:04}.exr"));
     let (channels, (width, _)) = common::exr::channels(&exr);
     let models = ["lambert", "phong", "blinn-phong", "torrance-sparrow"];
-    for (dx, dy) in [(0, 0), (9, -4), (20, 0), (-31, -23)] {
-        let ((x, y), rows) = hover(client, 1, dx, dy).await;
+    for (px, py) in [(32, 24), (41, 20), (50, 24), (1, 1)] {
+        let ((x, y), rows) = hover(client, 1, px, py).await;
+        let aimed = (px as usize, py as usize);
+        assert_eq!((x, y), aimed, "the pointer is over the pixel aimed at");
         assert_eq!(rows.len(), models.len());
         for (row, model) in rows.iter().zip(models) {
             assert_eq!(row[0], model);
@@ -299,7 +311,24 @@ async fn exercise(client: &Client, driver: &Driver, url: &str, out: &Path, shot:
 
     // Lowering the exposure one stop changes what is shown as the tone
     // curve says (filmic, sRGB, 8 bits), here at the rim of Torrance-Sparrow.
-    let ((x, y), _) = hover(client, 3, 20, -6).await;
+    // The brightest pixel whose neighbours are lit too, so that the
+    // pointer landing a pixel off still finds the highlight.
+    let red = &channels["torrance-sparrow.R"];
+    let height = red.len() / width;
+    let lit_around = |p: usize| {
+        let (x, y) = (p % width, p / width);
+        if x == 0 || y == 0 || x + 1 == width || y + 1 == height {
+            return 0.0;
+        }
+        (0..9)
+            .map(|k| red[(y + k / 3 - 1) * width + x + k % 3 - 1])
+            .fold(f32::MAX, f32::min)
+    };
+    let brightest = (0..red.len())
+        .max_by(|&a, &b| lit_around(a).total_cmp(&lit_around(b)))
+        .unwrap();
+    let (bx, by) = ((brightest % width) as i64, (brightest / width) as i64);
+    let ((x, y), _) = hover(client, 3, bx, by).await;
     let linear = |channel: &str| channels[&format!("torrance-sparrow.{channel}")][y * width + x];
     let rgb = glam::Vec3::new(linear("R"), linear("G"), linear("B"));
     let shown = |exposure: f32| {
@@ -322,9 +351,9 @@ async fn exercise(client: &Client, driver: &Driver, url: &str, out: &Path, shot:
         shown(0.0),
         "the test pixel must tell the exposures apart"
     );
-    // And the canvas on screen (at 1:1) shows the same code.
+    // And the canvas on screen shows the same code, magnified or not.
     let on_screen = format!(
-        "const c = document.querySelector(\"canvas[data-cell='3']\"); return Array.from(c.getContext('2d').getImageData({x}, {y}, 1, 1).data.slice(0, 3))"
+        "const c = document.querySelector(\"canvas[data-cell='3']\"); const s = window.hilightViewer.state.scale; return Array.from(c.getContext('2d').getImageData(Math.floor(({x} + 0.5) * s), Math.floor(({y} + 0.5) * s), 1, 1).data.slice(0, 3))"
     );
     assert_eq!(eval(client, &on_screen).await, json!(shown(-1.0)));
 
@@ -353,10 +382,12 @@ async fn exercise(client: &Client, driver: &Driver, url: &str, out: &Path, shot:
             .unwrap()
     };
     assert_eq!(showing().await, "A: phong");
-    let centre = "const c = document.getElementById('ab'); return Array.from(c.getContext('2d').getImageData(c.width * 0.8 | 0, c.height * 0.35 | 0, 1, 1).data.slice(0, 3))";
+    let centre = &format!(
+        "const c = document.getElementById('ab'); return Array.from(c.getContext('2d').getImageData(Math.floor(({bx} + 0.5) * window.hilightViewer.state.scale), Math.floor(({by} + 0.5) * window.hilightViewer.state.scale), 1, 1).data.slice(0, 3))"
+    );
     let cell_centre = |i: usize| {
         format!(
-            "const c = document.querySelector(\"canvas[data-cell='{i}']\"); return Array.from(c.getContext('2d').getImageData(c.width * 0.8 | 0, c.height * 0.35 | 0, 1, 1).data.slice(0, 3))"
+            "const c = document.querySelector(\"canvas[data-cell='{i}']\"); return Array.from(c.getContext('2d').getImageData(Math.floor(({bx} + 0.5) * window.hilightViewer.state.scale), Math.floor(({by} + 0.5) * window.hilightViewer.state.scale), 1, 1).data.slice(0, 3))"
         )
     };
     assert_eq!(

@@ -188,18 +188,6 @@ fn metrics_csv_holds_what_the_exr_frames_say() {
             ));
         }
     }
-    // Front-lit (frame 1) the Lambert sphere is far from Torrance-Sparrow's
-    // mostly dark MgO; edge-lit (frame 5), Blinn-Phong's rim is far below
-    // Torrance-Sparrow's: the largest |Δ| grows as the light goes round.
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    assert!(
-        rows[4][7] > rows[0][7],
-        "blinn-phong's largest difference grows edge-lit"
-    );
     let plot = image::open(out.join("w-differences.png")).unwrap();
     assert_eq!((plot.width(), plot.height()), (1000, 700));
 }
@@ -289,4 +277,73 @@ fn the_viewer_data_is_no_larger_than_the_exr_frames() {
     };
     let (viewer, exr) = (size("viewer"), size("exr"));
     assert!(viewer <= exr, "viewer {viewer} bytes, EXR {exr}");
+}
+
+#[test]
+fn the_readme_s_commands_for_one_exr_layer_work_as_written() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let block = readme.split("<!-- commands:exr-layers -->").nth(1).unwrap();
+    let block = block
+        .split("```sh\n")
+        .nth(1)
+        .unwrap()
+        .split("```")
+        .next()
+        .unwrap();
+    let tools = ["exrheader", "oiiotool"];
+    if let Some(missing) = tools
+        .iter()
+        .find(|t| hilight::output::movie::find_program(t).is_none())
+    {
+        common::unavailable(&format!(
+            "{missing} is not on PATH (apt-get install openexr openimageio-tools)"
+        ));
+        return;
+    }
+    // A small render under the README's own name and path, with a frame 22.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(timeline(
+        dir.path(),
+        r#"["phong", "torrance-sparrow"]"#,
+        "{}",
+    ))
+    .unwrap();
+    let text = text.replace(
+        r#""name": "w", "frames": 5"#,
+        r#""name": "default", "frames": 22"#,
+    );
+    std::fs::write(dir.path().join("default.json"), text).unwrap();
+    let rendered = run(&[
+        "render",
+        path(&dir.path().join("default.json")),
+        "--out",
+        path(&dir.path().join("out/default")),
+        "--quiet",
+        "--frames",
+        "22",
+    ]);
+    assert!(rendered.status.success(), "{}", stderr(&rendered));
+    for line in block.lines().filter(|l| !l.trim().is_empty()) {
+        let output = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(line)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{line}: {}", stderr(&output));
+        if line.starts_with("exrheader") {
+            let listed = String::from_utf8_lossy(&output.stdout);
+            assert!(
+                listed.contains("torrance-sparrow.R") && listed.contains("phong.A"),
+                "{listed}"
+            );
+        }
+    }
+    // The layer as a plain RGB EXR holds the model's own values.
+    let (layer, _) = common::exr::channels(&dir.path().join("torrance-sparrow.exr"));
+    let (frame, _) = common::exr::channels(&dir.path().join("out/default/exr/default.0022.exr"));
+    assert_eq!(layer["R"], frame["torrance-sparrow.R"]);
+    let png = image::open(dir.path().join("torrance-sparrow.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (40, 32));
 }

@@ -177,7 +177,10 @@
   }
 
   // ---- the page -------------------------------------------------------------
-  const fit = Math.min(1, (window.innerWidth - 60) / Math.min(cells.length, 4) / (M.width + 14));
+  // Each picture as large as four fit across the window, small renders
+  // magnified by a whole factor (nearest neighbour) up to about 256 px.
+  const across = (window.innerWidth - 60) / Math.min(cells.length, 4) / (M.width + 14);
+  const fit = across >= 1 ? Math.max(1, Math.min(Math.floor(across), Math.floor(256 / M.width))) : across;
   const side = (n) => Math.max(64, Math.round(n * fit));
   const views = [];
   function makeOffscreen() {
@@ -531,9 +534,9 @@
     $("metric").querySelector("option[value=flip_mean]").remove();
   }
   $("ab-box").hidden = cells.length < 2;
-  const started = performance.now();
   draw().then(() => {
-    window.hilightViewer.firstFrameMs = performance.now() - started;
+    // Since the page began to load (the navigation's start).
+    window.hilightViewer.firstFrameMs = performance.now();
     $("status").textContent = "";
     // Then every other frame, a few at a time, so that playback does not wait.
     let next = 2;
