@@ -117,7 +117,10 @@ fn panel(
         };
         chart
             .configure_secondary_axes()
-            .x_desc("light azimuth")
+            .x_desc(match part.name.as_str() {
+                "" => "light azimuth".to_owned(),
+                name => format!("light azimuth ({name})"),
+            })
             .label_style((FONT, px(15)))
             .axis_desc_style((FONT, px(17)))
             .x_label_formatter(&azimuth)

@@ -71,7 +71,7 @@ pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>]) -> Result<f32> {
 
 /// The histogram bin of a lit value, None for an unlit one.
 fn bin(value: f32, bins: usize) -> Option<usize> {
-    if !(value > 0.0) {
+    if value.is_nan() || value <= 0.0 {
         return None;
     }
     let position = (value.log2() - STOPS.0 as f32) * BINS_PER_STOP;

@@ -23,9 +23,10 @@ use flate2::{Compression, write::ZlibEncoder};
 use serde::Serialize;
 use std::io::Write;
 
-/// zlib's level for the viewer's data: its size is what the page loads,
-/// and level 6 is zlib's balance of size and time.
-const LEVEL: u32 = 6;
+/// zlib's level for the viewer's data, as for the EXR frames: on frame 22
+/// of the default sequence zlib-rs level 2 makes 48 KB in 1.5 ms, level 6
+/// 44 KB in 8.8 ms, level 1 72 KB.
+const LEVEL: u32 = 2;
 
 /// The header of a frame script.
 #[derive(Serialize)]

@@ -179,7 +179,10 @@
   // ---- the page -------------------------------------------------------------
   // Each picture as large as four fit across the window, small renders
   // magnified by a whole factor (nearest neighbour) up to about 256 px.
-  const across = (window.innerWidth - 60) / Math.min(cells.length, 4) / (M.width + 14);
+  // (Each cell adds 22 px of padding, border and gap; the page 50 px of
+  // margins and scroll bar.)
+  const columns = Math.min(cells.length, 4);
+  const across = (window.innerWidth - 50 - 22 * columns) / columns / M.width;
   const fit = across >= 1 ? Math.max(1, Math.min(Math.floor(across), Math.floor(256 / M.width))) : across;
   const side = (n) => Math.max(64, Math.round(n * fit));
   const views = [];
