@@ -15,8 +15,8 @@ use criterion::{
 };
 use glam::Vec3;
 use hilight::brdf::{
-    Distribution, FresnelKind, Geometry, HalfVector, Material, ModelKind, ModelSpec, Vector3,
-    lambert,
+    Distribution, F32x8, FresnelKind, Geometry, HalfVector, Material, ModelKind, ModelSpec,
+    Vector3, lambert,
 };
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::trace::ray::Ray;
@@ -25,7 +25,6 @@ use hilight::trace::shapes::{Shape, sphere_candidate};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
-use wide::f32x8;
 
 /// Points per shading bench: enough to defeat branch-pattern learning, few
 /// enough (64 kB of geometry) to stay in L2.
@@ -46,7 +45,7 @@ fn short<'c>(c: &'c mut Criterion, name: &str) -> BenchmarkGroup<'c, WallTime> {
 /// unit sphere seen along −z, lit from azimuth 45°, elevation 10° (the
 /// bench orbit's light); points off the disc are mapped onto its rim, so
 /// every entry is a real surface point, about a third of them unlit.
-fn geometries() -> (Vec<Geometry>, Vec<Geometry<f32x8>>) {
+fn geometries() -> (Vec<Geometry>, Vec<Geometry<F32x8>>) {
     let e = Vec3::Z;
     let (az, el) = (45f32.to_radians(), 10f32.to_radians());
     let l = Vec3::new(el.cos() * az.sin(), el.sin(), el.cos() * az.cos());
@@ -69,7 +68,7 @@ fn geometries() -> (Vec<Geometry>, Vec<Geometry<f32x8>>) {
     let half = HalfVector::new(l8, e8);
     let packets = (normals.chunks(8))
         .map(|n| {
-            let lanes = |c: fn(&Vec3) -> f32| f32x8::new(std::array::from_fn(|i| c(&n[i])));
+            let lanes = |c: fn(&Vec3) -> f32| F32x8::new(std::array::from_fn(|i| c(&n[i])));
             let n = Vector3::new(lanes(|v| v.x), lanes(|v| v.y), lanes(|v| v.z));
             Geometry::from_unit(n, l8, e8, &half)
         })
@@ -120,7 +119,7 @@ fn shading(c: &mut Criterion) {
                 black_box(&packets)
                     .iter()
                     .map(|g| lobe.specular(g, lobe.fresnel(g)))
-                    .fold(f32x8::ZERO, |sum, s| sum + s)
+                    .fold(F32x8::ZERO, |sum, s| sum + s)
             })
         });
     }
@@ -137,7 +136,7 @@ fn shading(c: &mut Criterion) {
                 .sum::<f32>()
         })
     });
-    let f8 = f32x8::splat(f);
+    let f8 = F32x8::splat(f);
     group.bench_function(
         BenchmarkId::new("hoisted F, f32x8", "torrance-sparrow"),
         |b| {
@@ -145,7 +144,7 @@ fn shading(c: &mut Criterion) {
                 black_box(&packets)
                     .iter()
                     .map(|g| ts.specular(g, f8))
-                    .fold(f32x8::ZERO, |sum, s| sum + s)
+                    .fold(F32x8::ZERO, |sum, s| sum + s)
             })
         },
     );

@@ -21,6 +21,7 @@ pub mod output;
 pub mod plan;
 pub mod scene;
 pub mod sequence;
+pub mod simd;
 pub mod trace;
 pub mod tradeoff;
 pub mod verify;

@@ -23,7 +23,22 @@ fn main() -> ExitCode {
             return ExitCode::from(if error.use_stderr() { 2 } else { 0 });
         }
     };
-    let result = match cli.command {
+    // HILIGHT_SIMD is checked before any command runs: a bad one is bad input.
+    let result = hilight::simd::Level::from_env()
+        .map_err(anyhow::Error::from)
+        .and_then(|_| run(cli.command));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {}", message(&error));
+            exit_code(&error)
+        }
+    }
+}
+
+/// Run `command` (None: render the embedded default sequence).
+fn run(command: Option<Command>) -> anyhow::Result<()> {
+    match command {
         // The embedded default always renders into out/default, replacing
         // what an older build of hilight left there.
         None => run_render(&RenderArgs {
@@ -41,13 +56,6 @@ fn main() -> ExitCode {
         Some(Command::Manifest(args)) => match args.action {
             ManifestAction::Merge { dir } => run_merge(&dir),
         },
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(error) => {
-            eprintln!("error: {}", message(&error));
-            exit_code(&error)
-        }
     }
 }
 

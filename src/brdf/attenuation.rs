@@ -6,7 +6,7 @@ use super::Real;
 /// G = min(1, 2(N·H)(N·E)/(E·H), 2(N·H)(N·L)/(E·H)): the fraction of a
 /// facet's area that is both lit and seen. Defined as 0 for E·H ≤ 0 (no facet
 /// can reflect L into E).
-#[inline]
+#[inline(always)]
 pub fn attenuation<R: Real>(n_dot_h: R, n_dot_e: R, n_dot_l: R, e_dot_h: R) -> R {
     let (zero, two) = (R::splat(0.0), R::splat(2.0));
     let masked = two * n_dot_h * n_dot_e / e_dot_h;
@@ -19,7 +19,7 @@ pub fn attenuation<R: Real>(n_dot_h: R, n_dot_e: R, n_dot_l: R, e_dot_h: R) -> R
 /// combination, which takes the minimum before dividing so that nothing
 /// divides by zero at grazing eye angles (the middle term stays finite as
 /// N·E → 0). Defined as 0 when N·E ≤ 0 or E·H ≤ 0.
-#[inline]
+#[inline(always)]
 pub fn attenuation_over_n_dot_e<R: Real>(n_dot_h: R, n_dot_e: R, n_dot_l: R, e_dot_h: R) -> R {
     let (zero, two) = (R::splat(0.0), R::splat(2.0));
     let unattenuated = R::splat(1.0) / n_dot_e;

@@ -10,12 +10,14 @@ use super::{Geometry, Real, phong_distribution};
 /// s = (N·H)^c1 (Blinn 1977, eq. 3): Phong's idea with H in place of R, which
 /// is the distribution D1 on its own, without G, F or 1/(N·E). 0 when the
 /// light or the eye is below the surface.
-#[inline]
+#[inline(always)]
 pub fn blinn_phong<R: Real>(geometry: &Geometry<R>, c1: R) -> R {
     let g = geometry;
     R::when(
         g.lit_and_seen(),
+        #[inline(always)]
         || phong_distribution(g.n_dot_h, g.sin2_alpha, c1),
+        #[inline(always)]
         || R::splat(0.0),
     )
 }

@@ -4,7 +4,7 @@ use super::{Material, ModelSpec, ParameterError, Real, SpecularLobe, Vector3};
 use glam::Vec3;
 
 /// i = pa + pd·d + ps·s (Blinn 1977, eq. 1 with the specular term added).
-#[inline]
+#[inline(always)]
 pub fn intensity(pa: f32, pd: f32, ps: f32, d: f32, s: f32) -> f32 {
     pa + pd * d + ps * s
 }
@@ -29,7 +29,7 @@ impl Shader {
     }
 
     /// The ambient part, pa·colour.
-    #[inline]
+    #[inline(always)]
     pub fn ambient(&self) -> Vec3 {
         self.material.pa * self.material.color
     }
@@ -37,7 +37,7 @@ impl Shader {
     /// The diffuse and specular parts for a white light of intensity 1:
     /// pd·d·colour + ps·s·specular colour. Only the diffuse part takes the
     /// object's colour, so highlights stay white (the paper's rule).
-    #[inline]
+    #[inline(always)]
     pub fn reflected<R: Real>(&self, d: R, s: R) -> Vector3<R> {
         let m = &self.material;
         let (diffuse, specular) = (R::splat(m.pd) * d, R::splat(m.ps) * s);

@@ -19,7 +19,7 @@ use std::fmt;
 
 /// D1 = cos(α)^c1, computed as (1 − sin²α)^(c1/2) so that a large c1 does
 /// not amplify the rounding of cos α near 1. 0 for α ≥ 90°.
-#[inline]
+#[inline(always)]
 pub fn phong_distribution<R: Real>(n_dot_h: R, sin2_alpha: R, c1: R) -> R {
     let zero = R::splat(0.0);
     // Far from the peak the stable form is the unstable one: 1 − sin²α = cos²α
@@ -27,7 +27,9 @@ pub fn phong_distribution<R: Real>(n_dot_h: R, sin2_alpha: R, c1: R) -> R {
     // instead of 0.33 for c1 = 0.1), while N·H itself keeps its digits there.
     let power = R::when(
         sin2_alpha.gt(R::splat(0.5)),
+        #[inline(always)]
         || n_dot_h.max(R::splat(f32::MIN_POSITIVE)).powf(c1),
+        #[inline(always)]
         || pow_one_minus(sin2_alpha, R::splat(0.5) * c1),
     );
     R::select(n_dot_h.le(zero), zero, power)
@@ -35,7 +37,7 @@ pub fn phong_distribution<R: Real>(n_dot_h: R, sin2_alpha: R, c1: R) -> R {
 
 /// D2 = exp(−(c2·α)²), with α = atan2(sin α, cos α), which unlike acos(N·H)
 /// keeps its digits near α = 0. 0 for α ≥ 90°.
-#[inline]
+#[inline(always)]
 pub fn gaussian<R: Real>(n_dot_h: R, sin2_alpha: R, c2: R) -> R {
     let zero = R::splat(0.0);
     let alpha = sin2_alpha.sqrt().atan2(n_dot_h);
@@ -46,7 +48,7 @@ pub fn gaussian<R: Real>(n_dot_h: R, sin2_alpha: R, c2: R) -> R {
 /// D3 = (c3² / (cos²α·(c3² − 1) + 1))², computed with the equal denominator
 /// sin²α + c3²·cos²α, which has no cancellation at the peak of a shiny
 /// surface (nor near c3 = 1). 0 for α ≥ 90°.
-#[inline]
+#[inline(always)]
 pub fn trowbridge_reitz<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R) -> R {
     let zero = R::splat(0.0);
     let d = trowbridge_reitz_ratio(n_dot_h, sin2_alpha, c3, c3);
@@ -58,7 +60,7 @@ pub fn trowbridge_reitz<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R) -> R {
 /// the object: D3 = (c_min² / (sin²α + c3²·cos²α))², ≤ 1 for c3 ≥ c_min.
 /// Both are raised to [`C3_FLOOR`] first (and c3 to at least c_min), so
 /// that c3 = c_min = 0 at the peak is 1, not 0/0.
-#[inline]
+#[inline(always)]
 pub fn trowbridge_reitz_textured<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R, c_min: R) -> R {
     let zero = R::splat(0.0);
     let c_min = c_min.max(R::splat(C3_FLOOR));
@@ -67,7 +69,7 @@ pub fn trowbridge_reitz_textured<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R, c_mi
 }
 
 /// (c_min² / (sin²α + c3²·cos²α))², the form both D3s share.
-#[inline]
+#[inline(always)]
 fn trowbridge_reitz_ratio<R: Real>(n_dot_h: R, sin2_alpha: R, c3: R, c_min: R) -> R {
     let ratio = (c_min * c_min) / (sin2_alpha + c3 * c3 * (n_dot_h * n_dot_h));
     ratio * ratio
@@ -80,7 +82,7 @@ pub const C3_FLOOR: f32 = 1e-4;
 
 /// The texture-mapped eccentricity c3 = c_min + (1 − c_min)·t (Blinn 1977,
 /// Figure 8) for a texel t, clamped into [0, 1], and c3 kept ≥ [`C3_FLOOR`].
-#[inline]
+#[inline(always)]
 pub fn textured_c3(c_min: f32, t: f32) -> f32 {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
     (c_min + (1.0 - c_min) * t).max(C3_FLOOR)
@@ -167,7 +169,7 @@ pub enum Facets {
 
 impl Facets {
     /// D at the angle α given by cos α = N·H and sin²α.
-    #[inline]
+    #[inline(always)]
     pub fn eval<R: Real>(self, n_dot_h: R, sin2_alpha: R) -> R {
         match self {
             Facets::D1 { c1 } => phong_distribution(n_dot_h, sin2_alpha, R::splat(c1)),

@@ -15,7 +15,7 @@ use std::fmt;
 ///
 /// with c = E·H. g − c is computed as (n² − 1)/(g + c), which keeps its digits
 /// for n near 1, and n² − 1 as (n − 1)(n + 1).
-#[inline]
+#[inline(always)]
 pub fn fresnel_dielectric<R: Real>(e_dot_h: R, ior: R) -> R {
     let one = R::splat(1.0);
     let c = e_dot_h.max(R::splat(0.0)).min(one);
@@ -30,14 +30,14 @@ pub fn fresnel_dielectric<R: Real>(e_dot_h: R, ior: R) -> R {
 }
 
 /// F₀ = ((n − 1)/(n + 1))², the reflectance at normal incidence.
-#[inline]
+#[inline(always)]
 pub fn normal_incidence_reflectance(ior: f32) -> f32 {
     let r = (ior - 1.0) / (ior + 1.0);
     r * r
 }
 
 /// Schlick's approximation F = F₀ + (1 − F₀)(1 − c)⁵.
-#[inline]
+#[inline(always)]
 pub fn fresnel_schlick<R: Real>(e_dot_h: R, f0: R) -> R {
     let one = R::splat(1.0);
     let m = one - e_dot_h.max(R::splat(0.0)).min(one);
@@ -112,7 +112,7 @@ pub enum Fresnel {
 
 impl Fresnel {
     /// F at c = E·H.
-    #[inline]
+    #[inline(always)]
     pub fn eval<R: Real>(self, e_dot_h: R) -> R {
         match self {
             Fresnel::Exact { ior } => fresnel_dielectric(e_dot_h, R::splat(ior)),

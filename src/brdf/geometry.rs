@@ -84,7 +84,7 @@ pub struct HalfVector<R: Real = f32> {
 
 impl<R: Real> HalfVector<R> {
     /// H and E·H of unit L and E.
-    #[inline]
+    #[inline(always)]
     pub fn new(l: Vector3<R>, e: Vector3<R>) -> HalfVector<R> {
         let l_plus_e = l + e;
         let length2 = l_plus_e.length_squared();
@@ -118,7 +118,7 @@ impl Geometry {
 impl<R: Real> Geometry<R> {
     /// The geometry of unit N, L and E, with H from [`HalfVector::new`] so that
     /// a renderer whose L and E are constant over a frame computes it once.
-    #[inline]
+    #[inline(always)]
     pub fn from_unit(
         n: Vector3<R>,
         l: Vector3<R>,
@@ -150,7 +150,7 @@ impl<R: Real> Geometry<R> {
     }
 
     /// Both the light and the eye are above the surface, so a highlight can exist.
-    #[inline]
+    #[inline(always)]
     pub fn lit_and_seen(&self) -> R::Mask {
         let zero = R::splat(0.0);
         self.n_dot_l.gt(zero) & self.n_dot_e.gt(zero) & !self.opposite

@@ -4,7 +4,7 @@ use super::Real;
 
 /// d = max(0, N·L): a perfect diffuser reflects in proportion to the cosine of
 /// the light's incidence (Blinn 1977, eq. 1); a light behind the surface gives 0.
-#[inline]
+#[inline(always)]
 pub fn lambert<R: Real>(n_dot_l: R) -> R {
     n_dot_l.max(R::splat(0.0))
 }

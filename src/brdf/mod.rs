@@ -15,9 +15,11 @@ mod attenuation;
 mod blinn_phong;
 mod combine;
 mod distribution;
+mod elementary;
 mod fresnel;
 mod geometry;
 mod lambert;
+mod lanes;
 mod material;
 mod model;
 mod phong;
@@ -38,6 +40,7 @@ pub use fresnel::{
 };
 pub use geometry::{Geometry, GeometryError, HalfVector};
 pub use lambert::lambert;
+pub use lanes::{F32x8, F64x4, M32x8, M64x4};
 pub use material::{Material, PRESETS};
 pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};
 pub use phong::phong;
@@ -51,11 +54,13 @@ pub use vector::Vector3;
 
 /// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)): exact when 1 − x rounds
 /// to 1 in f32, which `powf(1.0 - x, p)` is not (its error grows as p·ε).
-#[inline]
+#[inline(always)]
 pub(crate) fn pow_one_minus<R: Real>(x: R, p: R) -> R {
     R::when(
         x.ge(R::splat(1.0)),
+        #[inline(always)]
         || R::splat(0.0),
+        #[inline(always)]
         || (p * (-x.max(R::splat(0.0))).ln_1p()).exp(),
     )
 }

@@ -150,7 +150,7 @@ impl SpecularLobe {
     /// F at this geometry: 1 for the models without one. With light and eye
     /// at infinity it is the same for every pixel of a frame, so a renderer
     /// computes it once and passes it to [`SpecularLobe::specular`].
-    #[inline]
+    #[inline(always)]
     pub fn fresnel<R: Real>(&self, geometry: &Geometry<R>) -> R {
         match *self {
             SpecularLobe::TorranceSparrow { fresnel, .. } => facet_fresnel(geometry, fresnel),
@@ -159,7 +159,7 @@ impl SpecularLobe {
     }
 
     /// The specular term s, given F from [`SpecularLobe::fresnel`].
-    #[inline]
+    #[inline(always)]
     pub fn specular<R: Real>(&self, geometry: &Geometry<R>, fresnel: R) -> R {
         match *self {
             SpecularLobe::None => R::splat(0.0),

@@ -14,12 +14,18 @@ use super::{Geometry, Real, pow_one_minus};
 /// s = max(0, R·E)^c1, R = 2(N·L)N − L (Blinn 1977, eq. 2), computed as
 /// (1 − (1 − R·E))^c1 with 1 − R·E = |R − E|²/2 so that a shiny peak keeps
 /// its digits. 0 when the light or the eye is below the surface.
-#[inline]
+#[inline(always)]
 pub fn phong<R: Real>(geometry: &Geometry<R>, c1: R) -> R {
     let zero = R::splat(0.0);
     let g = geometry;
     let lit = g.n_dot_l.gt(zero) & g.n_dot_e.gt(zero) & g.r_dot_e.gt(zero);
-    R::when(lit, || pow_one_minus(g.one_minus_r_dot_e, c1), || zero)
+    R::when(
+        lit,
+        #[inline(always)]
+        || pow_one_minus(g.one_minus_r_dot_e, c1),
+        #[inline(always)]
+        || zero,
+    )
 }
 
 #[cfg(test)]

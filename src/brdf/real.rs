@@ -1,20 +1,22 @@
 //! The number types the models are written over, so that each formula is
 //! written once and serves three renderers: `f32` (one shading point: the
 //! general kernel, `eval`, `lobe`), `f64` (the accuracy reference of `hilight
-//! tradeoff`) and `f32x8` (eight shading points in SIMD lanes: the packet
-//! kernel).
+//! tradeoff`) and [`F32x8`] (eight shading points in SIMD lanes: the packet
+//! kernel), and [`F64x4`] for the packet kernel's sphere roots.
 //!
 //! A comparison gives a [`Real::Mask`] (`bool` for one point, a lane mask for
 //! eight) and branches become [`Real::select`] or [`Real::when`], which runs
 //! a branch only if some lane takes it.
 //!
-//! `f32` takes `exp`, `ln` and `atan2` from the `wide` crate's lanes (its
-//! lane 0), as `f32x8` does: the two agree to the bit, so a pixel is the same
-//! whichever kernel shaded it. `f64` uses the standard library throughout.
+//! `f32` and `F32x8` share one `exp`, `ln` and `atan2` ([`super::elementary`]),
+//! which give the same bits in one point and in eight lanes, at every SIMD
+//! level: a pixel is the same whichever kernel shaded it, on whichever CPU.
+//! `f64` and `F64x4` use the standard library's.
 
+use super::elementary;
+use super::lanes::{F32x8, F64x4, M32x8, M64x4};
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
-use wide::{f32x8, f64x4};
 
 /// A floating-point number, or a packet of them in SIMD lanes.
 pub trait Real:
@@ -67,37 +69,45 @@ pub trait Real:
     fn any(mask: Self::Mask) -> bool;
 
     /// [`Real::select`] of the two branches, running only the branches some
-    /// lane takes (for one point: an `if`).
-    #[inline]
+    /// lane takes (for one point: an `if`). Each branch is called from one
+    /// place, so that the compiler inlines it (into a SIMD level's clone of
+    /// the packet kernel: see [`crate::simd::Level::run`]).
+    #[inline(always)]
     fn when(
         mask: Self::Mask,
         then: impl FnOnce() -> Self,
         otherwise: impl FnOnce() -> Self,
     ) -> Self {
-        if Self::all(mask) {
-            then()
-        } else if !Self::any(mask) {
-            otherwise()
+        let (all, any) = (Self::all(mask), Self::any(mask));
+        // A branch no lane takes is not run; its value is never used.
+        let then = if any { then() } else { Self::splat(0.0) };
+        let otherwise = if all { Self::splat(0.0) } else { otherwise() };
+        if all {
+            then
+        } else if any {
+            Self::select(mask, then, otherwise)
         } else {
-            Self::select(mask, then(), otherwise())
+            otherwise
         }
     }
 
     /// ln(1 + x), exact for small x where 1 + x rounds: ln(u)·x/(u − 1)
     /// with u = 1 + x, whose rounding errors cancel (Goldberg 1991, thm. 4).
-    #[inline]
+    #[inline(always)]
     fn ln_1p(self) -> Self {
         let u = Self::splat(1.0) + self;
         let rounded = u - Self::splat(1.0);
         Self::when(
             rounded.eq(Self::splat(0.0)),
+            #[inline(always)]
             || self,
+            #[inline(always)]
             || u.ln() * (self / rounded),
         )
     }
 
     /// selfᵖ for self > 0, as exp(p·ln self).
-    #[inline]
+    #[inline(always)]
     fn powf(self, p: Self) -> Self {
         (p * self.ln()).exp()
     }
@@ -111,23 +121,17 @@ pub trait Scalar: Real<Mask = bool> {
 }
 
 impl Scalar for f32 {
-    #[inline]
+    #[inline(always)]
     fn to_f32(self) -> f32 {
         self
     }
 }
 
 impl Scalar for f64 {
-    #[inline]
+    #[inline(always)]
     fn to_f32(self) -> f32 {
         self as f32
     }
-}
-
-/// Lane 0 of `f` applied to `x` in every lane: see the module doc.
-#[inline]
-fn lane(x: f32, f: impl FnOnce(f32x8) -> f32x8) -> f32 {
-    f(f32x8::splat(x)).to_array()[0]
 }
 
 /// The one-number trait methods: comparisons as `bool`, `sqrt`, `min`,
@@ -136,55 +140,55 @@ macro_rules! scalar {
     ($t:ty, { $($functions:item)* }) => {
         impl Real for $t {
             type Mask = bool;
-            #[inline]
+            #[inline(always)]
             fn splat(x: f32) -> $t {
                 <$t>::from(x)
             }
-            #[inline]
+            #[inline(always)]
             fn sqrt(self) -> $t {
                 <$t>::sqrt(self)
             }
-            #[inline]
+            #[inline(always)]
             fn signum(self) -> $t {
                 <$t>::signum(self)
             }
-            #[inline]
+            #[inline(always)]
             fn min(self, other: $t) -> $t {
                 <$t>::min(self, other)
             }
-            #[inline]
+            #[inline(always)]
             fn max(self, other: $t) -> $t {
                 <$t>::max(self, other)
             }
-            #[inline]
+            #[inline(always)]
             fn lt(self, other: $t) -> bool {
                 self < other
             }
-            #[inline]
+            #[inline(always)]
             fn le(self, other: $t) -> bool {
                 self <= other
             }
-            #[inline]
+            #[inline(always)]
             fn gt(self, other: $t) -> bool {
                 self > other
             }
-            #[inline]
+            #[inline(always)]
             fn ge(self, other: $t) -> bool {
                 self >= other
             }
-            #[inline]
+            #[inline(always)]
             fn eq(self, other: $t) -> bool {
                 self == other
             }
-            #[inline]
+            #[inline(always)]
             fn select(mask: bool, then: $t, otherwise: $t) -> $t {
                 if mask { then } else { otherwise }
             }
-            #[inline]
+            #[inline(always)]
             fn all(mask: bool) -> bool {
                 mask
             }
-            #[inline]
+            #[inline(always)]
             fn any(mask: bool) -> bool {
                 mask
             }
@@ -194,121 +198,137 @@ macro_rules! scalar {
 }
 
 scalar!(f32, {
-    #[inline]
+    #[inline(always)]
     fn exp(self) -> f32 {
-        lane(self, f32x8::exp)
+        elementary::exp(self)
     }
-    #[inline]
+    #[inline(always)]
     fn ln(self) -> f32 {
-        lane(self, f32x8::ln)
+        elementary::ln(self)
     }
-    #[inline]
+    #[inline(always)]
     fn atan2(self, x: f32) -> f32 {
-        lane(self, |y| y.atan2(f32x8::splat(x)))
+        elementary::atan2(self, x)
     }
 });
 
 scalar!(f64, {
-    #[inline]
+    #[inline(always)]
     fn exp(self) -> f64 {
         f64::exp(self)
     }
-    #[inline]
+    #[inline(always)]
     fn ln(self) -> f64 {
         f64::ln(self)
     }
-    #[inline]
+    #[inline(always)]
     fn atan2(self, x: f64) -> f64 {
         f64::atan2(self, x)
     }
     /// The standard library's, correctly rounded to within an ulp.
-    #[inline]
+    #[inline(always)]
     fn ln_1p(self) -> f64 {
         f64::ln_1p(self)
     }
     /// The standard library's.
-    #[inline]
+    #[inline(always)]
     fn powf(self, p: f64) -> f64 {
         f64::powf(self, p)
     }
 });
 
-/// The SIMD packets' trait methods, which are `wide`'s own.
+/// The SIMD packets' trait methods, lane by lane; `exp`, `ln` and `atan2`
+/// given.
 macro_rules! lanes {
-    ($t:ty, $scalar:ty) => {
+    ($t:ty, $mask:ty, $scalar:ty, { $($functions:item)* }) => {
         impl Real for $t {
-            type Mask = $t;
-            #[inline]
+            type Mask = $mask;
+            #[inline(always)]
             fn splat(x: f32) -> $t {
                 <$t>::splat(<$scalar>::from(x))
             }
-            #[inline]
+            #[inline(always)]
             fn sqrt(self) -> $t {
-                <$t>::sqrt(self)
+                self.map(<$scalar>::sqrt)
             }
-            #[inline]
-            fn exp(self) -> $t {
-                <$t>::exp(self)
-            }
-            #[inline]
-            fn ln(self) -> $t {
-                <$t>::ln(self)
-            }
-            #[inline]
-            fn atan2(self, x: $t) -> $t {
-                <$t>::atan2(self, x)
-            }
-            #[inline]
+            #[inline(always)]
             fn signum(self) -> $t {
-                let one = <$t>::ONE;
-                self.is_sign_negative().select(-one, one)
+                self.map(|x| if x.is_sign_negative() { -1.0 } else { 1.0 })
             }
-            #[inline]
+            #[inline(always)]
             fn min(self, other: $t) -> $t {
-                <$t>::min(self, other)
+                self.zip(other, <$scalar>::min)
             }
-            #[inline]
+            #[inline(always)]
             fn max(self, other: $t) -> $t {
-                <$t>::max(self, other)
+                self.zip(other, <$scalar>::max)
             }
-            #[inline]
-            fn lt(self, other: $t) -> $t {
-                self.simd_lt(other)
+            #[inline(always)]
+            fn lt(self, other: $t) -> $mask {
+                self.compare(other, |a, b| a < b)
             }
-            #[inline]
-            fn le(self, other: $t) -> $t {
-                self.simd_le(other)
+            #[inline(always)]
+            fn le(self, other: $t) -> $mask {
+                self.compare(other, |a, b| a <= b)
             }
-            #[inline]
-            fn gt(self, other: $t) -> $t {
-                self.simd_gt(other)
+            #[inline(always)]
+            fn gt(self, other: $t) -> $mask {
+                self.compare(other, |a, b| a > b)
             }
-            #[inline]
-            fn ge(self, other: $t) -> $t {
-                self.simd_ge(other)
+            #[inline(always)]
+            fn ge(self, other: $t) -> $mask {
+                self.compare(other, |a, b| a >= b)
             }
-            #[inline]
-            fn eq(self, other: $t) -> $t {
-                self.simd_eq(other)
+            #[inline(always)]
+            fn eq(self, other: $t) -> $mask {
+                self.compare(other, |a, b| a == b)
             }
-            #[inline]
-            fn select(mask: $t, then: $t, otherwise: $t) -> $t {
-                mask.select(then, otherwise)
+            #[inline(always)]
+            fn select(mask: $mask, then: $t, otherwise: $t) -> $t {
+                <$t>::select(mask, then, otherwise)
             }
-            #[inline]
-            fn all(mask: $t) -> bool {
+            #[inline(always)]
+            fn all(mask: $mask) -> bool {
                 mask.all()
             }
-            #[inline]
-            fn any(mask: $t) -> bool {
+            #[inline(always)]
+            fn any(mask: $mask) -> bool {
                 mask.any()
             }
+            $($functions)*
         }
     };
 }
 
-lanes!(f32x8, f32);
-lanes!(f64x4, f64);
+lanes!(F32x8, M32x8, f32, {
+    #[inline(always)]
+    fn exp(self) -> F32x8 {
+        elementary::exp(self)
+    }
+    #[inline(always)]
+    fn ln(self) -> F32x8 {
+        elementary::ln(self)
+    }
+    #[inline(always)]
+    fn atan2(self, x: F32x8) -> F32x8 {
+        elementary::atan2(self, x)
+    }
+});
+
+lanes!(F64x4, M64x4, f64, {
+    #[inline(always)]
+    fn exp(self) -> F64x4 {
+        self.map(f64::exp)
+    }
+    #[inline(always)]
+    fn ln(self) -> F64x4 {
+        self.map(f64::ln)
+    }
+    #[inline(always)]
+    fn atan2(self, x: F64x4) -> F64x4 {
+        self.zip(x, f64::atan2)
+    }
+});
 
 #[cfg(test)]
 mod tests {
@@ -317,12 +337,12 @@ mod tests {
     #[test]
     fn one_point_and_eight_lanes_agree_to_the_bit() {
         let xs = [1e-30f32, 1e-8, 0.1, 0.5, 0.999_999, 1.0, 3.7, 80.0];
-        let packet = f32x8::new(xs);
-        let lanes = |f: fn(f32x8) -> f32x8| f(packet).to_array();
+        let packet = F32x8::new(xs);
+        let lanes = |f: fn(F32x8) -> F32x8| f(packet).to_array();
         for (i, &x) in xs.iter().enumerate() {
             assert_eq!(lanes(Real::exp)[i].to_bits(), Real::exp(x).to_bits());
             assert_eq!(lanes(Real::ln)[i].to_bits(), Real::ln(x).to_bits());
-            let neg = |v: f32x8| Real::ln_1p(-v * f32x8::splat(0.5));
+            let neg = |v: F32x8| Real::ln_1p(-v * F32x8::splat(0.5));
             assert_eq!(
                 neg(packet).to_array()[i].to_bits(),
                 Real::ln_1p(-0.5 * x).to_bits()
@@ -362,7 +382,7 @@ mod tests {
     #[test]
     fn signum_follows_the_sign_bit_in_every_type() {
         let xs = [-2.5f64, -0.0, 0.0, 1e-300];
-        let lanes = f64x4::new(xs).signum().to_array();
+        let lanes = Real::signum(F64x4::new(xs)).to_array();
         for (x, lane) in xs.into_iter().zip(lanes) {
             assert_eq!(lane, x.signum());
             assert_eq!(Real::signum(x as f32), (x as f32).signum());
@@ -385,9 +405,9 @@ mod tests {
         };
         assert_eq!(f32::when(true, || count(1.0), || count(2.0)), 1.0);
         assert_eq!(ran.get(), 1);
-        let mixed = f32x8::new([0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0]);
-        let mask = mixed.simd_gt(f32x8::splat(0.5));
-        let picked = f32x8::when(mask, || f32x8::splat(7.0), || f32x8::splat(9.0));
+        let mixed = F32x8::new([0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0]);
+        let mask = Real::gt(mixed, F32x8::splat(0.5));
+        let picked = F32x8::when(mask, || F32x8::splat(7.0), || F32x8::splat(9.0));
         assert_eq!(picked.to_array(), [9.0, 7.0, 9.0, 7.0, 9.0, 7.0, 9.0, 7.0]);
     }
 }

@@ -12,18 +12,23 @@ use super::{Facets, Fresnel, Geometry, Real, attenuation_over_n_dot_e};
 /// division and F passed in, since with light and eye at infinity it is a
 /// constant of the frame. 0 when the light or the eye is below the surface or
 /// H is undefined.
-#[inline]
+#[inline(always)]
 pub fn torrance_sparrow<R: Real>(geometry: &Geometry<R>, facets: Facets, fresnel: R) -> R {
     let g = geometry;
-    let s = || {
-        let d = facets.eval(g.n_dot_h, g.sin2_alpha);
-        d * attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h) * fresnel
-    };
-    R::when(g.lit_and_seen(), s, || R::splat(0.0))
+    R::when(
+        g.lit_and_seen(),
+        #[inline(always)]
+        || {
+            let d = facets.eval(g.n_dot_h, g.sin2_alpha);
+            d * attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h) * fresnel
+        },
+        #[inline(always)]
+        || R::splat(0.0),
+    )
 }
 
 /// F for a Torrance-Sparrow evaluation at `geometry` (0 where H is undefined).
-#[inline]
+#[inline(always)]
 pub fn facet_fresnel<R: Real>(geometry: &Geometry<R>, fresnel: Fresnel) -> R {
     R::select(
         geometry.opposite,

@@ -18,25 +18,25 @@ pub struct Vector3<R> {
 
 impl<R: Real> Vector3<R> {
     /// (x, y, z).
-    #[inline]
+    #[inline(always)]
     pub fn new(x: R, y: R, z: R) -> Vector3<R> {
         Vector3 { x, y, z }
     }
 
     /// `v` in every lane.
-    #[inline]
+    #[inline(always)]
     pub fn splat(v: Vec3) -> Vector3<R> {
         Vector3::new(R::splat(v.x), R::splat(v.y), R::splat(v.z))
     }
 
     /// The dot product.
-    #[inline]
+    #[inline(always)]
     pub fn dot(self, other: Vector3<R>) -> R {
         self.x * other.x + self.y * other.y + self.z * other.z
     }
 
     /// The cross product.
-    #[inline]
+    #[inline(always)]
     pub fn cross(self, other: Vector3<R>) -> Vector3<R> {
         Vector3::new(
             self.y * other.z - other.y * self.z,
@@ -46,7 +46,7 @@ impl<R: Real> Vector3<R> {
     }
 
     /// |v|².
-    #[inline]
+    #[inline(always)]
     pub fn length_squared(self) -> R {
         self.dot(self)
     }
@@ -54,7 +54,7 @@ impl<R: Real> Vector3<R> {
 
 impl<R: Real> Add for Vector3<R> {
     type Output = Vector3<R>;
-    #[inline]
+    #[inline(always)]
     fn add(self, other: Vector3<R>) -> Vector3<R> {
         Vector3::new(self.x + other.x, self.y + other.y, self.z + other.z)
     }
@@ -62,7 +62,7 @@ impl<R: Real> Add for Vector3<R> {
 
 impl<R: Real> Sub for Vector3<R> {
     type Output = Vector3<R>;
-    #[inline]
+    #[inline(always)]
     fn sub(self, other: Vector3<R>) -> Vector3<R> {
         Vector3::new(self.x - other.x, self.y - other.y, self.z - other.z)
     }
@@ -70,7 +70,7 @@ impl<R: Real> Sub for Vector3<R> {
 
 impl<R: Real> Mul<R> for Vector3<R> {
     type Output = Vector3<R>;
-    #[inline]
+    #[inline(always)]
     fn mul(self, k: R) -> Vector3<R> {
         Vector3::new(self.x * k, self.y * k, self.z * k)
     }
@@ -78,7 +78,7 @@ impl<R: Real> Mul<R> for Vector3<R> {
 
 impl<R: Real> Div<R> for Vector3<R> {
     type Output = Vector3<R>;
-    #[inline]
+    #[inline(always)]
     fn div(self, k: R) -> Vector3<R> {
         Vector3::new(self.x / k, self.y / k, self.z / k)
     }
@@ -86,28 +86,28 @@ impl<R: Real> Div<R> for Vector3<R> {
 
 impl<R: Real> Neg for Vector3<R> {
     type Output = Vector3<R>;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Vector3<R> {
         Vector3::new(-self.x, -self.y, -self.z)
     }
 }
 
 impl From<Vec3> for Vector3<f32> {
-    #[inline]
+    #[inline(always)]
     fn from(v: Vec3) -> Vector3<f32> {
         Vector3::new(v.x, v.y, v.z)
     }
 }
 
 impl From<Vector3<f32>> for Vec3 {
-    #[inline]
+    #[inline(always)]
     fn from(v: Vector3<f32>) -> Vec3 {
         Vec3::new(v.x, v.y, v.z)
     }
 }
 
 impl From<DVec3> for Vector3<f64> {
-    #[inline]
+    #[inline(always)]
     fn from(v: DVec3) -> Vector3<f64> {
         Vector3::new(v.x, v.y, v.z)
     }

@@ -139,6 +139,12 @@ pub fn manifest(scene: &Scene, plan: &SequencePlan, records: &[FrameRecord], wal
         "parameters": parameters(plan),
         "shadow_rays": plan.casts_shadows,
         "frames": frames,
-        "timings": {"wall_s": wall_s, "threads": rayon::current_num_threads()},
+        // How it ran: the frames' bytes depend on neither the threads nor the
+        // SIMD level (crate::simd), their times do; a merge keeps each shard's.
+        "timings": {
+            "wall_s": wall_s,
+            "threads": rayon::current_num_threads(),
+            "simd": crate::simd::Level::current().name(),
+        },
     })
 }

@@ -7,13 +7,15 @@ use super::sampling::{pixel_hash, sample_offset};
 use super::shapes::{Shape, sphere_candidate, sphere_roots};
 use super::texture::textured_lobe;
 use super::world::{World, WorldHit};
-use crate::brdf::{Geometry, HalfVector, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
+use crate::brdf::{
+    F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Scalar, Shader, SpecularLobe, Vector3, lambert,
+};
 use crate::film::Framebuffers;
 use crate::plan::{FrameLight, FramePlan, Kernel, SequencePlan};
 use crate::scene::Scene;
+use crate::simd::Level;
 use glam::Vec3;
 use rayon::prelude::*;
-use wide::{f32x8, f64x4};
 
 /// Rows per parallel work item: small enough to balance two cores, large
 /// enough that scheduling costs nothing.
@@ -31,6 +33,8 @@ pub struct Renderer<'s> {
     world: World,
     rays: RayGenerator,
     two_sided: Vec<bool>,
+    /// The SIMD level the packet kernel runs at.
+    level: Level,
 }
 
 impl<'s> Renderer<'s> {
@@ -43,6 +47,7 @@ impl<'s> Renderer<'s> {
             rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
             scene,
             plan,
+            level: Level::current(),
         }
     }
 
@@ -84,13 +89,13 @@ impl<'s> Renderer<'s> {
             Kernel::OrthographicSphere { center, radius } => {
                 let sphere = OrthographicSphere::new(self, frame, center, radius);
                 self.render_with(film, |y, color, alpha| {
-                    let mut scratch = Scratch::default();
-                    let packets = color
-                        .chunks_mut(LANES * models)
-                        .zip(alpha.chunks_mut(LANES));
-                    for (p, (out, alpha)) in packets.enumerate() {
-                        sphere.packet((p * LANES) as u32, y, out, alpha, &mut scratch);
-                    }
+                    let row = PacketRow {
+                        sphere: &sphere,
+                        y,
+                        color,
+                        alpha,
+                    };
+                    self.level.run(row)
                 })
             }
         }
@@ -285,7 +290,7 @@ fn add_light<R: Scalar>(
 
 /// One model's diffuse and specular parts for a white light of intensity 1
 /// at `geometry` (one point or a packet), with F given.
-#[inline]
+#[inline(always)]
 fn reflected<R: Real>(
     geometry: &Geometry<R>,
     shader: &Shader,
@@ -301,9 +306,9 @@ const LANES: usize = 8;
 /// A light of the orthographic-sphere kernel: its per-frame constants in
 /// every lane.
 struct PacketLight<'r> {
-    l: Vector3<f32x8>,
-    half: HalfVector<f32x8>,
-    radiance: Vector3<f32x8>,
+    l: Vector3<F32x8>,
+    half: HalfVector<F32x8>,
+    radiance: Vector3<F32x8>,
     /// F of each model.
     fresnel: &'r [f32],
 }
@@ -315,7 +320,7 @@ struct OrthographicSphere<'r> {
     frame: &'r FramePlan,
     center: Vec3,
     radius: f32,
-    eye: Vector3<f32x8>,
+    eye: Vector3<F32x8>,
     lights: Vec<PacketLight<'r>>,
 }
 
@@ -352,7 +357,9 @@ impl<'r> OrthographicSphere<'r> {
     /// the same hit as the general kernel's (the same f32 ray, the same f64
     /// sphere solution) and the same arithmetic, so the same pixel to the
     /// bit, without the object list, the shadow test, the (u, v) or a
-    /// per-pixel F.
+    /// per-pixel F. Inlined, like everything it calls, into the row that
+    /// [`Level::run`] compiles for the CPU's level.
+    #[inline(always)]
     fn packet(&self, x0: u32, y: u32, out: &mut [Vec3], alpha: &mut [f32], scratch: &mut Scratch) {
         let renderer = self.renderer;
         let shaders = &renderer.plan.shaders[0];
@@ -376,30 +383,30 @@ impl<'r> OrthographicSphere<'r> {
                 hit[i] = 1.0;
                 hits[i] += 1;
             }
-            let hit = f32x8::new(hit).simd_eq(f32x8::ONE);
+            let hit = F32x8::new(hit).eq(F32x8::ONE);
             if !hit.any() {
                 continue;
             }
-            let [nx, ny, nz] = normal.map(f32x8::new);
+            let [nx, ny, nz] = normal.map(F32x8::new);
             let n = Vector3::new(nx, ny, nz);
             lit.clear();
             lit.extend(self.lights.iter().map(|light| {
                 let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
-                (geometry, hit & geometry.n_dot_l.simd_gt(f32x8::ZERO))
+                (geometry, hit & geometry.n_dot_l.gt(F32x8::ZERO))
             }));
             for (m, (shader, sum)) in shaders.iter().zip(sums.iter_mut()).enumerate() {
                 // The scalar kernel's sums in its order: ambient, then each
                 // lit light (adding 0 where a lane has none changes nothing).
                 *sum = *sum + masked(hit, Vector3::splat(shader.ambient()));
                 for (light, (geometry, lit)) in self.lights.iter().zip(lit.iter()) {
-                    let f = f32x8::splat(light.fresnel[m]);
+                    let f = F32x8::splat(light.fresnel[m]);
                     let contribution = reflected(geometry, shader, shader.lobe, f);
                     *sum = *sum + masked(*lit, times(light.radiance, contribution));
                 }
             }
         }
         for (m, sum) in sums.iter().enumerate() {
-            let [x, y, z] = [sum.x, sum.y, sum.z].map(f32x8::to_array);
+            let [x, y, z] = [sum.x, sum.y, sum.z].map(F32x8::to_array);
             for (i, pixel) in out.chunks_mut(models).enumerate() {
                 pixel[m] = Vec3::new(x[i], y[i], z[i]);
             }
@@ -410,10 +417,36 @@ impl<'r> OrthographicSphere<'r> {
     }
 }
 
+/// One row of the orthographic-sphere kernel's packets, compiled for the
+/// CPU's SIMD level by [`Level::run`]: a [`pulp::NullaryFnOnce`] rather than
+/// a closure, because its `call` can be `#[inline(always)]` into the level's
+/// clone and a closure's cannot.
+struct PacketRow<'a, 'r> {
+    sphere: &'a OrthographicSphere<'r>,
+    y: u32,
+    color: &'a mut [Vec3],
+    alpha: &'a mut [f32],
+}
+
+impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn call(self) {
+        let models = self.sphere.renderer.plan.labels.len();
+        let mut scratch = Scratch::default();
+        let packets = (self.color.chunks_mut(LANES * models)).zip(self.alpha.chunks_mut(LANES));
+        for (p, (out, alpha)) in packets.enumerate() {
+            (self.sphere).packet((p * LANES) as u32, self.y, out, alpha, &mut scratch);
+        }
+    }
+}
+
 impl OrthographicSphere<'_> {
     /// Every ray of the packet passes the sphere by at least 0.1% of its
     /// radius (in f32, whose rounding is a thousand times smaller): then
     /// the f64 roots would find no hit either.
+    #[inline(always)]
     fn all_miss(&self, rays: &[Ray; LANES]) -> bool {
         let margin = 1.002 * self.radius * self.radius;
         rays.iter().all(|ray| {
@@ -428,18 +461,19 @@ impl OrthographicSphere<'_> {
     /// a time in f64 lanes with its arithmetic, and for a lane whose nearer
     /// root it would not take (a ray starting inside the sphere, or at a
     /// distance past f32's range) its own answer.
+    #[inline(always)]
     fn normals(&self, rays: &[Ray; LANES]) -> [Option<Vec3>; LANES] {
-        let center = Vector3::<f64x4>::splat(self.center);
-        let radius = f64x4::splat(f64::from(self.radius));
+        let center = Vector3::<F64x4>::splat(self.center);
+        let radius = F64x4::splat(f64::from(self.radius));
         // Orthographic: every ray has the camera's direction.
-        let dir = Vector3::<f64x4>::splat(rays[0].dir);
+        let dir = Vector3::<F64x4>::splat(rays[0].dir);
         let mut normals = [None; LANES];
         if self.all_miss(rays) {
             return normals;
         }
         for (quad, rays) in normals.chunks_mut(4).zip(rays.chunks(4)) {
             let lane =
-                |c: fn(&Ray) -> f32| f64x4::new(std::array::from_fn(|i| f64::from(c(&rays[i]))));
+                |c: fn(&Ray) -> f32| F64x4::new(std::array::from_fn(|i| f64::from(c(&rays[i]))));
             let origin = Vector3::new(
                 lane(|r| r.origin.x),
                 lane(|r| r.origin.y),
@@ -448,14 +482,14 @@ impl OrthographicSphere<'_> {
             let ([near, _], meets) = sphere_roots(center, radius, origin, dir);
             let point = origin + dir * near;
             let outward = point - center;
-            let rcp = f64x4::ONE / outward.length_squared().sqrt();
+            let rcp = F64x4::ONE / outward.length_squared().sqrt();
             let normal = outward * rcp;
             let meets = meets.to_array();
             let (near, rcp) = (near.to_array(), rcp.to_array());
             let [px, py, pz, nx, ny, nz] =
-                [point.x, point.y, point.z, normal.x, normal.y, normal.z].map(f64x4::to_array);
+                [point.x, point.y, point.z, normal.x, normal.y, normal.z].map(F64x4::to_array);
             for (i, out) in quad.iter_mut().enumerate() {
-                if meets[i] == 0.0 {
+                if !meets[i] {
                     continue;
                 }
                 let t = near[i] as f32;
@@ -482,23 +516,23 @@ impl OrthographicSphere<'_> {
 /// the lanes it lights.
 #[derive(Default)]
 struct Scratch {
-    sums: Vec<Vector3<f32x8>>,
-    lit: Vec<(Geometry<f32x8>, f32x8)>,
+    sums: Vec<Vector3<F32x8>>,
+    lit: Vec<(Geometry<F32x8>, M32x8)>,
 }
 
 /// `v` where `mask` is set, 0 elsewhere.
-#[inline]
-fn masked(mask: f32x8, v: Vector3<f32x8>) -> Vector3<f32x8> {
-    let zero = f32x8::ZERO;
+#[inline(always)]
+fn masked(mask: M32x8, v: Vector3<F32x8>) -> Vector3<F32x8> {
+    let zero = F32x8::ZERO;
     Vector3::new(
-        mask.select(v.x, zero),
-        mask.select(v.y, zero),
-        mask.select(v.z, zero),
+        F32x8::select(mask, v.x, zero),
+        F32x8::select(mask, v.y, zero),
+        F32x8::select(mask, v.z, zero),
     )
 }
 
 /// The componentwise product.
-#[inline]
-fn times(a: Vector3<f32x8>, b: Vector3<f32x8>) -> Vector3<f32x8> {
+#[inline(always)]
+fn times(a: Vector3<F32x8>, b: Vector3<F32x8>) -> Vector3<F32x8> {
     Vector3::new(a.x * b.x, a.y * b.y, a.z * b.z)
 }

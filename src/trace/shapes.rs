@@ -216,7 +216,9 @@ fn turns(y: f64, x: f64) -> f64 {
 ///
 /// Written over [`Real`] so that the packet kernel solves four rays at once
 /// (`f64x4`) with the same arithmetic as one ray (`f64`): the roots, and a
-/// mask of the rays that meet the sphere at all.
+/// mask of the rays that meet the sphere at all. Inlined into the packet
+/// kernel's SIMD clones (see `crate::simd`).
+#[inline(always)]
 pub fn sphere_roots<R: Real>(
     center: Vector3<R>,
     radius: R,
