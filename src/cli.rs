@@ -19,6 +19,7 @@ use crate::inspect::{InputError, parse_model_label};
 use crate::scene::TimelineError;
 use crate::sequence::RenderOptions;
 use crate::sequence::frames::FrameRanges;
+use crate::sequence::progress::Progress;
 use crate::sequence::shard::{Shard, ShardMode};
 use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
@@ -53,6 +54,11 @@ pub struct RenderArgs {
     /// No progress bar and no summary line.
     #[arg(long)]
     pub quiet: bool,
+    /// How to report finished frames: a bar on a terminal, one JSON line
+    /// a frame on stderr ({"frame","done","total","elapsed","eta"}) for a
+    /// render farm's manager, or nothing.
+    #[arg(long, value_name = "HOW", default_value = "bar")]
+    pub progress: Progress,
     /// Render only shard K of N (1 ≤ K ≤ N) of the frames, for N processes
     /// sharing a sequence; writes manifest.shard-K-of-N.json.
     #[arg(long, value_name = "K/N")]
@@ -86,6 +92,7 @@ impl RenderArgs {
             out: self.out.clone(),
             frames: self.frames.clone(),
             quiet: self.quiet,
+            progress: self.progress,
             shard: self.shard.map(|shard| Shard {
                 mode: self.shard_mode,
                 ..shard

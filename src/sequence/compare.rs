@@ -111,7 +111,7 @@ pub(super) fn render_compare(
     };
     let mut ran = run::run_frames(
         &todo,
-        options.quiet,
+        (options.progress, options.quiet),
         || tracks.iter().map(|t| t.renderer.framebuffers()).collect(),
         |films: &mut Vec<Framebuffers>, frame| comparison.frame(frame, films),
     );

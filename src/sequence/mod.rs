@@ -7,6 +7,7 @@ pub mod frames;
 pub mod interrupt;
 mod metadata;
 pub mod parts;
+pub mod progress;
 pub mod resume;
 mod run;
 pub mod shard;
@@ -33,6 +34,8 @@ pub struct RenderOptions {
     pub frames: Option<frames::FrameRanges>,
     /// No progress bar and no summary.
     pub quiet: bool,
+    /// How to report each finished frame (see [`progress`]).
+    pub progress: progress::Progress,
     /// Only this shard's part of the frames (see [`shard`]).
     pub shard: Option<shard::Shard>,
     /// Skip the frames already complete on disk (see [`resume`]).
@@ -107,7 +110,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     };
     let mut ran = run::run_frames(
         &todo,
-        options.quiet,
+        (options.progress, options.quiet),
         || renderer.framebuffers(),
         |film, frame| render_frame(&context, frame, film),
     );

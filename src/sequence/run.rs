@@ -2,7 +2,8 @@
 //! a signal asks to stop ([`interrupt`]): after the first failure or the
 //! signal no new frame is started, and the frames in flight are finished.
 
-use super::{frames::FrameRanges, interrupt, progress_bar};
+use super::progress::{Progress, Reporter};
+use super::{frames::FrameRanges, interrupt};
 use crate::error::{Error, Result};
 use crate::film::Pool;
 use rayon::prelude::*;
@@ -21,14 +22,15 @@ pub(super) struct Ran<T> {
 
 /// Run `work(state, frame)` for every frame of `todo` on the rayon pool,
 /// each frame with a `state` (its framebuffers) that an earlier frame gave
-/// back, or a new one from `init`, with a progress bar unless `quiet`.
+/// back, or a new one from `init`, reporting each finished frame as
+/// `progress` asks (no bar if `quiet`).
 pub(super) fn run_frames<S: Send, T: Send>(
     todo: &[u32],
-    quiet: bool,
+    (progress, quiet): (Progress, bool),
     init: impl Fn() -> S + Send + Sync,
     work: impl Fn(&mut S, u32) -> Result<T> + Send + Sync,
 ) -> Ran<T> {
-    let progress = progress_bar(todo.len() as u64, quiet);
+    let progress = Reporter::new(progress, quiet, todo.len());
     let failed = AtomicBool::new(false);
     let pool = Pool::default();
     let results: Vec<Option<Result<T>>> = todo
@@ -41,11 +43,13 @@ pub(super) fn run_frames<S: Send, T: Send>(
             let result = work(&mut state, frame);
             pool.give(state);
             failed.fetch_or(result.is_err(), Ordering::SeqCst);
-            progress.inc(1);
+            if result.is_ok() {
+                progress.finished(frame);
+            }
             Some(result)
         })
         .collect();
-    progress.finish_and_clear();
+    progress.finish();
     let not_started = (todo.iter().zip(&results))
         .filter_map(|(frame, result)| result.is_none().then_some(*frame))
         .collect();
