@@ -86,7 +86,7 @@ fn polynomial<R: Real, const N: usize>(x: R, c: [f32; N]) -> R {
 
 /// ln 2 = LN2_HI + LN2_LO, LN2_HI with 9 significant bits, so that n·LN2_HI
 /// is exact for the n of the range reductions (|n| ≤ 150).
-const LN2_HI: f32 = 0.693_359_375;
+const LN2_HI: f32 = 0.693_359_4;
 const LN2_LO: f32 = -2.121_944_4e-4;
 
 /// eˣ: x = n ln 2 + r with |r| ≤ ½ ln 2, eʳ by its Taylor series to r⁷, and
