@@ -10,8 +10,9 @@
 //! every level (`tests/simd_levels.rs` renders at each and compares).
 //!
 //! `HILIGHT_SIMD` forces a level: `sse2`, `avx2` or `avx512` on x86-64,
-//! `neon` on aarch64 (`scalar` on other architectures). Unset, the best
-//! level the CPU has is used. The manifest records the level a render used.
+//! `neon` on aarch64 (`scalar` on other architectures). Unset, AVX2 is used
+//! where the CPU has it ([`Level::preferred`]). The manifest records the
+//! level a render used.
 
 use crate::Error;
 use std::sync::OnceLock;
@@ -75,16 +76,23 @@ impl Level {
             .collect()
     }
 
-    /// The best level this CPU can run.
-    pub fn best() -> Level {
-        Level::available().pop().unwrap_or(Level::Baseline)
+    /// The level used when `HILIGHT_SIMD` is unset: AVX2 where the CPU has
+    /// it, else the baseline. AVX-512 only when asked for: on this
+    /// project's Xeon it ran the bench orbit no faster than AVX2, and
+    /// slower in most runs (docs/speed.md).
+    pub fn preferred() -> Level {
+        #[cfg(target_arch = "x86_64")]
+        if Level::Avx2.is_available() {
+            return Level::Avx2;
+        }
+        Level::Baseline
     }
 
-    /// The level `HILIGHT_SIMD` names, or the best one when it is unset; an
+    /// The level `HILIGHT_SIMD` names, or [`Level::preferred`] when it is unset; an
     /// unknown name, or a level this CPU lacks, is bad input.
     pub fn from_env() -> crate::Result<Level> {
         let Some(name) = std::env::var_os(ENV_VAR) else {
-            return Ok(Level::best());
+            return Ok(Level::preferred());
         };
         let known = || {
             Level::ALL
@@ -116,10 +124,10 @@ impl Level {
 
     /// The level of this process: [`Level::from_env`], read once. The CLI
     /// checks `HILIGHT_SIMD` before it renders (exit 2 when invalid); a
-    /// library caller with an invalid one gets the best level.
+    /// library caller with an invalid one gets [`Level::preferred`].
     pub fn current() -> Level {
         static CURRENT: OnceLock<Level> = OnceLock::new();
-        *CURRENT.get_or_init(|| Level::from_env().unwrap_or_else(|_| Level::best()))
+        *CURRENT.get_or_init(|| Level::from_env().unwrap_or_else(|_| Level::preferred()))
     }
 
     /// `f.call()` compiled for this level. Only what is inlined into the
