@@ -22,7 +22,9 @@ use crate::output::{self, layout::Layout};
 use crate::scene::{self, Scene};
 use crate::sequence::frames::FrameRanges;
 use crate::sequence::parts::{Part, parts, variant_folders};
-use crate::sequence::resume::{frame_files, listed_frames, timeline_hash};
+use crate::sequence::resume::{
+    ExpectedExr, ExrCheck, check_exr, complete_png, frame_files, listed_frames, timeline_hash,
+};
 use crate::sequence::shard::{read_manifest, shard_manifests};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -62,12 +64,15 @@ pub struct Report {
     pub extra: Vec<PathBuf>,
     /// The frames to render again.
     pub rerender: FrameRanges,
+    /// The comparison movie or contact sheet, where it is there but damaged,
+    /// and why (`hilight movie DIR` makes them again).
+    pub finished: Vec<(PathBuf, String)>,
 }
 
 impl Report {
     /// Whether the sequence is complete and nothing else is there.
     pub fn is_complete(&self) -> bool {
-        self.problems.is_empty() && self.extra.is_empty()
+        self.problems.is_empty() && self.extra.is_empty() && self.finished.is_empty()
     }
 }
 
@@ -100,6 +105,14 @@ impl fmt::Display for Report {
             }
         }
         more(f, self.problems.len())?;
+        for (path, why) in &self.finished {
+            writeln!(
+                f,
+                "damaged: {}: {why} (make it again with `hilight movie {}`)",
+                path.display(),
+                self.dir.display()
+            )?;
+        }
         for path in self.extra.iter().take(LISTED) {
             writeln!(f, "extra: {}", path.display())?;
         }
@@ -123,18 +136,39 @@ fn more(f: &mut fmt::Formatter<'_>, count: usize) -> fmt::Result {
 
 /// The timeline recorded in `dir`'s manifest (`manifest.json`, else a shard
 /// manifest), with the hash the manifest gives it.
+///
+/// A directory that is not there is bad input ([`Error::Input`], exit 2);
+/// one without a manifest, or with a damaged one, holds the output of a
+/// render cut short (killed, or on a full disk): [`Error::Incomplete`]
+/// (exit 3), to be finished with `render --resume`.
 pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
+    if !dir.is_dir() {
+        return Err(Error::Input(format!(
+            "{} is not a directory: give the output directory of a render",
+            dir.display()
+        )));
+    }
     let merged = dir.join("manifest.json");
-    let path = match merged.is_file() {
+    let path = match merged.exists() {
         true => merged,
         false => shard_manifests(dir)?.into_iter().next().ok_or_else(|| {
-            Error::Input(format!(
-                "{} holds no manifest: pass the timeline with --timeline FILE",
+            Error::Incomplete(format!(
+                "{} holds no manifest: the render was cut short before writing it (finish it \
+                 with `hilight render TIMELINE --out {} --resume`), or pass the timeline with \
+                 --timeline FILE",
+                dir.display(),
                 dir.display()
             ))
         })?,
     };
-    let manifest = read_manifest(&path)?;
+    let manifest = read_manifest(&path).map_err(|error| match error {
+        Error::Incomplete(why) => Error::Incomplete(format!(
+            "{why}: pass the timeline with --timeline FILE, or rebuild the manifest with \
+             `hilight render TIMELINE --out {} --resume`",
+            dir.display()
+        )),
+        other => other,
+    })?;
     let origin = path.display().to_string();
     let scene = scene::parse(&manifest["timeline"].to_string(), &origin)?;
     let hash = match manifest["timeline_hash"].as_str() {
@@ -155,7 +189,9 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
         .flat_map(sequence_files)
         .collect();
     let mut folders = vec![dir.to_path_buf()];
+    let mut finished = Vec::new();
     if let Some(grid) = ComparePlan::new(scene) {
+        finished = finished_problems(scene, &layout);
         expected.extend(grid_files(scene, &grid, &layout, hash));
         // Every variant folder, this timeline's or not: frames of a variant
         // no longer in the timeline are extra.
@@ -177,7 +213,32 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
         problems: problems.into_iter().map(|(_, p, why)| (p, why)).collect(),
         extra: extra_files(&folders, &expected),
         rerender: FrameRanges::covering(&rerender),
+        finished,
     }
+}
+
+/// The comparison movie (its frame count, by ffprobe where it is on PATH)
+/// and contact sheet of `scene` in `top`, where they are there: a render
+/// that does not complete the frames makes neither.
+fn finished_problems(scene: &Scene, top: &Layout) -> Vec<(PathBuf, String)> {
+    let mut problems = Vec::new();
+    let movie = top.beside("compare", "mp4");
+    if let (true, Some(ffprobe)) = (movie.is_file(), output::movie::find_program("ffprobe")) {
+        match output::movie::count_frames(&ffprobe, &movie) {
+            Ok(count) if count == u64::from(scene.frames) => {}
+            Ok(count) => problems.push((movie, format!("{count} frames, not {}", scene.frames))),
+            Err(error) => problems.push((movie, error.to_string())),
+        }
+    }
+    let sheet = top.beside("contact", "png");
+    if sheet.is_file() {
+        if let Err(error) = output::png::read_size(&sheet) {
+            problems.push((sheet, error.to_string()));
+        } else if !complete_png(&sheet) {
+            problems.push((sheet, "bytes follow its end (the IEND chunk)".into()));
+        }
+    }
+    problems
 }
 
 /// One file a complete sequence has, and what it must be.
@@ -189,11 +250,13 @@ struct Expected {
 }
 
 enum Kind {
-    /// An EXR with this many channels, carrying this timeline hash.
-    Exr { channels: usize, hash: String },
+    /// An EXR with the layers of these labels, carrying this timeline hash.
+    Exr { labels: Vec<String>, hash: String },
     /// A PNG; `recorded` when its timeline is known: its frame's EXR carries
     /// the hash, or a manifest of the timeline lists the frame.
     Png { recorded: bool },
+    /// The viewer's script of this frame (see [`output::viewer`]).
+    Viewer { frame: u32 },
 }
 
 /// The files of every frame of `part`'s sequence.
@@ -201,18 +264,18 @@ fn sequence_files(part: &Part<'_>) -> Vec<Expected> {
     let (scene, layout) = (part.scene, &part.layout);
     let listed = listed(layout.dir(), &part.hash);
     let size = (scene.width as usize, scene.height as usize);
-    let channels = part.labels.len() * 4;
     (1..=scene.frames)
         .flat_map(|frame| {
             let recorded = scene.output.exr.is_some() || listed.contains(&frame);
             let files = frame_files(scene, &part.labels, layout, frame);
             files.into_iter().map(move |path| {
-                let kind = match path.extension().is_some_and(|e| e == "exr") {
-                    true => Kind::Exr {
-                        channels,
+                let kind = match path.extension().and_then(|e| e.to_str()) {
+                    Some("exr") => Kind::Exr {
+                        labels: part.labels.clone(),
                         hash: part.hash.clone(),
                     },
-                    false => Kind::Png { recorded },
+                    Some("js") => Kind::Viewer { frame },
+                    _ => Kind::Png { recorded },
                 };
                 Expected {
                     frame,
@@ -256,7 +319,14 @@ fn check(expected: &Expected) -> Option<Problem> {
     if !path.is_file() {
         return Some(Problem::Missing);
     }
-    let (channels, hash) = match &expected.kind {
+    let (labels, hash) = match &expected.kind {
+        Kind::Viewer { frame } => {
+            return match output::viewer::read_frame_number(path) {
+                Ok(found) if found == *frame => None,
+                Ok(found) => Some(Problem::Damaged(format!("holds frame {found}"))),
+                Err(error) => Some(Problem::Damaged(error)),
+            };
+        }
         Kind::Png { recorded } => {
             return match output::png::read_size(path) {
                 Err(error) => Some(Problem::Damaged(error.to_string())),
@@ -264,30 +334,34 @@ fn check(expected: &Expected) -> Option<Problem> {
                     "{w}×{h}, not {}×{}",
                     size.0, size.1
                 ))),
+                Ok(_) if !complete_png(path) => Some(Problem::Damaged(
+                    "bytes follow its end (the IEND chunk)".into(),
+                )),
                 Ok(_) => (!recorded).then_some(Problem::Unrecorded),
             };
         }
-        Kind::Exr { channels, hash } => (*channels, hash),
+        Kind::Exr { labels, hash } => (labels, hash),
     };
-    let contents = match output::exr::read_whole(path, "hilight") {
-        Err(error) => return Some(Problem::Damaged(error.to_string())),
-        Ok(contents) => contents,
+    let exr = ExpectedExr {
+        size,
+        labels,
+        frame: expected.frame,
+        hash,
     };
-    if contents.size != size || contents.channels.len() != channels {
-        let (w, h) = contents.size;
-        let found = contents.channels.len();
-        return Some(Problem::Damaged(format!(
-            "{w}×{h} with {found} channels, not {}×{} with {channels}",
-            size.0, size.1
-        )));
+    match check_exr(path, &exr) {
+        ExrCheck::Damaged(why) => return Some(Problem::Damaged(why)),
+        ExrCheck::OtherTimeline => return Some(Problem::Stale),
+        ExrCheck::Frame => {}
     }
-    let found = (contents.attribute.as_deref())
-        .and_then(|text| serde_json::from_str::<serde_json::Value>(text).ok())
-        .and_then(|value| value["timeline_hash"].as_str().map(str::to_owned));
-    (found.as_deref() != Some(hash.as_str())).then_some(Problem::Stale)
+    // The header and block table are right: are the pixels?
+    output::exr::read_whole(path, "hilight")
+        .err()
+        .map(|error| Problem::Damaged(error.to_string()))
 }
 
-/// Files in `DIR/exr` and `DIR/png/*` of each folder that are not `expected`.
+/// Files in `DIR/exr` and `DIR/png/*` of each folder that are not
+/// `expected`, and temporary files in `DIR` itself (a movie, contact sheet
+/// or manifest whose writing was killed).
 fn extra_files(folders: &[PathBuf], expected: &BTreeSet<PathBuf>) -> Vec<PathBuf> {
     let list = |folder: &Path| -> Vec<PathBuf> {
         std::fs::read_dir(folder)
@@ -300,7 +374,14 @@ fn extra_files(folders: &[PathBuf], expected: &BTreeSet<PathBuf>) -> Vec<PathBuf
             true => list(&model),
             false => vec![model],
         });
-        list(&dir.join("exr")).into_iter().chain(pngs)
+        let temporaries = list(dir).into_iter().filter(|file| {
+            (file.file_name().and_then(|n| n.to_str()))
+                .is_some_and(|n| output::temporary_target(n).is_some())
+        });
+        list(&dir.join("exr"))
+            .into_iter()
+            .chain(pngs)
+            .chain(temporaries)
     });
     let mut extra: Vec<PathBuf> = files.filter(|f| !expected.contains(f)).collect();
     extra.sort();

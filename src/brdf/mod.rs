@@ -10,14 +10,18 @@
 //! step of 1), the functions use an equivalent stable form, named in their
 //! doc comments: sin²α is taken from |N×H|², 1 − R·E from |R − E|²/2, and
 //! powers near 1 as exp(c·ln_1p(−x)).
+//!
+//! The paper numbers no equations; the numbers cited here, as "(10a)", are
+//! those of `docs/models.md`, which gives each formula with the section and
+//! figure of the paper it comes from.
 
-mod attenuation;
 mod blinn_phong;
 mod combine;
 mod distribution;
+mod dot_products;
 mod elementary;
 mod fresnel;
-mod geometry;
+mod geometrical_attenuation;
 mod lambert;
 mod lanes;
 mod material;
@@ -28,17 +32,17 @@ mod shininess;
 mod torrance_sparrow;
 mod vector;
 
-pub use attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use blinn_phong::blinn_phong;
 pub use combine::{Shader, intensity};
 pub use distribution::{
     C3_FLOOR, Distribution, Facets, gaussian, phong_distribution, textured_c3, trowbridge_reitz,
     trowbridge_reitz_textured,
 };
+pub use dot_products::{Geometry, GeometryError, HalfVector};
 pub use fresnel::{
     Fresnel, FresnelKind, fresnel_dielectric, fresnel_schlick, normal_incidence_reflectance,
 };
-pub use geometry::{Geometry, GeometryError, HalfVector};
+pub use geometrical_attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use lambert::lambert;
 pub use lanes::{F32x8, F64x4, M32x8, M64x4};
 pub use material::{Material, PRESETS};
@@ -52,7 +56,7 @@ pub use shininess::{
 pub use torrance_sparrow::{facet_fresnel, torrance_sparrow};
 pub use vector::Vector3;
 
-/// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)): exact when 1 − x rounds
+/// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)) (the form (8a)): exact when 1 − x rounds
 /// to 1 in f32, which `powf(1.0 - x, p)` is not (its error grows as p·ε).
 #[inline(always)]
 pub(crate) fn pow_one_minus<R: Real>(x: R, p: R) -> R {

@@ -9,6 +9,10 @@
 //!
 //! A timeline is one JSON object. Angles are in degrees, frames are numbered
 //! from 1, vectors are `[x, y, z]` arrays and colours `[r, g, b]` (linear).
+//! A key is given or left out: `null` is refused, not read as the default
+//! (only a variant's `override`, a merge patch, uses `null`, to remove a
+//! key). Files named here must be regular files within the size limits of
+//! `docs/limits.md`.
 //!
 //! ```json
 //! {
@@ -28,14 +32,14 @@
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
-//! | `name` | string | the sequence's name, used in file names | letters, digits, `-`, `_`, `.`; not starting with `.` | required |
+//! | `name` | string | the sequence's name, used in file names | letters, digits, `-`, `_`, `.`; not starting with `.`; at most 100 | required |
 //! | `frames` | integer | number of frames, numbered 1..=frames | 1..=100000 | required |
-//! | `fps` | number | frames per second of the movies | > 0 | 24 |
+//! | `fps` | number | frames per second of the movies | 0.01..=1000 | 24 |
 //! | `resolution` | [w, h] | image size in pixels | each 1..=8192 | [512, 512] |
 //! | `samples` | integer | samples per pixel, stratified (1 = pixel centre) | 1..=1024 | 1 |
 //! | `seed` | integer | seed of the sample positions | 0..=2⁶⁴−1 | 0 |
 //! | `seed_per_frame` | bool | change the seed every frame (moving noise) | | false |
-//! | `ambient` | number | the `pa` of every material that does not set its own | ≥ 0 | 0 |
+//! | `ambient` | number | the `pa` of every material that does not set its own | 0..=1e6 | 0 |
 //! | `camera` | object | see Camera | | orthographic, eye [0, 0, 5] |
 //! | `objects` | array | see Objects | at least 1 | required |
 //! | `lights` | array | see Lights | at least 1 | required |
@@ -98,16 +102,16 @@
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
 //! | `preset` | string | start from `aluminum` or `mgo` (Blinn 1977, Figure 7) | | none |
-//! | `pa` | number | ambient proportion | ≥ 0 | the timeline's `ambient` |
-//! | `pd` | number | diffuse proportion | ≥ 0 | preset's, or 1 |
-//! | `ps` | number | specular proportion | ≥ 0 | preset's, or 0 |
+//! | `pa` | number | ambient proportion | ≥ 0, at most 1e6 | the timeline's `ambient` |
+//! | `pd` | number | diffuse proportion | ≥ 0, at most 1e6 | preset's, or 1 |
+//! | `ps` | number | specular proportion | ≥ 0, at most 1e6 | preset's, or 0 |
 //! | `ior` | number | index of refraction n | 1..=1e6 | preset's, or 1.5 |
 //! | `c1` | number | shininess as the D1 / Phong exponent | (0, 1e9] | |
 //! | `c2` | number | shininess as the D2 Gaussian's c2, per radian | (0, 1e9] | |
 //! | `c3` | number | shininess as the D3 eccentricity | [1e-4, 1] | |
 //! | `beta` | number | shininess as the half-falloff angle, degrees | (0, 90) | preset's, or 10 |
-//! | `color` | colour | scales the ambient and diffuse parts | each ≥ 0 | [1, 1, 1] |
-//! | `specular_color` | colour | scales the specular part | each ≥ 0 | [1, 1, 1] |
+//! | `color` | colour | scales the ambient and diffuse parts | each 0..=1e6 | [1, 1, 1] |
+//! | `specular_color` | colour | scales the specular part | each 0..=1e6 | [1, 1, 1] |
 //! | `roughness_texture` | object | see Roughness texture | | none |
 //!
 //! At most one of `c1`, `c2`, `c3`, `beta` may be given. Every model of the
@@ -128,7 +132,7 @@
 //! |---|---|---|---|---|
 //! | `pattern` | string | `checker`, `stripes` (along u), `rings` (about uv (0.5, 0.5)), `noise` (value noise) or `image` | | required |
 //! | `scale` | number | repeats per unit of u and v | > 0 | 8 (`image`: 1) |
-//! | `file` | string | image only: a picture whose luminance is t, wrapped, filtered bilinearly | | required for `image` |
+//! | `file` | string | image only: a picture whose luminance is t, wrapped, filtered bilinearly | at most 8192 pixels a side | required for `image` |
 //!
 //! ## Lights
 //!
@@ -136,8 +140,8 @@
 //! |---|---|---|---|---|
 //! | `type` | string | `directional` (at infinity) or `point` | | `directional` |
 //! | `distance` | number | point only: distance from the camera target | > 0 | 10 |
-//! | `intensity` | number | scales the diffuse and specular parts | ≥ 0 | 1 |
-//! | `color` | colour | the light's colour | each ≥ 0 | [1, 1, 1] |
+//! | `intensity` | number | scales the diffuse and specular parts | 0..=1e6 | 1 |
+//! | `color` | colour | the light's colour | each 0..=1e6 | [1, 1, 1] |
 //! | `keys` | array | the direction towards the light at some frames; see Keys | at least 1 | required |
 //! | `interpolate` | string | `linear` or `smooth` (in the angles) or `slerp` (of the vectors) | | `linear` for angle keys, `slerp` for direction keys |
 //!
@@ -177,10 +181,12 @@
 //! | `dir` | string | the output directory | | `out/NAME` |
 //! | `exr` | string or bool | EXR frames: `"half"`, `"float"`, or `false` for none (`true` = `"half"`) | | `"half"` |
 //! | `png` | bool | PNG frames | not `false` together with `exr: false` | true |
-//! | `exposure` | number | exposure of the PNG frames and movies, stops | | 0 |
+//! | `exposure` | number or `"auto"` | exposure of the PNG frames, movies and viewer, stops; `"auto"`: one exposure for every frame and model, that puts the 99th percentile of the lit pixels' values at 1 (from a pass at 1/8 of the size, printed and recorded) | finite | 0 |
 //! | `tonemap` | string | `clip` (to [0, 1]) or `filmic` (unchanged up to 0.6, then a shoulder that keeps highlights above 1 apart) | | `filmic` |
 //! | `movie` | bool | encode the comparison frames as `DIR/NAME-compare.mp4` (GIF without ffmpeg) | | true |
 //! | `movie_per_model` | bool | also one movie per model (and variant): `DIR/NAME[-VARIANT]-MODEL.mp4` | | false |
+//! | `viewer` | bool | write the viewer page `DIR/index.html` and each frame's data for it, `DIR/viewer/NAME.####.js`, and measure the models' differences per frame into `DIR/metrics.csv`, the manifest and the plot `DIR/NAME-differences.png` | | true |
+//! | `flip` | bool | also measure each model's ꟻLIP mean against the reference model on every frame, for `metrics.csv` and the viewer (about 60 ms of CPU per model and 512² frame) | | false |
 //!
 //! ## Variants
 //!
@@ -196,7 +202,7 @@
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
-//! | `name` | string | the variant's label | not empty; unique in lower case | required |
+//! | `name` | string | the variant's label | not empty; unique in lower case; its folder name at most 100 | required |
 //! | `override` | object | the merge patch | | required |
 //!
 //! ## Compare
@@ -204,7 +210,9 @@
 //! With `compare` or `variants`, each frame is also written as a labelled
 //! grid, `DIR/png/compare/NAME.####.png`, with a title bar (name, frame,
 //! light angles), and a movie of them; with `contact_frames`, a contact sheet
-//! `DIR/NAME-contact.png`.
+//! `DIR/NAME-contact.png`. A timeline with neither but several models (and
+//! `output.movie` not false) gets the grid of its models side by side, as
+//! if it said `"compare": {"contact_frames": 0}`.
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
@@ -458,14 +466,27 @@ pub struct RawOutput {
     pub exr: Option<RawExr>,
     /// `png`.
     pub png: Option<bool>,
-    /// `exposure`, stops.
-    pub exposure: Option<f32>,
+    /// `exposure`, stops or `"auto"`.
+    pub exposure: Option<RawExposure>,
     /// `tonemap`.
     pub tonemap: Option<String>,
     /// `movie`.
     pub movie: Option<bool>,
     /// `movie_per_model`.
     pub movie_per_model: Option<bool>,
+    /// `viewer`.
+    pub viewer: Option<bool>,
+    /// `flip`.
+    pub flip: Option<bool>,
+}
+
+/// `exposure`: stops or a name (`"auto"`).
+#[derive(Debug, PartialEq)]
+pub enum RawExposure {
+    /// A number of stops.
+    Stops(f64),
+    /// A string.
+    Name(String),
 }
 
 /// `exr`: a precision name or a boolean.
@@ -534,5 +555,38 @@ impl Visitor<'_> for ExrVisitor {
 impl<'de> Deserialize<'de> for RawExr {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         deserializer.deserialize_any(ExrVisitor)
+    }
+}
+
+/// Visits a number or a string.
+struct ExposureVisitor;
+
+impl Visitor<'_> for ExposureVisitor {
+    type Value = RawExposure;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a number of stops or \"auto\"")
+    }
+
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<Self::Value, E> {
+        Ok(RawExposure::Name(name.to_owned()))
+    }
+
+    fn visit_f64<E: de::Error>(self, stops: f64) -> Result<Self::Value, E> {
+        Ok(RawExposure::Stops(stops))
+    }
+
+    fn visit_i64<E: de::Error>(self, stops: i64) -> Result<Self::Value, E> {
+        Ok(RawExposure::Stops(stops as f64))
+    }
+
+    fn visit_u64<E: de::Error>(self, stops: u64) -> Result<Self::Value, E> {
+        Ok(RawExposure::Stops(stops as f64))
+    }
+}
+
+impl<'de> Deserialize<'de> for RawExposure {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(ExposureVisitor)
     }
 }

@@ -1,7 +1,10 @@
 //! The binary as a child process, and the files it leaves: shared by the
-//! robustness tests of plain and comparison timelines.
+//! robustness tests of plain and comparison timelines and the farm tests.
 // Each test crate uses some of these.
 #![allow(dead_code)]
+
+pub mod exr;
+pub mod farm;
 
 use hilight::scene;
 use hilight::verify::{Problem, verify};
@@ -40,8 +43,9 @@ pub fn stderr(output: &Output) -> String {
 }
 
 /// Every file under `dir` but the manifests (whose timings differ from run
-/// to run), relative path → bytes: frames, movies, contact sheets, and any
-/// temporary file left behind.
+/// to run) and their empty lock files (one per shard), relative path →
+/// bytes: frames, movies, contact sheets, and any temporary file left
+/// behind.
 pub fn output_files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let mut files = BTreeMap::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -50,7 +54,7 @@ pub fn output_files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
             let path = entry.unwrap().path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.extension().is_none_or(|e| e != "json") {
+            } else if path.extension().is_none_or(|e| e != "json" && e != "lock") {
                 let relative = path.strip_prefix(dir).unwrap().to_path_buf();
                 files.insert(relative, std::fs::read(&path).unwrap());
             }
@@ -161,4 +165,12 @@ pub fn manifest_frames(path: &Path) -> (Vec<u64>, usize) {
         .collect();
     let resumed = frames.iter().filter(|f| f["resumed"] == true).count();
     (numbers, resumed)
+}
+
+/// A test's external tool or service is missing: in CI (`CI=true`) the test
+/// fails, naming it; elsewhere it says why and passes as skipped.
+pub fn unavailable(reason: &str) {
+    let in_ci = std::env::var("CI").is_ok_and(|value| value == "true");
+    assert!(!in_ci, "CI=true and {reason}");
+    eprintln!("skipped: {reason}");
 }
