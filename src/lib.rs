@@ -23,6 +23,7 @@ pub mod plan;
 pub mod scene;
 pub mod sequence;
 pub mod serve;
+pub mod simd;
 pub mod trace;
 pub mod tradeoff;
 pub mod verify;
