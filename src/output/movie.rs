@@ -98,7 +98,9 @@ fn mp4(ffmpeg: &Path, frames: &FrameSequence, out: &Path) -> io::Result<()> {
         .arg(&frames.pattern)
         .arg("-frames:v")
         .arg(count.to_string())
-        .args(["-c:v", "libx264", "-preset", "veryfast", "-pix_fmt", "yuv420p", "-crf", "18"])
+        .args([
+            "-c:v", "libx264", "-preset", "veryfast", "-pix_fmt", "yuv420p", "-crf", "18",
+        ])
         .args(["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"])
         .args(["-movflags", "+faststart", "-f", "mp4"])
         .arg(out)

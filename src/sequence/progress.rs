@@ -1,7 +1,7 @@
 //! How a render reports its frames as they finish (`--progress`): a bar for
 //! a person at a terminal, or one JSON line a frame on stderr for a render
 //! farm's manager (Deadline, OpenCue and Tractor plugins read progress from
-//! a job's output this way; see docs/farm-progress.md).
+//! a job's output this way; see docs/farm.md).
 
 use super::progress_bar;
 use indicatif::ProgressBar;
