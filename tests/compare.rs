@@ -1,6 +1,8 @@
 //! Variants, comparison grids and movies, end to end: timelines parsed,
 //! rendered into a temporary directory, and the files read back.
 
+mod common;
+
 use hilight::compare::grid::{GAP, LABEL_HEIGHT, TITLE_HEIGHT};
 use hilight::compare::{ComparePlan, false_colour};
 use hilight::output::movie::{self, FrameSequence};
@@ -267,7 +269,10 @@ fn movie_frames(path: &Path) -> usize {
         return gif_frames(path);
     }
     let Some(ffprobe) = movie::find_program("ffprobe") else {
-        eprintln!("skipping the frame count of {}: no ffprobe", path.display());
+        common::unavailable(&format!(
+            "no ffprobe to count the frames of {}",
+            path.display()
+        ));
         return 0;
     };
     let out = Command::new(ffprobe)

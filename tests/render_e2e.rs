@@ -1,6 +1,8 @@
 //! End to end: a small timeline rendered into a temporary directory, its
 //! EXRs read back and compared with the models' own functions.
 
+mod common;
+
 use glam::{DVec3, Vec3};
 use hilight::brdf::{Geometry, Material, ModelKind, ModelSpec, Shader, intensity, lambert};
 use hilight::scene::{self, Scene};
@@ -182,9 +184,9 @@ fn exr_files_are_readable_by_openexr_and_openimageio_tools() {
             .arg(&exr)
             .output()
         {
-            Err(_) => eprintln!(
-                "skipped: {tool} is not installed (apt-get install openexr openimageio-tools)"
-            ),
+            Err(_) => common::unavailable(&format!(
+                "{tool} is not installed (apt-get install openexr openimageio-tools)"
+            )),
             Ok(out) => {
                 let text = String::from_utf8_lossy(&out.stdout);
                 assert!(

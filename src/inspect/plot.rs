@@ -28,7 +28,8 @@ pub const SUPERSAMPLING: u32 = 2;
 
 pub(crate) const FONT: &str = "sans-serif";
 use crate::compare::text::FONT_BYTES;
-const COLOURS: [RGBColor; 6] = [
+/// The curves' colours, in order (also the differences plot's).
+pub(crate) const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),

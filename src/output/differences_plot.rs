@@ -6,7 +6,7 @@
 //! edge-lit rim does).
 
 use super::viewer::{PagePart, Series};
-use crate::inspect::plot::{FONT, SUPERSAMPLING, register_font};
+use crate::inspect::plot::{COLOURS, FONT, SUPERSAMPLING, register_font};
 use anyhow::anyhow;
 use image::RgbImage;
 use image::imageops::{self, FilterType};
@@ -14,17 +14,6 @@ use plotters::prelude::*;
 
 /// The plot's size in pixels.
 pub const SIZE: (u32, u32) = (1000, 700);
-
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
 
 /// A size in final-image pixels, in the supersampled drawing's pixels.
 const fn px(pixels: u32) -> u32 {

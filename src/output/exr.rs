@@ -150,7 +150,7 @@ pub fn read_text_attribute(path: &Path, name: &str) -> exr::error::Result<Option
     Ok(find_text(attributes, name))
 }
 
-/// The channel names [`write`] gives a frame of `labels`, sorted.
+/// The channel names [`write()`] gives a frame of `labels`, sorted.
 pub fn channel_names(labels: &[String]) -> Vec<String> {
     (blocks::channels(labels).into_iter())
         .map(|(name, _)| name)
@@ -171,7 +171,7 @@ pub struct FrameHeader {
     pub trailing: u64,
 }
 
-/// The header of the single-part scan-line EXR at `path` (as [`write`]
+/// The header of the single-part scan-line EXR at `path` (as [`write()`]
 /// makes them) with its text attribute `name`, and where its last block
 /// ends: a file cut short is an error.
 pub fn read_header(path: &Path, name: &str) -> exr::error::Result<FrameHeader> {

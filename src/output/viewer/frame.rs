@@ -7,7 +7,7 @@
 //! text in a script: `hilight.frame({...header...}, "BASE64")`.
 //!
 //! The payload is the EXR's own samples, bit for bit (the same conversion,
-//! [`crate::output::exr::append_samples`]), so that the page's readout is
+//! `crate::output::exr::append_samples`), so that the page's readout is
 //! the EXR's value: planes of 16-bit words (a half, or a float's low then
 //! high word), the coverage first, then each model's R, G and B, or one
 //! plane for a model whose three are equal everywhere (a grey model under

@@ -307,8 +307,8 @@
     context.textAlign = "center";
     context.fillText(caption, 10 + w / 2, 28);
   }
-  function lightOf(frame) {
-    const light = M.parts[0].lights[frame - 1];
+  function lightOf(frame, part = 0) {
+    const light = M.parts[part].lights[frame - 1];
     return light || [NaN, NaN];
   }
   function labels() {
@@ -317,6 +317,12 @@
     const [azimuth, elevation] = lightOf(state.frame);
     $("azimuth").textContent = azimuth.toFixed(1);
     $("elevation").textContent = elevation.toFixed(1);
+    // Each variant's own light.
+    $("first-variant").textContent = M.parts.length > 1 ? `${M.parts[0].name}: ` : "";
+    $("variant-lights").textContent = M.parts.slice(1).map((part, i) => {
+      const [a, e] = lightOf(state.frame, i + 1);
+      return ` · ${part.name}: ${a.toFixed(1)}°, ${e.toFixed(1)}°`;
+    }).join("");
     $("exposure-value").textContent = state.exposure.toFixed(1);
     $("exposure").value = state.exposure;
     $("curve").value = state.curve;
@@ -532,6 +538,8 @@
     $("movies").append(a, " ");
   }
   $("curves-box").hidden = M.metrics.series.length === 0;
+  // The largest |Δ| shows best where the models part (the edge-lit rim).
+  $("metric").value = "max_abs";
   // ꟻLIP is measured only when the timeline asks for it (output.flip).
   if (M.metrics.series.every((s) => s.flip_mean.every((v) => v === null))) {
     $("metric").querySelector("option[value=flip_mean]").remove();
