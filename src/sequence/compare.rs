@@ -113,7 +113,7 @@ pub(super) fn render_compare(
     let exposure = super::exposure::resolve(scene, &parts)?;
     let tone = ToneMap {
         exposure,
-        curve: scene.output.tonemap,
+        ..scene.output.tone_map()
     };
     let grid = &ComparePlan {
         tone,

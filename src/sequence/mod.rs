@@ -122,7 +122,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         reference: scene.reference_model(),
         tone: ToneMap {
             exposure,
-            curve: scene.output.tonemap,
+            ..scene.output.tone_map()
         },
     };
     let mut ran = run::run_frames(
