@@ -14,7 +14,7 @@
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use exr::prelude::*;
-use hilight::film::Framebuffers;
+use hilight::film::{Framebuffers, ToneMap};
 use hilight::output::{exr as exr_out, png};
 use hilight::plan::SequencePlan;
 use hilight::scene::{ExrPrecision, Scene};
@@ -152,7 +152,7 @@ fn exr(c: &mut Criterion) {
 fn png(c: &mut Criterion) {
     let (scene, _, film) = frame();
     let pool = one_thread();
-    let tone = scene.output.tone_map();
+    let tone = ToneMap::of(&scene.output);
     let model = 3; // torrance-sparrow: the highlight
     let encoder = tone.encoder();
     let rgb = png::model_rgb8(&film, model, &encoder);

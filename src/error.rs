@@ -1,6 +1,7 @@
 //! The crate's error type and the exit codes it maps to.
 
 use crate::brdf::ParameterError;
+use crate::output::chart::DrawError;
 use crate::scene::TimelineError;
 use std::path::PathBuf;
 
@@ -60,6 +61,9 @@ pub enum Error {
     /// `hilight verify` found the sequence incomplete.
     #[error("{0}")]
     Incomplete(String),
+    /// A chart could not be drawn.
+    #[error("{0}")]
+    Draw(#[from] DrawError),
     /// A PNG file could not be written or read.
     #[error("{}: {source}", path.display())]
     Image {

@@ -25,8 +25,8 @@ fn main() -> ExitCode {
         }
     };
     // HILIGHT_SIMD is checked before any command runs: a bad one is bad input.
-    let result = hilight::simd::Level::from_env()
-        .map_err(anyhow::Error::from)
+    let result = hilight::math::simd::Level::from_env()
+        .map_err(|message| anyhow::Error::from(hilight::Error::Input(message)))
         .and_then(|_| run(cli.command));
     match result {
         Ok(()) => ExitCode::SUCCESS,

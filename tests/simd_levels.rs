@@ -6,7 +6,7 @@
 mod common;
 
 use common::{hilight, output_files, path, stderr};
-use hilight::simd::{ENV_VAR, Level};
+use hilight::math::simd::{ENV_VAR, Level};
 use std::path::Path;
 
 /// Packet-kernel work for every model of the paper (D1, D2 and D3, exact

@@ -5,7 +5,8 @@
 mod common;
 
 use common::{path, run, stderr};
-use hilight::film::{Curve, ToneMap};
+use hilight::film::ToneMap;
+use hilight::scene::Curve;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 

@@ -19,18 +19,15 @@ mod blinn_phong;
 mod combine;
 mod distribution;
 mod dot_products;
-mod elementary;
 mod fresnel;
 mod geometrical_attenuation;
 mod lambert;
-mod lanes;
+pub mod lobe;
 mod material;
 mod model;
 mod phong;
-mod real;
 mod shininess;
 mod torrance_sparrow;
-mod vector;
 
 pub use blinn_phong::blinn_phong;
 pub use combine::{Shader, intensity};
@@ -44,17 +41,16 @@ pub use fresnel::{
 };
 pub use geometrical_attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use lambert::lambert;
-pub use lanes::{F32x8, F64x4, M32x8, M64x4};
 pub use material::{Material, PRESETS};
 pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};
 pub use phong::phong;
-pub use real::{Real, Scalar};
 pub use shininess::{
     C3_WITH_HALF_FALLOFF, ParameterError, Shininess, beta_from_c1, beta_from_c2, beta_from_c3,
     c1_from_beta, c2_from_beta, c3_from_beta,
 };
 pub use torrance_sparrow::{facet_fresnel, torrance_sparrow};
-pub use vector::Vector3;
+// The models' signatures are written over these; they live in `math`.
+pub use crate::math::{F32x8, F64x4, M32x8, M64x4, Real, Scalar, Vector3};
 
 /// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)) (the form (8a)): exact when 1 − x rounds
 /// to 1 in f32, which `powf(1.0 - x, p)` is not (its error grows as p·ε).

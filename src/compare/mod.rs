@@ -7,14 +7,13 @@
 //! difference is taken on the linear values.
 
 pub mod grid;
-pub mod text;
 
 use crate::film::{Framebuffers, ToneMap};
+use crate::output::text::{self, Align};
 use crate::scene::{Compare, CompareRows, Difference, Scene};
 use ab_glyph::FontRef;
 use grid::{GAP, GridLayout, Rect};
 use image::{Rgb, RgbImage, imageops};
-use text::Align;
 
 /// Background between the cells.
 const BACKGROUND: [u8; 3] = [24, 24, 24];
@@ -130,7 +129,7 @@ impl ComparePlan {
         Some(ComparePlan {
             cells,
             difference,
-            tone: scene.output.tone_map(),
+            tone: ToneMap::of(&scene.output),
             variants,
             models,
         })

@@ -5,7 +5,7 @@ mod differences;
 mod tonemap;
 
 pub use differences::{ModelDifference, differences};
-pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
+pub use tonemap::{Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use glam::Vec3;
 use std::sync::Mutex;

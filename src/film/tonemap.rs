@@ -8,41 +8,16 @@
 //! linear values; only display images go through a [`ToneMap`].
 
 use super::buckets::Buckets;
+use crate::scene::{Curve, Output};
 use glam::Vec3;
 use std::sync::OnceLock;
 
 /// Linear values up to this one pass through [`Curve::Filmic`] unchanged.
 pub const FILMIC_KNEE: f32 = 0.6;
 
-/// How exposed linear values are brought into [0, 1].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Curve {
-    /// Clip to [0, 1]: exact below 1, every brighter value white.
-    #[default]
-    Clip,
-    /// Identity up to [`FILMIC_KNEE`], then a Reinhard-style shoulder
-    /// k + (1 − k)·t/(1 + t), t = (x − k)/(1 − k): continuous with slope 1 at
-    /// the knee, strictly increasing, below 1 for every finite x.
-    Filmic,
-}
-
+// The timeline names the curve (`scene::Curve`); what it does to a value
+// is the film's.
 impl Curve {
-    /// Every curve, in the order of [`Curve::name`]s in the documentation.
-    pub const ALL: [Curve; 2] = [Curve::Clip, Curve::Filmic];
-
-    /// The timeline's name of the curve (`output.tonemap`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Curve::Clip => "clip",
-            Curve::Filmic => "filmic",
-        }
-    }
-
-    /// The curve called `name`.
-    pub fn from_name(name: &str) -> Option<Curve> {
-        Curve::ALL.into_iter().find(|c| c.name() == name)
-    }
-
     /// One exposed linear value mapped into [0, 1]; NaN and negatives give 0.
     #[inline]
     pub fn apply(self, x: f32) -> f32 {
@@ -76,6 +51,14 @@ pub struct ToneMap {
 }
 
 impl ToneMap {
+    /// The tone map of a timeline's PNG frames and movies.
+    pub fn of(output: &Output) -> ToneMap {
+        ToneMap {
+            exposure: output.exposure,
+            curve: output.tonemap,
+        }
+    }
+
     /// Exposed, brought into [0, 1] by the curve and sRGB-encoded to 8 bits.
     #[inline]
     pub fn apply(&self, linear: Vec3) -> [u8; 3] {

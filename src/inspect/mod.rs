@@ -8,7 +8,6 @@
 
 pub mod eval;
 pub mod lobe;
-pub mod plot;
 pub mod sweep;
 
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};

@@ -8,7 +8,7 @@
 //! incidence, so the zoom is smooth, and the axes' ticks give the values.
 
 use super::lobe::{self, LobeRequest};
-use super::plot;
+use crate::output::lobe_plot;
 use crate::output::movie::{self, FrameSequence};
 use crate::output::{layout::Layout, write_atomically};
 use anyhow::Context;
@@ -43,7 +43,7 @@ pub fn run(
     let lobes = lobe::sample(&spec)?;
     let layout = Layout::new(dir, "lobe", lobes.len() as u32);
     lobes.par_iter().enumerate().try_for_each(|(index, lobe)| {
-        let image = plot::render(std::slice::from_ref(lobe), &request.title)?;
+        let image = lobe_plot::render(std::slice::from_ref(lobe), &request.title)?;
         let path = layout.png("lobe", index as u32 + 1);
         write_atomically(&path, |temporary| {
             image

@@ -5,9 +5,8 @@
 //! differs), the largest |Δ| below (where a highlight differs most, as the
 //! edge-lit rim does).
 
+use super::chart::{COLOURS, DrawError, FONT, SUPERSAMPLING, register_font};
 use super::viewer::{PagePart, Series};
-use crate::inspect::plot::{COLOURS, FONT, SUPERSAMPLING, register_font};
-use anyhow::anyhow;
 use image::RgbImage;
 use image::imageops::{self, FilterType};
 use plotters::prelude::*;
@@ -27,7 +26,7 @@ pub fn render(
     reference: &str,
     part: &PagePart,
     series: &[Series],
-) -> anyhow::Result<RgbImage> {
+) -> Result<RgbImage, DrawError> {
     register_font()?;
     let (width, height) = (px(SIZE.0), px(SIZE.1));
     let mut buffer = vec![255u8; (width * height * 3) as usize];
@@ -38,7 +37,7 @@ pub fn render(
         root.present()?;
     }
     let big = RgbImage::from_raw(width, height, buffer)
-        .ok_or_else(|| anyhow!("the plot buffer is too small"))?;
+        .ok_or_else(|| DrawError("the plot buffer is too small".into()))?;
     Ok(imageops::resize(&big, SIZE.0, SIZE.1, FilterType::Triangle))
 }
 
@@ -48,7 +47,7 @@ fn draw(
     reference: &str,
     part: &PagePart,
     series: &[Series],
-) -> anyhow::Result<()> {
+) -> Result<(), DrawError> {
     let root = root.titled(
         &format!("{name}: how far each model is from {reference}"),
         (FONT, px(22)),
@@ -74,7 +73,7 @@ fn panel(
     curves: &[(&str, &[Option<f64>])],
     what: &str,
     top: bool,
-) -> anyhow::Result<()> {
+) -> Result<(), DrawError> {
     let frames = part.lights.len().max(2) as f64;
     let high = (curves.iter())
         .flat_map(|(_, values)| values.iter().flatten())

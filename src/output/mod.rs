@@ -4,12 +4,15 @@
 //! renamed into place when complete, so an interrupted render never leaves a
 //! truncated file under a final name.
 
+pub mod chart;
 pub mod differences_plot;
 pub mod exr;
 pub mod layout;
+pub mod lobe_plot;
 pub mod metrics;
 pub mod movie;
 pub mod png;
+pub mod text;
 pub mod viewer;
 
 use std::fs;

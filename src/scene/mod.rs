@@ -16,6 +16,7 @@ mod load;
 pub mod raw;
 pub mod resolved;
 mod summary;
+mod tone_curve;
 pub mod track;
 pub mod validate;
 pub mod variants;
@@ -23,6 +24,7 @@ pub mod variants;
 pub use error::TimelineError;
 pub use load::{load, parse, parse_raw};
 pub use summary::{EDGE_LIT_DEG, FRONT_LIT_DEG};
+pub use tone_curve::Curve;
 pub use variants::{Compare, CompareRows, Difference, Variant};
 
 /// The default sequence, built into the binary: `hilight` with no arguments
@@ -30,7 +32,6 @@ pub use variants::{Compare, CompareRows, Difference, Variant};
 pub const DEFAULT_TIMELINE: &str = include_str!("../../sequences/default.json");
 
 use crate::brdf::{Material, ModelSpec};
-use crate::film::{Curve, ToneMap};
 use crate::trace::shapes::Shape;
 use crate::trace::texture::Texture;
 use glam::Vec3;
@@ -251,14 +252,4 @@ pub struct Output {
     pub viewer: bool,
     /// Measure the models' ꟻLIP differences on every frame.
     pub flip: bool,
-}
-
-impl Output {
-    /// The tone map of the PNG frames and movies.
-    pub fn tone_map(&self) -> ToneMap {
-        ToneMap {
-            exposure: self.exposure,
-            curve: self.tonemap,
-        }
-    }
 }

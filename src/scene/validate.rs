@@ -9,11 +9,11 @@ mod lights;
 mod objects;
 mod surfaces;
 
+use super::Curve;
 use super::error::TimelineError;
 use super::raw::{NameOr, RawCamera, RawExposure, RawExr, RawModel, RawOutput, RawTimeline};
 use super::{Camera, ExrPrecision, Output, Projection, Scene, variants};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
-use crate::film::Curve;
 use checker::Checker;
 use glam::Vec3;
 use std::path::PathBuf;

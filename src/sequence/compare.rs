@@ -18,10 +18,11 @@ use super::{
     manifest_path, output_dir, relative, render_frame, resume, run, with_path, write_manifest,
 };
 use crate::brdf::Shader;
+use crate::brdf::lobe;
 use crate::compare::{CellSource, ComparePlan, frame_title, overlay_inset};
 use crate::error::{Error, Result};
 use crate::film::{Framebuffers, ToneMap};
-use crate::inspect::{lobe, plot};
+use crate::output::lobe_plot;
 use crate::output::{self, layout::Layout};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
@@ -113,7 +114,7 @@ pub(super) fn render_compare(
     let exposure = super::exposure::resolve(scene, &parts)?;
     let tone = ToneMap {
         exposure,
-        ..scene.output.tone_map()
+        ..ToneMap::of(&scene.output)
     };
     let grid = &ComparePlan {
         tone,
@@ -341,7 +342,7 @@ fn add_lobe_insets(
     frame: u32,
     images: &mut [Vec<RgbImage>],
 ) -> Result<()> {
-    let exits = lobe::exit_angles(1.0).map_err(|e| Error::Input(e.to_string()))?;
+    let exits = lobe::exit_angles(1.0).map_err(Error::Input)?;
     for (row, cells) in grid.cells.iter().zip(images.iter_mut()) {
         let (Some(first), Some(image)) = (row.first(), cells.first_mut()) else {
             continue;
@@ -370,8 +371,7 @@ fn add_lobe_insets(
             .zip(plan.shaders[0].iter().copied())
             .collect();
         let lobe = lobe::sample_lobe(&shaders, incidence, &exits);
-        let inset =
-            plot::render(&[lobe], &track.part.name).map_err(|e| Error::Input(format!("{e:#}")))?;
+        let inset = lobe_plot::render(&[lobe], &track.part.name)?;
         overlay_inset(image, &inset);
     }
     Ok(())

@@ -151,7 +151,7 @@ pub fn manifest(scene: &Scene, plan: &SequencePlan, records: &[FrameRecord], wal
         "timings": {
             "wall_s": wall_s,
             "threads": rayon::current_num_threads(),
-            "simd": crate::simd::Level::current().name(),
+            "simd": crate::math::simd::Level::current().name(),
         },
     })
 }

@@ -122,7 +122,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         reference: scene.reference_model(),
         tone: ToneMap {
             exposure,
-            ..scene.output.tone_map()
+            ..ToneMap::of(&scene.output)
         },
     };
     let mut ran = run::run_frames(

@@ -11,9 +11,9 @@ use crate::brdf::{
     F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Scalar, Shader, SpecularLobe, Vector3, lambert,
 };
 use crate::film::Framebuffers;
+use crate::math::simd::Level;
 use crate::plan::{FrameLight, FramePlan, Kernel, SequencePlan};
 use crate::scene::Scene;
-use crate::simd::Level;
 use glam::Vec3;
 use rayon::prelude::*;
 

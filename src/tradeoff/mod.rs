@@ -19,6 +19,7 @@ pub use table::{csv, markdown};
 
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
+use crate::film::ToneMap;
 use crate::output::png::model_rgb8;
 use crate::plan::{Kernel, SequencePlan};
 use crate::scene::Scene;
@@ -204,7 +205,7 @@ fn render(
         .collect();
     times.sort_by(f64::total_cmp);
     Ok(Rendered {
-        image: model_rgb8(&film, 0, &scene.output.tone_map().encoder()),
+        image: model_rgb8(&film, 0, &ToneMap::of(&scene.output).encoder()),
         kernel,
         ms: times[times.len() / 2],
     })
@@ -231,7 +232,7 @@ pub fn write(tradeoff: &Tradeoff, dir: &Path) -> Result<()> {
             .map_err(|source| Error::Io { path, source })?;
     }
     let path = dir.join("tradeoff.png");
-    let image = plot::render(tradeoff).map_err(|e| Error::Input(format!("plot: {e:#}")))?;
+    let image = plot::render(tradeoff)?;
     crate::output::write_atomically(&path, |temporary| {
         image.save_with_format(temporary, image::ImageFormat::Png)
     })

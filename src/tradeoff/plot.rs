@@ -3,8 +3,7 @@
 //! and drawn in colour.
 
 use super::Tradeoff;
-use crate::inspect::plot::{FONT, SUPERSAMPLING, register_font};
-use anyhow::anyhow;
+use crate::output::chart::{DrawError, FONT, SUPERSAMPLING, register_font};
 use image::RgbImage;
 use image::imageops::{self, FilterType};
 use plotters::prelude::*;
@@ -22,7 +21,7 @@ const fn px(pixels: u32) -> u32 {
 
 /// The plot of `tradeoff`, drawn at [`SUPERSAMPLING`] times [`SIZE`] and
 /// filtered down (plotters' bitmap lines are not anti-aliased).
-pub fn render(tradeoff: &Tradeoff) -> anyhow::Result<RgbImage> {
+pub fn render(tradeoff: &Tradeoff) -> Result<RgbImage, DrawError> {
     register_font()?;
     let (width, height) = (px(SIZE.0), px(SIZE.1));
     let mut buffer = vec![255u8; (width * height * 3) as usize];
@@ -33,7 +32,7 @@ pub fn render(tradeoff: &Tradeoff) -> anyhow::Result<RgbImage> {
         root.present()?;
     }
     let big = RgbImage::from_raw(width, height, buffer)
-        .ok_or_else(|| anyhow!("the plot buffer is too small"))?;
+        .ok_or_else(|| DrawError("the plot buffer is too small".into()))?;
     Ok(imageops::resize(&big, SIZE.0, SIZE.1, FilterType::Triangle))
 }
 
@@ -52,7 +51,7 @@ fn ranges(points: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
 fn draw(
     root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     tradeoff: &Tradeoff,
-) -> anyhow::Result<()> {
+) -> Result<(), DrawError> {
     let points: Vec<(f64, f64)> = tradeoff.rows.iter().map(|r| (r.ms, r.error.flip)).collect();
     let ((x0, x1), (y0, y1)) = ranges(&points);
     let title = format!(

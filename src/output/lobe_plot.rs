@@ -8,35 +8,18 @@
 //! and the mirror direction (dashed). The samples at exactly θe = ±90°,
 //! where the models define s = 0, are in the CSV but not drawn.
 
-use super::lobe::Lobe;
-use anyhow::{Context, anyhow};
+use super::chart::{COLOURS, DrawError, FONT, SUPERSAMPLING, register_font};
+use crate::brdf::lobe::Lobe;
+use image::RgbImage;
 use image::imageops::{self, FilterType};
-use image::{ImageFormat, RgbImage};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf32;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::path::Path;
-use std::sync::OnceLock;
 
 /// The size of one panel in pixels.
 pub const PANEL_SIZE: (u32, u32) = (900, 500);
 
-/// The panels are drawn this many times larger and filtered down.
-pub const SUPERSAMPLING: u32 = 2;
-
-pub(crate) const FONT: &str = "sans-serif";
-use crate::compare::text::FONT_BYTES;
-/// The curves' colours, in order (also the differences plot's).
-pub(crate) const COLOURS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-];
 const REFERENCE: RGBColor = RGBColor(90, 90, 90);
 const LIGHT: RGBColor = RGBColor(200, 150, 0);
 
@@ -44,23 +27,14 @@ type Chart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf32, RangedCoordf32>>;
 type Area<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
 
-/// Register the embedded DejaVu Sans as plotters' `sans-serif` (once).
-pub(crate) fn register_font() -> anyhow::Result<()> {
-    static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED.get_or_init(|| {
-        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
-    });
-    ok.then_some(())
-        .ok_or_else(|| anyhow!("the embedded font DejaVuSans.ttf cannot be read"))
-}
-
 /// Draw `lobes` side by side into an image of [`PANEL_SIZE`] per lobe,
 /// titled with `material` and each lobe's incidence. The panels are drawn
 /// at [`SUPERSAMPLING`] times the size and filtered down, which smooths the
 /// curves and the text (plotters' bitmap lines are not anti-aliased).
-pub fn render(lobes: &[Lobe], material: &str) -> anyhow::Result<RgbImage> {
+pub fn render(lobes: &[Lobe], material: &str) -> Result<RgbImage, DrawError> {
     register_font()?;
-    let panels = u32::try_from(lobes.len().max(1)).context("too many panels")?;
+    let panels =
+        u32::try_from(lobes.len().max(1)).map_err(|_| DrawError("too many panels".into()))?;
     let (width, height) = (PANEL_SIZE.0 * panels, PANEL_SIZE.1);
     let (big_width, big_height) = (width * SUPERSAMPLING, height * SUPERSAMPLING);
     let mut buffer = vec![255u8; (big_width * big_height * 3) as usize];
@@ -75,15 +49,8 @@ pub fn render(lobes: &[Lobe], material: &str) -> anyhow::Result<RgbImage> {
         root.present()?;
     }
     let big = RgbImage::from_raw(big_width, big_height, buffer)
-        .ok_or_else(|| anyhow!("the plot buffer is too small"))?;
+        .ok_or_else(|| DrawError("the plot buffer is too small".into()))?;
     Ok(imageops::resize(&big, width, height, FilterType::Triangle))
-}
-
-/// [`render`] and save the image as PNG at `path`.
-pub fn write_png(path: &Path, lobes: &[Lobe], material: &str) -> anyhow::Result<()> {
-    render(lobes, material)?
-        .save_with_format(path, ImageFormat::Png)
-        .with_context(|| format!("cannot write the PNG to {}", path.display()))
 }
 
 /// A size in final-image pixels, in the supersampled drawing's pixels.
@@ -144,7 +111,7 @@ struct Frame {
     units_per_pixel: f32,
 }
 
-fn draw_panel(area: &Area<'_>, lobe: &Lobe, material: &str) -> anyhow::Result<()> {
+fn draw_panel(area: &Area<'_>, lobe: &Lobe, material: &str) -> Result<(), DrawError> {
     let title = format!("{material}; light at {}° incidence", lobe.incidence_deg);
     // ab_glyph draws glyphs above the box plotters lays out: leave room on top.
     let area = area
@@ -177,7 +144,7 @@ fn draw_panel(area: &Area<'_>, lobe: &Lobe, material: &str) -> anyhow::Result<()
     Ok(())
 }
 
-fn draw_axes(chart: &mut Chart<'_, '_>, frame: &Frame) -> anyhow::Result<()> {
+fn draw_axes(chart: &mut Chart<'_, '_>, frame: &Frame) -> Result<(), DrawError> {
     let x_span = 2.0 * frame.half_width;
     let y_span = frame.top - frame.bottom;
     let x_label = move |v: &f32| tick_label(*v, x_span);
@@ -203,7 +170,7 @@ fn draw_curves<'a>(
     chart: &mut Chart<'a, 'a>,
     lobe: &Lobe,
     curves: &[Vec<(f32, f32)>],
-) -> anyhow::Result<()> {
+) -> Result<(), DrawError> {
     for (i, (curve, points)) in lobe.curves.iter().zip(curves).enumerate() {
         let style = COLOURS[i % COLOURS.len()].stroke_width(px(3));
         chart
@@ -224,7 +191,7 @@ fn draw_curves<'a>(
 }
 
 /// The surface line, with hatching below it.
-fn draw_surface(chart: &mut Chart<'_, '_>, frame: &Frame) -> anyhow::Result<()> {
+fn draw_surface(chart: &mut Chart<'_, '_>, frame: &Frame) -> Result<(), DrawError> {
     let (half_width, bottom) = (frame.half_width, frame.bottom);
     let spacing = px(16) as f32 * frame.units_per_pixel;
     let hatch = REFERENCE.stroke_width(px(1));
@@ -243,7 +210,7 @@ fn draw_references(
     chart: &mut Chart<'_, '_>,
     incidence_deg: f32,
     frame: &Frame,
-) -> anyhow::Result<()> {
+) -> Result<(), DrawError> {
     draw_surface(chart, frame)?;
     let (half_width, top, unit) = (frame.half_width, frame.top, frame.units_per_pixel);
     let (sin, cos) = incidence_deg.to_radians().sin_cos();
@@ -282,7 +249,11 @@ fn draw_references(
 }
 
 /// The incoming ray: from `tail` to the origin, with an arrowhead at the origin.
-fn draw_light_arrow(chart: &mut Chart<'_, '_>, tail: (f32, f32), unit: f32) -> anyhow::Result<()> {
+fn draw_light_arrow(
+    chart: &mut Chart<'_, '_>,
+    tail: (f32, f32),
+    unit: f32,
+) -> Result<(), DrawError> {
     let (head, half) = (px(20) as f32 * unit, px(7) as f32 * unit);
     // The unit vector of travel, from the light towards the origin.
     let length = tail.0.hypot(tail.1).max(f32::MIN_POSITIVE);

@@ -4,7 +4,7 @@
 //! The build itself targets the architecture's baseline (SSE2 on x86-64,
 //! NEON on aarch64). [`Level::run`] compiles a closure a second and third
 //! time for AVX2 and AVX-512 (the `pulp` crate does the dispatch), and the
-//! packets ([`crate::brdf::F32x8`]) are plain arrays that the compiler
+//! packets ([`super::F32x8`]) are plain arrays that the compiler
 //! vectorizes at the width the level allows. Every level computes the same
 //! IEEE 754 operations in the same order, so a frame has the same bytes at
 //! every level (`tests/simd_levels.rs` renders at each and compares).
@@ -14,7 +14,6 @@
 //! where the CPU has it ([`Level::preferred`]). The manifest records the
 //! level a render used.
 
-use crate::Error;
 use std::sync::OnceLock;
 
 /// The environment variable that forces a level.
@@ -89,8 +88,9 @@ impl Level {
     }
 
     /// The level `HILIGHT_SIMD` names, or [`Level::preferred`] when it is unset; an
-    /// unknown name, or a level this CPU lacks, is bad input.
-    pub fn from_env() -> crate::Result<Level> {
+    /// unknown name, or a level this CPU lacks, is bad input (the message
+    /// says which).
+    pub fn from_env() -> Result<Level, String> {
         let Some(name) = std::env::var_os(ENV_VAR) else {
             return Ok(Level::preferred());
         };
@@ -104,20 +104,20 @@ impl Level {
         let level = (name.to_str())
             .and_then(|name| Level::ALL.iter().copied().find(|l| l.name() == name))
             .ok_or_else(|| {
-                Error::Input(format!(
+                format!(
                     "{ENV_VAR}={}: not a SIMD level (one of: {})",
                     name.to_string_lossy(),
                     known()
-                ))
+                )
             })?;
         if !level.is_available() {
-            return Err(Error::Input(format!(
+            return Err(format!(
                 "{ENV_VAR}={}: this CPU lacks it (it has: {})",
                 level.name(),
                 (Level::available().iter().map(|l| l.name()))
                     .collect::<Vec<_>>()
                     .join(", ")
-            )));
+            ));
         }
         Ok(level)
     }
@@ -133,7 +133,7 @@ impl Level {
     /// `f.call()` compiled for this level. Only what is inlined into the
     /// level's clone is compiled for it: `f`'s `call` must be
     /// `#[inline(always)]` (which a closure's cannot be), and so must what
-    /// it calls, down to the lanes ([`crate::brdf::F32x8`]).
+    /// it calls, down to the lanes ([`super::F32x8`]).
     #[inline(always)]
     pub fn run<F: pulp::NullaryFnOnce>(self, f: F) -> F::Output {
         match self {

@@ -1,0 +1,16 @@
+//! The numbers everything else is written over, a leaf of the crate: the
+//! [`Real`] trait the reflection models are generic over (`f32`, `f64` and
+//! the SIMD packets [`F32x8`], [`F64x4`]), 3-vectors of it, the elementary
+//! functions the packets share bit for bit with the scalars, the SIMD level
+//! chosen at run time ([`simd`]), and the polynomial root finder.
+
+mod elementary;
+mod lanes;
+mod real;
+pub(crate) mod roots;
+pub mod simd;
+mod vector;
+
+pub use lanes::{F32x8, F64x4, M32x8, M64x4};
+pub use real::{Real, Scalar};
+pub use vector::Vector3;
