@@ -1,8 +1,11 @@
-//! The crate's error type and the exit codes it maps to.
+//! The crate's error type and the exit codes it maps to, the only place
+//! they are decided: bad input 2, an incomplete sequence 3, a signal
+//! 128 + its number, anything else 1.
 
 use crate::brdf::ParameterError;
 use crate::output::chart::DrawError;
 use crate::scene::TimelineError;
+use std::fmt;
 use std::path::PathBuf;
 
 /// Anything that stops a command.
@@ -47,13 +50,13 @@ pub enum Error {
     )]
     Interrupted {
         /// The signal that stopped it.
-        signal: crate::sequence::interrupt::Stop,
+        signal: Stop,
         /// The output directory.
         dir: PathBuf,
         /// Frames written before the stop.
         done: usize,
         /// The frames not started.
-        left: crate::sequence::frames::FrameRanges,
+        left: String,
     },
     /// Another render holds the output directory's lock.
     #[error("{0}")]
@@ -97,6 +100,51 @@ impl From<std::io::Error> for Error {
             path: PathBuf::new(),
             source,
         }
+    }
+}
+
+/// The signal that asked the render to stop.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Stop {
+    /// SIGINT: Ctrl-C (on Windows also Ctrl-Break).
+    #[default]
+    Interrupt,
+    /// SIGTERM: `kill`, or a batch system cancelling, preempting or timing
+    /// out the job.
+    Terminate,
+}
+
+impl Stop {
+    /// The signal's number on POSIX systems.
+    pub fn signal(self) -> i32 {
+        match self {
+            Stop::Interrupt => 2,
+            Stop::Terminate => 15,
+        }
+    }
+
+    /// The exit code of a command it stopped: 128 + the signal's number.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Stop::Interrupt => 130,
+            Stop::Terminate => 143,
+        }
+    }
+
+    /// The stop a signal's number asks for, if it is one of them.
+    pub fn from_signal(signal: i32) -> Option<Stop> {
+        [Stop::Interrupt, Stop::Terminate]
+            .into_iter()
+            .find(|stop| stop.signal() == signal)
+    }
+}
+
+impl fmt::Display for Stop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Stop::Interrupt => "SIGINT",
+            Stop::Terminate => "SIGTERM",
+        })
     }
 }
 

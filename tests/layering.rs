@@ -247,7 +247,6 @@ fn violations() -> Vec<String> {
 /// fails the test too, so that it is deleted.
 const NOT_YET: &[&str] = &[
     "cli.rs: module `cli` has no layer",
-    "src/error: `error` imports `sequence`",
     "src/plan: `plan` imports `trace`",
     "src/scene: `scene` imports `trace`",
     "src/scene/resolved: `scene` imports `trace`",

@@ -24,7 +24,7 @@ pub const MIN_STEP_DEG: f64 = 0.001;
 /// One model's values over the exit angles of a [`Lobe`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
-    /// The model's label ([`ModelSpec::label`]).
+    /// The model's label ([`super::ModelSpec::label`]).
     pub label: String,
     /// pd·max(0, N·L) + ps·s at each exit angle.
     pub values: Vec<f32>,

@@ -4,7 +4,7 @@
 //! Every operation is the same IEEE 754 operation lane by lane, written as a
 //! loop over the array. The compiler turns those loops into the widest
 //! vector instructions the function it is inlined into may use: SSE2 in a
-//! portable x86-64 build, AVX2 or AVX-512 inside [`crate::simd::Level::run`]
+//! portable x86-64 build, AVX2 or AVX-512 inside [`crate::math::simd::Level::run`]
 //! (the packet kernel's rows), NEON on aarch64. Only the instruction width
 //! changes with the level, never a result: there is no fused multiply-add
 //! (Rust never contracts `a * b + c`), and `exp`, `ln` and `atan2` are this

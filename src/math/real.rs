@@ -71,7 +71,7 @@ pub trait Real:
     /// [`Real::select`] of the two branches, running only the branches some
     /// lane takes (for one point: an `if`). Each branch is called from one
     /// place, so that the compiler inlines it (into a SIMD level's clone of
-    /// the packet kernel: see [`crate::simd::Level::run`]).
+    /// the packet kernel: see [`crate::math::simd::Level::run`]).
     #[inline(always)]
     fn when(
         mask: Self::Mask,

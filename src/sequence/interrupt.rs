@@ -9,52 +9,8 @@
 //! 130 for SIGINT, 143 for SIGTERM (what a batch system that sent SIGTERM
 //! expects to see, and can tell apart from a user's Ctrl-C).
 
-use std::fmt;
+use crate::error::Stop;
 use std::sync::atomic::{AtomicI32, Ordering};
-
-/// The signal that asked the render to stop.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Stop {
-    /// SIGINT: Ctrl-C (on Windows also Ctrl-Break).
-    #[default]
-    Interrupt,
-    /// SIGTERM: `kill`, or a batch system cancelling, preempting or timing
-    /// out the job.
-    Terminate,
-}
-
-impl Stop {
-    /// The signal's number on POSIX systems.
-    pub fn signal(self) -> i32 {
-        match self {
-            Stop::Interrupt => 2,
-            Stop::Terminate => 15,
-        }
-    }
-
-    /// The exit code of a command it stopped: 128 + the signal's number.
-    pub fn exit_code(self) -> u8 {
-        match self {
-            Stop::Interrupt => 130,
-            Stop::Terminate => 143,
-        }
-    }
-
-    fn from_signal(signal: i32) -> Option<Stop> {
-        [Stop::Interrupt, Stop::Terminate]
-            .into_iter()
-            .find(|stop| stop.signal() == signal)
-    }
-}
-
-impl fmt::Display for Stop {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Stop::Interrupt => "SIGINT",
-            Stop::Terminate => "SIGTERM",
-        })
-    }
-}
 
 /// The first signal received (its number), 0 before any.
 static RECEIVED: AtomicI32 = AtomicI32::new(0);

@@ -147,7 +147,7 @@ pub fn manifest(scene: &Scene, plan: &SequencePlan, records: &[FrameRecord], wal
         "shadow_rays": plan.casts_shadows,
         "frames": frames,
         // How it ran: the frames' bytes depend on neither the threads nor the
-        // SIMD level (crate::simd), their times do; a merge keeps each shard's.
+        // SIMD level (crate::math::simd), their times do; a merge keeps each shard's.
         "timings": {
             "wall_s": wall_s,
             "threads": rayon::current_num_threads(),

@@ -87,7 +87,7 @@ impl<T> Ran<T> {
             signal: interrupt::requested().unwrap_or_default(),
             dir: dir.to_path_buf(),
             done: self.done.len(),
-            left: FrameRanges::covering(&self.not_started),
+            left: FrameRanges::covering(&self.not_started).to_string(),
         })
     }
 }

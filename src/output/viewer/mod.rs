@@ -37,7 +37,7 @@ pub struct Page {
     pub exposure: f32,
     /// The starting tone curve (`clip` or `filmic`).
     pub curve: String,
-    /// Where [`crate::film::Curve::Filmic`] leaves the identity.
+    /// Where [`crate::scene::Curve::Filmic`] leaves the identity.
     pub filmic_knee: f32,
     /// The starting A and B of the comparison (cell indices), if the
     /// timeline names a difference.

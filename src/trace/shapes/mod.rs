@@ -1,5 +1,5 @@
 //! Ray/shape intersection for the primitives scenes are built from: spheres
-//! ([`sphere`]), planes ([`plane`]) and tori ([`torus`]), and (delegated to
+//! (`sphere.rs`), planes (`plane.rs`) and tori (`torus.rs`), and (delegated to
 //! their own modules) triangle meshes and Bézier patch sets.
 //!
 //! Every routine works in f64 and rounds to f32 only when it builds the

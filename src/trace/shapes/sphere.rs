@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 /// Written over [`Real`] so that the packet kernel solves four rays at once
 /// (`f64x4`) with the same arithmetic as one ray (`f64`): the roots, and a
 /// mask of the rays that meet the sphere at all. Inlined into the packet
-/// kernel's SIMD clones (see `crate::simd`).
+/// kernel's SIMD clones (see `crate::math::simd`).
 #[inline(always)]
 pub fn sphere_roots<R: Real>(
     center: Vector3<R>,
