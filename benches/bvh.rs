@@ -4,10 +4,10 @@
 //! docs/objects.md.
 
 use glam::{Vec2, Vec3};
+use hilight::math::transform::Transform;
 use hilight::trace::bezier::{PatchSurface, TEAPOT_BPT, parse_bpt};
 use hilight::trace::mesh::Mesh;
 use hilight::trace::ray::{Hit, Ray};
-use hilight::trace::transform::Transform;
 use std::f32::consts::TAU;
 use std::time::Instant;
 

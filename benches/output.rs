@@ -18,6 +18,7 @@ use hilight::film::{Framebuffers, ToneMap};
 use hilight::output::{exr as exr_out, png};
 use hilight::plan::SequencePlan;
 use hilight::scene::{ExrPrecision, Scene};
+use hilight::trace::build::build;
 use hilight::trace::render::Renderer;
 use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
@@ -70,7 +71,7 @@ fn frame() -> (Scene, Vec<String>, Framebuffers) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("sequences/bench-orbit.json");
     let scene = hilight::scene::load(&path).expect("the bench orbit loads");
     let plan = SequencePlan::new(&scene).expect("the bench orbit plans");
-    let renderer = Renderer::new(&scene, plan);
+    let renderer = Renderer::new(&scene, &build(&scene).unwrap(), plan);
     let film = renderer.render(&renderer.plan().frame(&scene, 7));
     let labels = renderer.plan().labels.clone();
     (scene, labels, film)

@@ -19,6 +19,7 @@ use hilight::brdf::{
     Vector3, lambert,
 };
 use hilight::plan::{Kernel, SequencePlan};
+use hilight::trace::build::build;
 use hilight::trace::ray::Ray;
 use hilight::trace::render::Renderer;
 use hilight::trace::shapes::{Shape, sphere_candidate};
@@ -223,7 +224,7 @@ fn frame(c: &mut Criterion) {
     let mut group = short(c, "frame 256² bench-orbit");
     group.throughput(Throughput::Elements(256 * 256));
     for (name, plan) in [("specialised", specialised), ("general", general)] {
-        let renderer = Renderer::new(&scene, plan);
+        let renderer = Renderer::new(&scene, &build(&scene).unwrap(), plan);
         // Frame 7: the light at 45° azimuth, a typical highlight.
         let frame = renderer.plan().frame(&scene, 7);
         group.bench_function(name, |b| b.iter(|| renderer.render(black_box(&frame))));

@@ -12,6 +12,7 @@ use crate::error::{Error, Result};
 use crate::film::Pool;
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
+use crate::trace::build::build;
 use crate::trace::render::Renderer;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -55,7 +56,7 @@ pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreS
         context: scene.name.clone(),
         source,
     })?;
-    let renderer = Renderer::new(scene, plan);
+    let renderer = Renderer::new(scene, &build(scene)?, plan);
     let mut runs_s = Vec::with_capacity(runs);
     let pool = Pool::default();
     let mut hits = 0.0;

@@ -5,6 +5,7 @@
 use crate::brdf::ParameterError;
 use crate::output::chart::DrawError;
 use crate::scene::TimelineError;
+use crate::trace::build::BuildError;
 use std::fmt;
 use std::path::PathBuf;
 
@@ -15,6 +16,10 @@ pub enum Error {
     /// The timeline could not be read or is invalid.
     #[error("{0}")]
     Timeline(#[from] TimelineError),
+    /// A file the timeline names (OBJ, BPT, texture image) could not be
+    /// read or used.
+    #[error("{0}")]
+    Geometry(#[from] BuildError),
     /// A model parameter is out of range or cannot be converted.
     #[error("{context}: {source}")]
     Parameter {
@@ -84,7 +89,9 @@ impl Error {
     /// for SIGINT, 143 for SIGTERM), 1 for anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Timeline(_) | Error::Parameter { .. } | Error::Input(_) => 2,
+            Error::Timeline(_) | Error::Geometry(_) | Error::Parameter { .. } | Error::Input(_) => {
+                2
+            }
             Error::Incomplete(_) => 3,
             Error::Interrupted { signal, .. } => signal.exit_code(),
             _ => 1,

@@ -175,8 +175,19 @@ fn print_watch(dir: &Path, written: &[PathBuf]) {
 
 fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
     let scene = load(Some(&args.timeline))?;
-    hilight::plan::SequencePlan::new(&scene)?;
+    // The scene and each variant's are planned and built (their OBJ, BPT
+    // and image files read) as a render would, so that what `check`
+    // accepts, `render` can start.
+    let mut triangles = 0;
+    for scene in std::iter::once(&scene).chain(scene.variants.iter().map(|v| &v.scene)) {
+        hilight::plan::SequencePlan::new(scene)?;
+        let geometry = hilight::trace::build::build(scene).map_err(hilight::Error::from)?;
+        triangles = triangles.max(geometry.triangle_count());
+    }
     println!("{}", scene.summary().trim_end());
+    if triangles > 0 {
+        println!("geometry: {triangles} triangles after tessellation");
+    }
     Ok(())
 }
 

@@ -3,8 +3,7 @@
 //! the lights with the quantities that are constant over the frame hoisted.
 
 use crate::brdf::{Geometry, HalfVector, ModelSpec, ParameterError, Shader};
-use crate::scene::{Basis, LightKind, Projection, Scene};
-use crate::trace::shapes::Shape;
+use crate::scene::{Basis, LightKind, Projection, Scene, Shape};
 use glam::Vec3;
 
 /// What the whole sequence shares: built once, read by every frame.

@@ -3,6 +3,7 @@
 
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene;
+use hilight::trace::build::build;
 use hilight::trace::render::Renderer;
 
 #[test]
@@ -16,8 +17,12 @@ fn specialised_kernels_match_the_general_one_on_every_sequence() {
             continue;
         }
         specialised += 1;
-        let fast = Renderer::new(&scene, plan);
-        let general = Renderer::new(&scene, SequencePlan::general(&scene).unwrap());
+        let fast = Renderer::new(&scene, &build(&scene).unwrap(), plan);
+        let general = Renderer::new(
+            &scene,
+            &build(&scene).unwrap(),
+            SequencePlan::general(&scene).unwrap(),
+        );
         for frame in [1, scene.frames.div_ceil(2), scene.frames] {
             let a = fast.render(&fast.plan().frame(&scene, frame));
             let b = general.render(&general.plan().frame(&scene, frame));
@@ -75,8 +80,12 @@ fn packets_match_the_general_kernel_at_the_edges() {
         let scene = scene::parse(&json, "edges.json").unwrap_or_else(|e| panic!("{e}"));
         let plan = SequencePlan::new(&scene).unwrap();
         assert_ne!(plan.kernel, Kernel::General, "{material}");
-        let fast = Renderer::new(&scene, plan);
-        let general = Renderer::new(&scene, SequencePlan::general(&scene).unwrap());
+        let fast = Renderer::new(&scene, &build(&scene).unwrap(), plan);
+        let general = Renderer::new(
+            &scene,
+            &build(&scene).unwrap(),
+            SequencePlan::general(&scene).unwrap(),
+        );
         for frame in 1..=2 {
             let a = fast.render(&fast.plan().frame(&scene, frame));
             let b = general.render(&general.plan().frame(&scene, frame));

@@ -247,12 +247,6 @@ fn violations() -> Vec<String> {
 /// fails the test too, so that it is deleted.
 const NOT_YET: &[&str] = &[
     "cli.rs: module `cli` has no layer",
-    "src/plan: `plan` imports `trace`",
-    "src/scene: `scene` imports `trace`",
-    "src/scene/resolved: `scene` imports `trace`",
-    "src/scene/summary: `scene` imports `trace`",
-    "src/scene/validate/objects: `scene` imports `trace`",
-    "src/scene/validate/surfaces: `scene` imports `trace`",
     "src/trace/render: `trace` imports `film`",
 ];
 

@@ -4,6 +4,7 @@
 
 use hilight::plan::SequencePlan;
 use hilight::scene::{self, Scene};
+use hilight::trace::build::build;
 use hilight::trace::render::Renderer;
 use std::io::Write;
 
@@ -23,7 +24,7 @@ const TEAPOT: &str = r#"{"type": "bezier", "builtin": "teapot",
 
 fn render(scene: &Scene) -> (Vec<f32>, Vec<glam::Vec3>) {
     let plan = SequencePlan::new(scene).unwrap();
-    let renderer = Renderer::new(scene, plan);
+    let renderer = Renderer::new(scene, &build(scene).unwrap(), plan);
     let frame = renderer.plan().frame(scene, 1);
     let film = renderer.render(&frame);
     (film.alpha, film.color)
@@ -180,9 +181,12 @@ fn bad_object_keys_name_their_path() {
         ),
     ];
     for (object, path, message) in cases {
-        let error = scene::parse(&timeline(object, 8), "bad.json")
-            .unwrap_err()
-            .to_string();
+        // Keys are checked when the timeline is read; the files it names
+        // when the geometry is built, before anything renders.
+        let error = match scene::parse(&timeline(object, 8), "bad.json") {
+            Err(error) => error.to_string(),
+            Ok(scene) => build(&scene).unwrap_err().to_string(),
+        };
         assert!(
             error.contains(path) && error.contains(message),
             "{object}\n→ {error}"
@@ -205,7 +209,8 @@ fn an_image_file_drives_the_shininess() {
         png.display()
     );
     let scene = scene::parse(&timeline(&sphere, 48), "image.json").unwrap();
-    let texture = scene.objects[0].roughness_texture.as_ref().unwrap();
+    let geometry = build(&scene).unwrap();
+    let texture = geometry.texture(0).unwrap();
     let centres = [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)];
     let texels: Vec<f32> = centres
         .iter()
@@ -222,10 +227,50 @@ fn an_image_file_drives_the_shininess() {
     assert!((between - 0.5).abs() < 1e-6, "{between}");
     let (_, color) = render(&scene);
     assert!(color.iter().all(|c| c.is_finite()));
-    // A file that is not there is an error naming it.
+    // A file that is not there is an error naming it and its key, when the
+    // geometry is built.
     let missing = sphere.replace("checker.png", "missing.png");
-    let error = scene::parse(&timeline(&missing, 48), "image.json")
-        .unwrap_err()
-        .to_string();
-    assert!(error.contains("missing.png"), "{error}");
+    let scene = scene::parse(&timeline(&missing, 48), "image.json").unwrap();
+    let error = build(&scene).unwrap_err().to_string();
+    assert!(
+        error.contains("missing.png")
+            && error.contains("objects[0].material.roughness_texture.file"),
+        "{error}"
+    );
+}
+
+/// `verify` reads the timeline the manifest holds and never the files it
+/// names, so it works from any working directory; it used to fail with exit
+/// 2 ("cannot read tri.obj") away from the directory the mesh was found in.
+#[test]
+fn verify_of_a_mesh_render_works_from_another_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut obj = std::fs::File::create(dir.path().join("tri.obj")).unwrap();
+    writeln!(obj, "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3").unwrap();
+    let mesh = r#"{"type": "mesh", "file": "tri.obj", "material": "mgo"}"#;
+    std::fs::write(dir.path().join("mesh.json"), timeline(mesh, 16)).unwrap();
+    let hilight = env!("CARGO_BIN_EXE_hilight");
+    let render = std::process::Command::new(hilight)
+        .args(["render", "mesh.json", "--out"])
+        .arg(dir.path().join("out"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        render.status.success(),
+        "{}",
+        String::from_utf8_lossy(&render.stderr)
+    );
+    let elsewhere = tempfile::tempdir().unwrap();
+    let verify = std::process::Command::new(hilight)
+        .arg("verify")
+        .arg(dir.path().join("out"))
+        .current_dir(elsewhere.path())
+        .output()
+        .unwrap();
+    assert!(
+        verify.status.success(),
+        "{}",
+        String::from_utf8_lossy(&verify.stderr)
+    );
 }

@@ -4,12 +4,12 @@
 
 use glam::Vec3;
 use hilight::brdf::{Distribution, FresnelKind, Material, ModelKind, ModelSpec, Shininess};
+use hilight::scene::Shape;
 use hilight::scene::track::{angles_to_vector, smoothstep};
 use hilight::scene::{
     Basis, Camera, DirectionKey, DirectionTrack, ExrPrecision, Interpolation, LightKind,
     Projection, Scene, TimelineError, load, parse,
 };
-use hilight::trace::shapes::Shape;
 use std::f32::consts::{FRAC_PI_2, PI};
 use std::path::{Path, PathBuf};
 

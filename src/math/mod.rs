@@ -2,13 +2,15 @@
 //! [`Real`] trait the reflection models are generic over (`f32`, `f64` and
 //! the SIMD packets [`F32x8`], [`F64x4`]), 3-vectors of it, the elementary
 //! functions the packets share bit for bit with the scalars, the SIMD level
-//! chosen at run time ([`simd`]), and the polynomial root finder.
+//! chosen at run time ([`simd`]), the polynomial root finder, and the
+//! affine transforms of objects ([`transform`]).
 
 mod elementary;
 mod lanes;
 mod real;
 pub(crate) mod roots;
 pub mod simd;
+pub mod transform;
 mod vector;
 
 pub use lanes::{F32x8, F64x4, M32x8, M64x4};

@@ -15,7 +15,9 @@ mod error;
 mod load;
 pub mod raw;
 pub mod resolved;
+mod shape;
 mod summary;
+mod texture;
 mod tone_curve;
 pub mod track;
 pub mod validate;
@@ -23,7 +25,9 @@ pub mod variants;
 
 pub use error::TimelineError;
 pub use load::{load, parse, parse_raw};
+pub use shape::{PatchSource, Shape};
 pub use summary::{EDGE_LIT_DEG, FRONT_LIT_DEG};
+pub use texture::{Pattern, Texture};
 pub use tone_curve::Curve;
 pub use variants::{Compare, CompareRows, Difference, Variant};
 
@@ -32,8 +36,6 @@ pub use variants::{Compare, CompareRows, Difference, Variant};
 pub const DEFAULT_TIMELINE: &str = include_str!("../../sequences/default.json");
 
 use crate::brdf::{Material, ModelSpec};
-use crate::trace::shapes::Shape;
-use crate::trace::texture::Texture;
 use glam::Vec3;
 use std::path::PathBuf;
 

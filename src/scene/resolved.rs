@@ -2,14 +2,11 @@
 //! in full, angles back in degrees. It parses back to an equal [`Scene`].
 
 use super::{
-    Camera, Compare, DirectionKey, Interpolation, Light, LightKind, Object, Output, Projection,
-    Scene, variants,
+    Camera, Compare, DirectionKey, Interpolation, Light, LightKind, Object, Output, PatchSource,
+    Pattern, Projection, Scene, Shape, Texture, variants,
 };
 use crate::brdf::{Material, ModelKind, ModelSpec, Shininess};
-use crate::trace::bezier::PatchSource;
-use crate::trace::shapes::Shape;
-use crate::trace::texture::{Pattern, Texture};
-use crate::trace::transform::{Rotation, Transform};
+use crate::math::transform::{Rotation, Transform};
 use glam::Vec3;
 use serde_json::{Value, json};
 

@@ -1,9 +1,7 @@
 //! A readable account of a validated scene, for `hilight check`.
 
-use super::{ExrPrecision, Light, LightKind, Object, Projection, Scene};
+use super::{ExrPrecision, Light, LightKind, Object, PatchSource, Projection, Scene, Shape};
 use crate::brdf::{Material, PRESETS, Shininess};
-use crate::trace::bezier::PatchSource;
-use crate::trace::shapes::Shape;
 use glam::Vec3;
 use std::fmt::Write;
 
@@ -129,25 +127,11 @@ fn vec_text(v: Vec3) -> String {
 
 fn object_text(object: &Object) -> String {
     let shape = match object.shape {
-        Shape::Mesh {
-            ref file, ref mesh, ..
-        } => format!(
-            "mesh {} ({} triangles)",
-            file.display(),
-            mesh.triangle_count()
-        ),
-        Shape::Bezier {
-            ref source,
-            ref surface,
-            ..
-        } => format!(
-            "{} ({} patches)",
-            match source {
-                PatchSource::Teapot => "the Utah teapot".to_string(),
-                PatchSource::File(file) => format!("patches {}", file.display()),
-            },
-            surface.patches().len()
-        ),
+        Shape::Mesh { ref file, .. } => format!("mesh {}", file.display()),
+        Shape::Bezier { ref source, .. } => match source {
+            PatchSource::Teapot => "the Utah teapot".to_string(),
+            PatchSource::File(file) => format!("patches {}", file.display()),
+        },
         Shape::Sphere { center, radius } => {
             format!("sphere at {}, radius {radius}", vec_text(center))
         }

@@ -26,6 +26,7 @@ use crate::output::lobe_plot;
 use crate::output::{self, layout::Layout};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
+use crate::trace::build::build;
 use crate::trace::render::Renderer;
 use image::RgbImage;
 use serde_json::{Map, Value};
@@ -89,7 +90,7 @@ fn tracks<'a, 's>(
                 source,
             })?;
             Ok(Track {
-                renderer: Renderer::new(part.scene, plan),
+                renderer: Renderer::new(part.scene, &build(part.scene)?, plan),
                 part,
                 index,
                 reference: scene.reference_model(),

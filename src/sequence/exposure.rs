@@ -15,6 +15,7 @@ use super::parts::Part;
 use crate::error::{Error, Result};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
+use crate::trace::build::build;
 use crate::trace::render::Renderer;
 use rayon::prelude::*;
 
@@ -46,7 +47,7 @@ pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>]) -> Result<f32> {
             context: scene.name.clone(),
             source,
         })?;
-        let renderer = Renderer::new(&small, plan);
+        let renderer = Renderer::new(&small, &build(&small)?, plan);
         let counts = (1..=small.frames)
             .into_par_iter()
             .map(|frame| {

@@ -21,6 +21,7 @@ use crate::film::{self, Framebuffers, ToneMap};
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
+use crate::trace::build::build;
 use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::{FrameDifferences, FrameRecord};
@@ -90,7 +91,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         context: scene.name.clone(),
         source,
     })?;
-    let renderer = Renderer::new(scene, plan);
+    let renderer = Renderer::new(scene, &build(scene)?, plan);
     let dir = output_dir(scene, options);
     let layout = Layout::new(&dir, &scene.name, scene.frames);
     let own = parts::parts(scene, &dir);

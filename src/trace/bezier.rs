@@ -30,8 +30,9 @@
 
 use super::bvh::Aabb;
 use super::ray::{Hit, Ray};
-use super::transform::Transform;
 use super::triangle::{TriangleHit, Triangles};
+use crate::math::transform::Transform;
+use crate::scene::PatchSource;
 use glam::{DVec3, Vec2, Vec3};
 
 /// Newell's 32-patch Utah teapot (1975), z up, in BPT form.
@@ -46,25 +47,15 @@ pub const GRID_RANGE: (usize, usize) = (4, 64);
 /// Newton iterations at most.
 const NEWTON_STEPS: usize = 8;
 
-/// Where a patch set comes from.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PatchSource {
-    /// The built-in Utah teapot ([`TEAPOT_BPT`]).
-    Teapot,
-    /// A BPT file, as the timeline names it.
-    File(std::path::PathBuf),
-}
-
-impl PatchSource {
-    /// The patches of this source.
-    pub fn patches(&self) -> Result<Vec<Patch>, PatchError> {
-        match self {
-            PatchSource::Teapot => parse_bpt(TEAPOT_BPT),
-            PatchSource::File(path) => {
-                let text = crate::input::read_text(path, crate::input::BPT_LIMIT, "a BPT file")
-                    .map_err(|e| PatchError(e.to_string()))?;
-                parse_bpt(&text).map_err(|e| PatchError(format!("{}: {}", path.display(), e.0)))
-            }
+/// The patches of a patch set: the built-in teapot ([`TEAPOT_BPT`]) or a
+/// BPT file, read with the size limit of [`crate::input::BPT_LIMIT`].
+pub fn load_patches(source: &PatchSource) -> Result<Vec<Patch>, PatchError> {
+    match source {
+        PatchSource::Teapot => parse_bpt(TEAPOT_BPT),
+        PatchSource::File(path) => {
+            let text = crate::input::read_text(path, crate::input::BPT_LIMIT, "a BPT file")
+                .map_err(|e| PatchError(e.to_string()))?;
+            parse_bpt(&text).map_err(|e| PatchError(format!("{}: {}", path.display(), e.0)))
         }
     }
 }

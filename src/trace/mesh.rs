@@ -11,8 +11,8 @@
 //!   from both sides, so open meshes and inconsistent windings are fine.
 
 use super::ray::{Hit, Ray};
-use super::transform::{NormalMap, Transform};
 use super::triangle::{TriangleHit, Triangles};
+use crate::math::transform::{NormalMap, Transform};
 use glam::{DVec3, Vec2, Vec3};
 use std::io::Cursor;
 use std::path::Path;
@@ -281,7 +281,7 @@ mod tests {
     fn the_transform_moves_vertices_and_normals() {
         let transform = Transform {
             translate: Vec3::new(0.0, 0.0, -2.0),
-            rotate: super::super::transform::Rotation::Euler(Vec3::new(90.0, 0.0, 0.0)),
+            rotate: crate::math::transform::Rotation::Euler(Vec3::new(90.0, 0.0, 0.0)),
             scale: Vec3::splat(2.0),
         };
         let mesh = load(QUAD, &transform).unwrap();

@@ -2,6 +2,7 @@
 //! from one hit.
 
 pub mod bezier;
+pub mod build;
 pub mod bvh;
 pub mod camera;
 pub mod mesh;
@@ -10,6 +11,5 @@ pub mod render;
 pub mod sampling;
 pub mod shapes;
 pub mod texture;
-pub mod transform;
 pub mod triangle;
 pub mod world;

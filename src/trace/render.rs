@@ -1,11 +1,12 @@
 //! Tracing and shading one frame: one primary hit per sample, shaded with
 //! every model (trace once, shade N times), bands of rows in parallel.
 
+use super::build::Geometry as Built;
 use super::camera::RayGenerator;
 use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
-use super::shapes::{Shape, sphere_candidate, sphere_roots};
-use super::texture::textured_lobe;
+use super::shapes::{sphere_candidate, sphere_roots};
+use super::texture::{Texture, textured_lobe};
 use super::world::{World, WorldHit};
 use crate::brdf::{
     F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Scalar, Shader, SpecularLobe, Vector3, lambert,
@@ -33,17 +34,22 @@ pub struct Renderer<'s> {
     world: World,
     rays: RayGenerator,
     two_sided: Vec<bool>,
+    /// Each object's roughness texture, if any.
+    textures: Vec<Option<Texture>>,
     /// The SIMD level the packet kernel runs at.
     level: Level,
 }
 
 impl<'s> Renderer<'s> {
-    /// Prepare `scene` for rendering.
-    pub fn new(scene: &'s Scene, plan: SequencePlan) -> Renderer<'s> {
-        let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape.clone()).collect();
+    /// Prepare `scene`, whose objects `built` holds as geometry
+    /// ([`super::build::build`]), for rendering.
+    pub fn new(scene: &'s Scene, built: &Built, plan: SequencePlan) -> Renderer<'s> {
         Renderer {
-            two_sided: shapes.iter().map(Shape::two_sided).collect(),
-            world: World::new(shapes),
+            two_sided: scene.objects.iter().map(|o| o.shape.two_sided()).collect(),
+            textures: (0..scene.objects.len())
+                .map(|object| built.texture(object).cloned())
+                .collect(),
+            world: World::new(built.shapes().to_vec()),
             rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
             scene,
             plan,
@@ -199,8 +205,7 @@ impl<'s> Renderer<'s> {
         }
         add_ambient(shaders, out);
         // Texture-mapped shininess (Figure 8): this hit's texel, if any.
-        let texel = (self.scene.objects[hit.object].roughness_texture.as_ref())
-            .map(|texture| texture.value(hit.hit.uv));
+        let texel = (self.textures[hit.object].as_ref()).map(|texture| texture.value(hit.hit.uv));
         for light in &frame.lights {
             let Some((l, radiance)) = self.incident(light, hit.hit.point, n) else {
                 continue;

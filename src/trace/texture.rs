@@ -18,7 +18,7 @@
 use crate::brdf::{Facets, SpecularLobe, textured_c3};
 use glam::Vec2;
 use std::f32::consts::TAU;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 /// A grey image: row-major texels in [0, 1].
@@ -111,26 +111,8 @@ pub enum Pattern {
     Rings,
     /// Value noise.
     Noise,
-    /// A picture's grey level.
-    Image {
-        /// The file, as the timeline names it.
-        file: PathBuf,
-        /// Its texels.
-        image: Arc<Image>,
-    },
-}
-
-impl Pattern {
-    /// The timeline name of the pattern.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Pattern::Checker => "checker",
-            Pattern::Stripes => "stripes",
-            Pattern::Rings => "rings",
-            Pattern::Noise => "noise",
-            Pattern::Image { .. } => "image",
-        }
-    }
+    /// A picture's grey level: its texels.
+    Image(Arc<Image>),
 }
 
 /// A roughness texture: a pattern repeated `scale` times per unit of uv.
@@ -154,7 +136,7 @@ impl Texture {
             Pattern::Stripes => 0.5 - 0.5 * (TAU * s * uv.x).cos(),
             Pattern::Rings => 0.5 - 0.5 * (TAU * s * (uv - 0.5).length()).cos(),
             Pattern::Noise => value_noise(uv * s, s.round().max(1.0) as i64),
-            Pattern::Image { image, .. } => image.bilinear(uv * s),
+            Pattern::Image(image) => image.bilinear(uv * s),
         };
         t.clamp(0.0, 1.0)
     }
@@ -226,7 +208,7 @@ mod tests {
             Pattern::Rings,
             Pattern::Noise,
         ] {
-            let name = pattern.name();
+            let name = format!("{pattern:?}");
             let t = texture(pattern);
             let values: Vec<f32> = (0..10_000)
                 .map(|k| t.value(Vec2::new((k % 100) as f32 / 99.0, (k / 100) as f32 / 99.0)))

@@ -23,6 +23,7 @@ use crate::film::ToneMap;
 use crate::output::png::model_rgb8;
 use crate::plan::{Kernel, SequencePlan};
 use crate::scene::Scene;
+use crate::trace::build::build;
 use crate::trace::render::Renderer;
 use metrics::ImageError;
 use std::path::Path;
@@ -192,7 +193,7 @@ fn render(
         source,
     })?;
     let kernel = plan.kernel;
-    let renderer = Renderer::new(&scene, plan);
+    let renderer = Renderer::new(&scene, &build(&scene)?, plan);
     let frame_plan = renderer.plan().frame(&scene, frame);
     let time = || {
         let start = Instant::now();

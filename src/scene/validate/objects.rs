@@ -1,13 +1,12 @@
 //! Objects: their shapes, and their materials (presets and overrides),
 //! checked against every model of the timeline.
 
-use super::super::Object;
 use super::super::raw::{NameOr, RawMaterial, RawObject, RawVec3};
+use super::super::{Object, Shape};
 use super::MAX_COEFFICIENT;
 use super::checker::Checker;
 use super::surfaces;
 use crate::brdf::{Material, ModelSpec, PRESETS, ParameterError, Shininess};
-use crate::trace::shapes::Shape;
 use glam::Vec3;
 
 /// The object types.

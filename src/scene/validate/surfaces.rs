@@ -4,17 +4,10 @@
 
 use super::super::raw::{RawObject, RawScale, RawTexture, RawTransform};
 use super::checker::Checker;
-use crate::trace::bezier::{PatchSource, PatchSurface};
-use crate::trace::mesh::Mesh;
-use crate::trace::shapes::Shape;
-use crate::trace::texture::{Image, Pattern, Texture};
-use crate::trace::transform::{NormalMap, Rotation, Transform};
+use crate::math::transform::{NormalMap, Rotation, Transform};
+use crate::scene::{PatchSource, Pattern, Shape, Texture};
 use glam::Vec3;
 use std::path::PathBuf;
-use std::sync::Arc;
-
-/// The texture patterns.
-const PATTERNS: [&str; 5] = ["checker", "stripes", "rings", "noise", "image"];
 
 /// `transform`, or the identity.
 pub(super) fn transform(c: &mut Checker, path: &str, raw: Option<&RawTransform>) -> Transform {
@@ -113,7 +106,7 @@ pub(super) fn bake(c: &mut Checker, path: &str, shape: Shape, transform: &Transf
     }
 }
 
-/// A mesh from its OBJ `file`.
+/// A mesh named by its OBJ `file` (read by the trace's build step).
 pub(super) fn mesh(
     c: &mut Checker,
     path: &str,
@@ -122,17 +115,10 @@ pub(super) fn mesh(
 ) -> Option<Shape> {
     let at = format!("{path}.file");
     let file = c.required(&at, raw.file.as_deref(), "a mesh needs `file`, an OBJ file")?;
-    match Mesh::load(file.as_ref(), &transform) {
-        Ok(mesh) => Some(Shape::Mesh {
-            file: PathBuf::from(file),
-            transform,
-            mesh: Arc::new(mesh),
-        }),
-        Err(error) => {
-            c.fail(&at, error.to_string());
-            None
-        }
-    }
+    Some(Shape::Mesh {
+        file: PathBuf::from(file),
+        transform,
+    })
 }
 
 /// A patch set: `builtin: "teapot"` or a BPT `file`.
@@ -168,28 +154,18 @@ pub(super) fn bezier(
             return None;
         }
     };
-    let at = if source == PatchSource::Teapot {
-        "builtin"
-    } else {
-        "file"
-    };
-    match source.patches() {
-        Ok(patches) => Some(Shape::Bezier {
-            surface: Arc::new(PatchSurface::new(&patches, &transform)),
-            source,
-            transform,
-        }),
-        Err(error) => {
-            c.fail(&format!("{path}.{at}"), error.0);
-            None
-        }
-    }
+    Some(Shape::Bezier { source, transform })
 }
 
 /// A material's `roughness_texture`.
 pub(super) fn texture(c: &mut Checker, path: &str, raw: &RawTexture) -> Option<Texture> {
     let at = |key: &str| format!("{path}.roughness_texture.{key}");
-    let name = c.one_of(&at("pattern"), &raw.pattern, "texture pattern", &PATTERNS)?;
+    let name = c.one_of(
+        &at("pattern"),
+        &raw.pattern,
+        "texture pattern",
+        &Pattern::NAMES,
+    )?;
     let default_scale = if name == "image" { 1.0 } else { 8.0 };
     let scale = c.number(&at("scale"), raw.scale, default_scale, |s| s > 0.0, "> 0");
     if name != "image" && raw.file.is_some() {
@@ -209,15 +185,8 @@ pub(super) fn texture(c: &mut Checker, path: &str, raw: &RawTexture) -> Option<T
                 raw.file.as_deref(),
                 "the `image` pattern needs `file`",
             )?;
-            match Image::load(file.as_ref()) {
-                Ok(image) => Pattern::Image {
-                    file: PathBuf::from(file),
-                    image: Arc::new(image),
-                },
-                Err(message) => {
-                    c.fail(&at("file"), message);
-                    return None;
-                }
+            Pattern::Image {
+                file: PathBuf::from(file),
             }
         }
     };

@@ -9,7 +9,6 @@
 
 use std::f64::consts::TAU;
 
-use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::{DVec3, Vec2, Vec3};
@@ -25,10 +24,9 @@ use sphere::intersect_sphere;
 pub use sphere::{sphere_candidate, sphere_roots};
 use torus::{TorusFrame, intersect_torus, torus_candidate};
 
-use super::bezier::{PatchSource, PatchSurface};
+use super::bezier::PatchSurface;
 use super::mesh::Mesh;
 use super::ray::{Hit, Ray};
-use super::transform::Transform;
 
 /// A surface.
 #[derive(Clone, Debug, PartialEq)]
@@ -86,20 +84,12 @@ pub enum Shape {
     /// A triangle mesh read from an OBJ file ([`super::mesh`]), shaded from
     /// both sides. uv: the file's texture coordinates.
     Mesh {
-        /// The OBJ file, as the timeline names it.
-        file: PathBuf,
-        /// Applied to the file's vertices and normals.
-        transform: Transform,
         /// The transformed geometry and its BVH.
         mesh: Arc<Mesh>,
     },
     /// Bicubic Bézier patches ([`super::bezier`]), shaded from both sides.
     /// uv: each patch's own parameters.
     Bezier {
-        /// The built-in teapot or a BPT file.
-        source: PatchSource,
-        /// Applied to the control points.
-        transform: Transform,
         /// The transformed patches and their tessellation.
         surface: Arc<PatchSurface>,
     },
@@ -123,24 +113,6 @@ impl Shape {
             Shape::Mesh { ref mesh, .. } => mesh.intersect(ray, t_min, t_max),
             Shape::Bezier { ref surface, .. } => surface.intersect(ray, t_min, t_max),
         }
-    }
-
-    /// Whether the surface is seen from both sides (the renderer turns its
-    /// normal towards the eye): planes, meshes and patch sets, which need
-    /// not be closed nor consistently oriented.
-    pub fn two_sided(&self) -> bool {
-        matches!(
-            self,
-            Shape::Plane { .. } | Shape::Mesh { .. } | Shape::Bezier { .. }
-        )
-    }
-
-    /// Whether the shape can shadow itself (a sphere or a plane cannot).
-    pub fn self_shadowing(&self) -> bool {
-        matches!(
-            self,
-            Shape::Torus { .. } | Shape::Mesh { .. } | Shape::Bezier { .. }
-        )
     }
 
     /// Whether any hit exists with t in (t_min, t_max) (shadow rays; may be
