@@ -274,3 +274,53 @@ fn verify_of_a_mesh_render_works_from_another_directory() {
         String::from_utf8_lossy(&verify.stderr)
     );
 }
+
+/// The files a timeline names are relative to the timeline's directory, as
+/// in pbrt and Mitsuba, not to the working directory: `check` and `render`
+/// of a timeline in another directory find its mesh and texture.
+#[test]
+fn files_are_found_next_to_the_timeline() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenes = dir.path().join("scenes");
+    std::fs::create_dir(&scenes).unwrap();
+    let mut obj = std::fs::File::create(scenes.join("tri.obj")).unwrap();
+    writeln!(obj, "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3").unwrap();
+    image::GrayImage::from_raw(2, 2, vec![0, 255, 255, 0])
+        .unwrap()
+        .save(scenes.join("checker.png"))
+        .unwrap();
+    let objects = r#"{"type": "mesh", "file": "tri.obj", "material": "mgo"},
+        {"type": "sphere", "center": [0, 0, -3], "radius": 1,
+         "material": {"preset": "aluminum", "roughness_texture": {"pattern": "image", "file": "checker.png"}}}"#;
+    std::fs::write(scenes.join("mesh.json"), timeline(objects, 16)).unwrap();
+    let hilight = env!("CARGO_BIN_EXE_hilight");
+    let elsewhere = tempfile::tempdir().unwrap();
+    for command in ["check", "render"] {
+        let mut run = std::process::Command::new(hilight);
+        run.arg(command).arg(scenes.join("mesh.json"));
+        if command == "render" {
+            run.arg("--out").arg(dir.path().join("out"));
+        }
+        let output = run.current_dir(elsewhere.path()).output().unwrap();
+        assert!(
+            output.status.success(),
+            "{command}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    // A file that is not there is named with the directory it was looked for in.
+    std::fs::remove_file(scenes.join("tri.obj")).unwrap();
+    let output = std::process::Command::new(hilight)
+        .arg("check")
+        .arg(scenes.join("mesh.json"))
+        .current_dir(elsewhere.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("objects[0].file")
+            && stderr.contains(&*scenes.join("tri.obj").to_string_lossy()),
+        "{stderr}"
+    );
+}

@@ -19,7 +19,8 @@ pub fn load(path: &Path) -> Result<Scene, TimelineError> {
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    parse(&json, &origin)
+    let dir = path.parent().unwrap_or(Path::new(""));
+    Ok(parse(&json, &origin)?.with_base_dir(dir))
 }
 
 /// Parse and validate a timeline; `origin` (a file name) prefixes the

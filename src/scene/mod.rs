@@ -37,7 +37,7 @@ pub const DEFAULT_TIMELINE: &str = include_str!("../../sequences/default.json");
 
 use crate::brdf::{Material, ModelSpec};
 use glam::Vec3;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// A whole timeline, validated.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,6 +73,12 @@ pub struct Scene {
     pub variants: Vec<Variant>,
     /// The comparison grid, when the timeline asks for one or has variants.
     pub compare: Option<Compare>,
+    /// The directory the relative paths of the timeline's files (OBJ, BPT,
+    /// texture images) are relative to: the timeline file's, as in pbrt
+    /// and Mitsuba; empty (the working directory) for a timeline given as
+    /// text. Not part of the resolved timeline, so it does not change the
+    /// timeline's hash.
+    pub base_dir: PathBuf,
 }
 
 /// The camera's projection.
@@ -210,6 +216,21 @@ pub enum ExrPrecision {
 }
 
 impl Scene {
+    /// A file the timeline names, where it is read from: `file` if it is
+    /// absolute, else `file` in [`Scene::base_dir`].
+    pub fn resolve(&self, file: &Path) -> PathBuf {
+        self.base_dir.join(file)
+    }
+
+    /// This scene and its variants' with relative files in `dir`.
+    pub(crate) fn with_base_dir(mut self, dir: &Path) -> Scene {
+        self.base_dir = dir.to_path_buf();
+        for variant in &mut self.variants {
+            variant.scene.base_dir = dir.to_path_buf();
+        }
+        self
+    }
+
     /// The model the others are measured against in a frame's differences:
     /// the second of `compare.difference`, else the last model.
     pub fn reference_model(&self) -> usize {

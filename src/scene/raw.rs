@@ -71,7 +71,7 @@
 //! | `axis` | vector | torus: the axis of revolution (normalised here) | non-zero | required |
 //! | `major_radius` | number | torus: centre to tube centre | > 0 | required |
 //! | `minor_radius` | number | torus: tube radius | > 0 | required |
-//! | `file` | string | mesh: an OBJ file; bezier: a BPT patch file (relative to the working directory) | | mesh: required |
+//! | `file` | string | mesh: an OBJ file; bezier: a BPT patch file (a relative path is relative to the timeline file's directory) | | mesh: required |
 //! | `builtin` | string | bezier: `teapot` (Newell's 32 patches, z up), instead of `file` | | |
 //! | `transform` | object | see Transform | | none |
 //! | `material` | string or object | a preset name (`aluminum`, `mgo`) or a Material object | | required |
@@ -132,7 +132,7 @@
 //! |---|---|---|---|---|
 //! | `pattern` | string | `checker`, `stripes` (along u), `rings` (about uv (0.5, 0.5)), `noise` (value noise) or `image` | | required |
 //! | `scale` | number | repeats per unit of u and v | > 0 | 8 (`image`: 1) |
-//! | `file` | string | image only: a picture whose luminance is t, wrapped, filtered bilinearly | at most 8192 pixels a side | required for `image` |
+//! | `file` | string | image only: a picture whose luminance is t, wrapped, filtered bilinearly (relative to the timeline file's directory) | at most 8192 pixels a side | required for `image` |
 //!
 //! ## Lights
 //!

@@ -85,6 +85,8 @@ pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError>
         // Filled in by `variants::expand`, which needs the timeline's JSON.
         variants: Vec::new(),
         compare: None,
+        // Set by `load`, which knows the timeline's directory.
+        base_dir: PathBuf::new(),
     };
     let compare = variants::compare(&mut c, raw, &scene.models);
     c.finish(Scene { compare, ..scene })

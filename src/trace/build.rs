@@ -3,7 +3,8 @@
 //! here (each bounded, `crate::input`), meshes and patch sets are
 //! transformed, tessellated and given their BVHs, once per sequence. The
 //! scene itself reads only the timeline, so `verify` and `movie` never open
-//! these files.
+//! these files. A relative path is read from the timeline's directory
+//! ([`Scene::resolve`]).
 
 use super::bezier::{PatchSurface, load_patches};
 use super::mesh::Mesh;
@@ -70,11 +71,14 @@ pub fn build(scene: &Scene) -> Result<Geometry, BuildError> {
     let mut textures = Vec::with_capacity(scene.objects.len());
     for (index, object) in scene.objects.iter().enumerate() {
         let at = |key: &str| format!("objects[{index}].{key}");
-        match shape(&object.shape) {
+        match shape(scene, &object.shape) {
             Ok(shape) => shapes.push(shape),
             Err((key, message)) => errors.push((at(key), message)),
         }
-        match object.roughness_texture.as_ref().map(texture).transpose() {
+        match (object.roughness_texture.as_ref())
+            .map(|t| texture(scene, t))
+            .transpose()
+        {
             Ok(texture) => textures.push(texture),
             Err(message) => {
                 errors.push((at("material.roughness_texture.file"), message));
@@ -89,7 +93,7 @@ pub fn build(scene: &Scene) -> Result<Geometry, BuildError> {
 }
 
 /// One object's geometry, or the key of the file that failed and why.
-fn shape(shape: &scene::Shape) -> Result<Shape, (&'static str, String)> {
+fn shape(scene: &Scene, shape: &scene::Shape) -> Result<Shape, (&'static str, String)> {
     Ok(match shape {
         &scene::Shape::Sphere { center, radius } => Shape::Sphere { center, radius },
         &scene::Shape::Plane { point, normal } => Shape::Plane { point, normal },
@@ -105,14 +109,18 @@ fn shape(shape: &scene::Shape) -> Result<Shape, (&'static str, String)> {
             minor_radius,
         },
         scene::Shape::Mesh { file, transform } => Shape::Mesh {
-            mesh: Arc::new(Mesh::load(file, transform).map_err(|e| ("file", e.to_string()))?),
+            mesh: Arc::new(
+                Mesh::load(&scene.resolve(file), transform).map_err(|e| ("file", e.to_string()))?,
+            ),
         },
         scene::Shape::Bezier { source, transform } => {
-            let key = match source {
-                scene::PatchSource::Teapot => "builtin",
-                scene::PatchSource::File(_) => "file",
+            let (key, source) = match source {
+                scene::PatchSource::Teapot => ("builtin", scene::PatchSource::Teapot),
+                scene::PatchSource::File(file) => {
+                    ("file", scene::PatchSource::File(scene.resolve(file)))
+                }
             };
-            let patches = load_patches(source).map_err(|e| (key, e.0))?;
+            let patches = load_patches(&source).map_err(|e| (key, e.0))?;
             Shape::Bezier {
                 surface: Arc::new(PatchSurface::new(&patches, transform)),
             }
@@ -121,13 +129,15 @@ fn shape(shape: &scene::Shape) -> Result<Shape, (&'static str, String)> {
 }
 
 /// A roughness texture with its image read, if it has one.
-fn texture(texture: &scene::Texture) -> Result<Texture, String> {
+fn texture(scene: &Scene, texture: &scene::Texture) -> Result<Texture, String> {
     let pattern = match &texture.pattern {
         scene::Pattern::Checker => Pattern::Checker,
         scene::Pattern::Stripes => Pattern::Stripes,
         scene::Pattern::Rings => Pattern::Rings,
         scene::Pattern::Noise => Pattern::Noise,
-        scene::Pattern::Image { file } => Pattern::Image(Arc::new(Image::load(file)?)),
+        scene::Pattern::Image { file } => {
+            Pattern::Image(Arc::new(Image::load(&scene.resolve(file))?))
+        }
     };
     Ok(Texture {
         pattern,
