@@ -12,8 +12,45 @@ use hilight::cli::{
 use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
 use hilight::sequence::{interrupt, render_sequence, shard};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Set once stdout is found closed (`hilight lobe | head`): later output
+/// is dropped.
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Write to stdout. A closed stdout ends the output quietly and the command
+/// goes on to the status it would have had (ripgrep's convention); any
+/// other failure, such as a full disk, is an error naming stdout.
+fn emit(text: std::fmt::Arguments<'_>) -> hilight::Result<()> {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_fmt(text).and_then(|()| stdout.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        result => result.map_err(|source| hilight::Error::Io {
+            path: PathBuf::from("stdout"),
+            source,
+        }),
+    }
+}
+
+/// `print!` through [`emit`].
+macro_rules! out {
+    ($($arg:tt)*) => { emit(format_args!($($arg)*)) };
+}
+
+/// `println!` through [`emit`].
+macro_rules! outln {
+    () => { emit(format_args!("\n")) };
+    ($($arg:tt)*) => { emit(format_args!("{}\n", format_args!($($arg)*))) };
+}
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -83,7 +120,7 @@ fn run_eval(args: &EvalArgs) -> anyhow::Result<()> {
     if report.opposite {
         eprintln!("note: L and E are opposite, so H is undefined: the specular term is 0");
     }
-    println!("{}", report.to_json()?);
+    outln!("{}", report.to_json()?)?;
     Ok(())
 }
 
@@ -93,11 +130,11 @@ fn run_lobe(args: &LobeArgs) -> anyhow::Result<()> {
         if !report.ffmpeg {
             eprintln!("note: {}", hilight::output::movie::NO_FFMPEG_NOTE);
         }
-        println!("{} frames → {}", report.frames, report.movie.display());
+        outln!("{} frames → {}", report.frames, report.movie.display())?;
         return Ok(());
     }
     if let Some(csv) = lobe::run(&args.request()?)? {
-        print!("{csv}");
+        out!("{csv}")?;
     }
     Ok(())
 }
@@ -116,7 +153,7 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     let scene = load(args.timeline.as_deref())?;
     if args.explain {
         for line in hilight::plan::SequencePlan::new(&scene)?.explain() {
-            println!("{line}");
+            outln!("{line}")?;
         }
     }
     // Without the handler Ctrl-C still stops the render at once, and no file
@@ -137,40 +174,41 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     }
     if !args.quiet {
         if summary.skipped > 0 {
-            println!("{} frames were already done (--resume)", summary.skipped);
+            outln!("{} frames were already done (--resume)", summary.skipped)?;
         }
         if scene.output.auto_exposure {
-            println!(
+            outln!(
                 "exposure: auto, {:+.2} stops for every frame and model",
                 summary.exposure
-            );
+            )?;
         }
-        println!(
+        outln!(
             "{} frames × {} models in {:.2} s ({:.0} Mpixel/s) → {}",
             summary.frames,
             summary.models,
             summary.wall.as_secs_f64(),
             summary.mpixels_per_s,
             summary.dir.display()
-        );
-        print_watch(&summary.dir, &summary.movies);
+        )?;
+        print_watch(&summary.dir, &summary.movies)?;
     }
     Ok(())
 }
 
 /// What to open: the movies, then the viewer page (the last line).
-fn print_watch(dir: &Path, written: &[PathBuf]) {
+fn print_watch(dir: &Path, written: &[PathBuf]) -> hilight::Result<()> {
     let is = |path: &&PathBuf, extension: &str| path.extension().is_some_and(|e| e == extension);
     for movie in written.iter().filter(|p| is(p, "mp4") || is(p, "gif")) {
-        println!("movie: {}", movie.display());
+        outln!("movie: {}", movie.display())?;
     }
     if let Some(page) = written.iter().find(|p| is(p, "html")) {
-        println!(
+        outln!(
             "open {} in a browser (or run `hilight view {}`)",
             page.display(),
             dir.display()
-        );
+        )?;
     }
+    Ok(())
 }
 
 fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
@@ -184,9 +222,9 @@ fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
         let geometry = hilight::trace::build::build(scene).map_err(hilight::Error::from)?;
         triangles = triangles.max(geometry.triangle_count());
     }
-    println!("{}", scene.summary().trim_end());
+    outln!("{}", scene.summary().trim_end())?;
     if triangles > 0 {
-        println!("geometry: {triangles} triangles after tessellation");
+        outln!("geometry: {triangles} triangles after tessellation")?;
     }
     Ok(())
 }
@@ -199,17 +237,17 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
         let settings = growth::settings(&args.size, &args.samples, &args.models);
         let rows = growth::growth(&scene, &settings, args.frames, args.runs)?;
         let frames = rows.first().map_or(0, |r| r.speed.frames);
-        println!(
+        outln!(
             "{}: {frames} frames, output off, {threads} threads, median of {} runs\n",
             scene.name,
             args.runs.max(1)
-        );
-        print!("{}", growth::table(&rows));
+        )?;
+        out!("{}", growth::table(&rows))?;
         return Ok(());
     }
     let frames = growth::frames(scene.frames, args.frames)?;
     let speed = hilight::bench::core_speed_of(&scene, &frames, args.runs)?;
-    println!(
+    outln!(
         "{}: {} frames × {} models, output off, {threads} threads: median {:.3} s ({:.2} ms/frame), \
          {:.0} million model-shades/s; runs {:?}",
         scene.name,
@@ -223,7 +261,7 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
             .iter()
             .map(|s| format!("{s:.3}"))
             .collect::<Vec<_>>()
-    );
+    )?;
     Ok(())
 }
 
@@ -232,8 +270,8 @@ fn run_tradeoff(args: &TradeoffArgs) -> anyhow::Result<()> {
     let tradeoff = hilight::tradeoff::measure(&scene, args.frame, args.runs as usize)?;
     let dir = (args.out.clone()).unwrap_or_else(|| Path::new("out/tradeoff").join(&scene.name));
     hilight::tradeoff::write(&tradeoff, &dir)?;
-    print!("{}", hilight::tradeoff::markdown(&tradeoff));
-    println!("wrote {}/tradeoff.{{md,csv,png}}", dir.display());
+    out!("{}", hilight::tradeoff::markdown(&tradeoff))?;
+    outln!("wrote {}/tradeoff.{{md,csv,png}}", dir.display())?;
     Ok(())
 }
 
@@ -247,7 +285,7 @@ fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
         None => hilight::verify::recorded_timeline(&args.dir)?,
     };
     let report = hilight::verify::verify(&args.dir, &scene, &hash);
-    print!("{report}");
+    out!("{report}")?;
     if report.is_complete() {
         return Ok(());
     }
@@ -275,20 +313,20 @@ fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
 fn run_merge(dir: &Path) -> anyhow::Result<()> {
     let report = shard::merge_manifests(dir)?;
     for merged in std::iter::once(&report).chain(&report.variants) {
-        println!(
+        outln!(
             "{} manifests → {} ({} frames)",
             merged.inputs,
             merged.path.display(),
             merged.frames
-        );
+        )?;
     }
     Ok(())
 }
 
 fn run_view(args: &ViewArgs) -> anyhow::Result<()> {
     let viewer = hilight::serve::Viewer::bind(&args.dir, args.port)?;
-    println!("serving {} at {}", args.dir.display(), viewer.url());
-    println!("press Ctrl-C to stop");
+    outln!("serving {} at {}", args.dir.display(), viewer.url())?;
+    outln!("press Ctrl-C to stop")?;
     std::io::Write::flush(&mut std::io::stdout())?;
     viewer.run();
     Ok(())
@@ -301,8 +339,8 @@ fn run_movie(args: &MovieArgs) -> anyhow::Result<()> {
         eprintln!("note: {note}");
     }
     for file in &written {
-        println!("wrote {}", file.display());
+        outln!("wrote {}", file.display())?;
     }
-    print_watch(&args.dir, &written);
+    print_watch(&args.dir, &written)?;
     Ok(())
 }

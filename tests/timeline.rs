@@ -273,8 +273,7 @@ fn the_edge_sweeps_end_edge_lit() {
 
 fn round_trip(scene: &Scene, what: &str) {
     let text = serde_json::to_string_pretty(&scene.resolved_json()).unwrap();
-    let mut back =
-        parse(&text, "resolved.json").unwrap_or_else(|e| panic!("{what}: {e}\n{text}"));
+    let mut back = parse(&text, "resolved.json").unwrap_or_else(|e| panic!("{what}: {e}\n{text}"));
     // The directory files are read from is where the timeline was, not
     // part of what it says.
     back.base_dir.clone_from(&scene.base_dir);
