@@ -41,6 +41,41 @@ impl CoreSpeed {
     pub fn ms_per_frame(&self) -> f64 {
         self.median_s * 1e3 / f64::from(self.frames)
     }
+
+    /// The line `hilight bench` prints for `name` on `threads` threads.
+    pub fn report(&self, name: &str, threads: usize) -> String {
+        let runs: Vec<String> = self.runs_s.iter().map(|s| significant(*s, 3)).collect();
+        format!(
+            "{name}: {} × {}, output off, {threads} threads: median {} s ({} ms/frame), \
+             {} million model-shades/s; runs [{}] s",
+            count(u64::from(self.frames), "frame"),
+            count(self.models as u64, "model"),
+            significant(self.median_s, 3),
+            significant(self.ms_per_frame(), 3),
+            significant(self.shades_per_s() / 1e6, 3),
+            runs.join(", ")
+        )
+    }
+}
+
+/// `n` and `noun`, in the plural unless `n` is 1: "1 frame", "48 frames".
+pub fn count(n: u64, noun: &str) -> String {
+    match n {
+        1 => format!("1 {noun}"),
+        _ => format!("{n} {noun}s"),
+    }
+}
+
+/// `value` to `digits` significant digits, or to the unit when its integer
+/// part has more (a timing is not known to the nanosecond, and `54.0787`
+/// claims more than a shared machine measures).
+pub fn significant(value: f64, digits: i32) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs().log10().floor() as i32;
+    let decimals = (digits - 1 - magnitude).max(0) as usize;
+    format!("{value:.decimals$}")
 }
 
 /// Time `runs` renders of every frame of `scene`, writing nothing.
@@ -84,4 +119,27 @@ pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreS
         runs_s,
         hits,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_keep_three_significant_digits() {
+        let cases = [
+            (54.0787, "54.1"),
+            (0.012_345, "0.0123"),
+            (1234.5678, "1235"),
+            (0.96000004, "0.960"),
+            (0.0, "0"),
+        ];
+        for (value, text) in cases {
+            assert_eq!(significant(value, 3), text, "{value}");
+        }
+        assert_eq!(
+            (count(1, "frame"), count(2, "frame")),
+            ("1 frame".into(), "2 frames".into())
+        );
+    }
 }

@@ -13,9 +13,9 @@ use crate::brdf::{
     Distribution, FresnelKind, GeometryError, Material, ModelKind, ModelSpec, PRESETS,
     ParameterError, Shininess,
 };
+use crate::inspect::InputError;
 use crate::inspect::eval::EvalRequest;
 use crate::inspect::lobe::{LobeRequest, LobeSpec};
-use crate::inspect::{InputError, parse_model_label};
 use crate::scene::TimelineError;
 use crate::sequence::RenderOptions;
 use crate::sequence::frames::FrameRanges;
@@ -42,7 +42,8 @@ pub struct Cli {
 /// `hilight render`.
 #[derive(Debug, Default, Args)]
 pub struct RenderArgs {
-    /// The timeline (JSON); without it, the embedded default sequence.
+    /// The timeline (JSON), `-` for the standard input; without it, the
+    /// embedded default sequence.
     pub timeline: Option<PathBuf>,
     /// Write into DIR instead of the timeline's `output.dir`.
     #[arg(long, value_name = "DIR")]
@@ -135,7 +136,7 @@ pub enum ManifestAction {
 /// `hilight check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The timeline (JSON).
+    /// The timeline (JSON); `-` reads it from the standard input.
     pub timeline: PathBuf,
 }
 
@@ -161,8 +162,9 @@ pub struct ViewArgs {
 pub struct BenchArgs {
     /// The timeline (JSON), e.g. sequences/bench-orbit.json.
     pub timeline: PathBuf,
-    /// How many times to render all frames (the median is reported).
-    #[arg(long, default_value_t = 5)]
+    /// How many times to render all frames (the median is reported), at least 1.
+    #[arg(long, default_value_t = 5,
+          value_parser = clap::value_parser!(u64).range(1..).map(|runs| runs as usize))]
     pub runs: usize,
     /// Time only N frames, spread evenly over the timeline (first and last
     /// included).
@@ -226,9 +228,12 @@ pub enum Command {
     Tradeoff(TradeoffArgs),
     /// Evaluate one model at one geometry and print its terms as JSON.
     ///
-    /// Prints {"model", "diffuse", "specular", "d", "g", "f", "intensity"}:
-    /// diffuse = max(0, N·L), specular = s, d/g/f the Torrance-Sparrow factors
-    /// (null for the other models), intensity = pa + pd·diffuse + ps·specular.
+    /// Prints {"model", "diffuse", "specular", "d", "g", "f", "intensity",
+    /// "exponent", "c1", "c2", "c3", "beta_deg"}: diffuse = max(0, N·L),
+    /// specular = s, d/g/f the Torrance-Sparrow factors (null for the other
+    /// models), intensity = pa + pd·diffuse + ps·specular, exponent the one
+    /// Phong or Blinn-Phong used (null for the others), then the material's
+    /// shininess in each unit (null where it has no half-falloff angle).
     /// The vectors need not be unit length; a zero vector is an error (exit 2).
     /// L = −E leaves H undefined: the specular term (and d, g, f) is then 0 by
     /// definition, with a note on stderr.
@@ -273,7 +278,10 @@ pub struct MaterialArgs {
     /// Index of refraction n, in [1, 1e6].
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub ior: Option<f32>,
-    /// Shininess as the D1 / Phong exponent c1.
+    /// Shininess as c1, the exponent of D1 and of Blinn-Phong's (N·H)^c1,
+    /// whose half falloff is β. Phong's (R·E) exponent is the one whose half
+    /// falloff is 2β, as R·E spreads twice as fast: --c1 10 gives Phong the
+    /// exponent 2.31 (`eval` prints it as "exponent").
     #[arg(long, value_name = "C1", allow_negative_numbers = true, conflicts_with_all = ["c2", "c3", "beta"])]
     pub c1: Option<f32>,
     /// Shininess as the D2 Gaussian's c2 (per radian).
@@ -328,7 +336,8 @@ impl MaterialArgs {
             Shininess::C1(c1) => format!("c1 {c1}"),
             Shininess::C2(c2) => format!("c2 {c2}"),
             Shininess::C3(c3) => format!("c3 {c3}"),
-            Shininess::Beta(beta) => format!("β {}°", beta.to_degrees()),
+            // β round-trips through radians: 10° would read 10.000001°.
+            Shininess::Beta(beta) => format!("β {:.2}°", beta.to_degrees()),
         };
         let overridden = [self.pa, self.pd, self.ps, self.ior]
             .iter()
@@ -349,21 +358,62 @@ impl MaterialArgs {
 /// The Torrance-Sparrow model's choices.
 #[derive(Clone, Copy, Debug, Args)]
 pub struct ModelArgs {
-    /// Torrance-Sparrow's facet distribution.
-    #[arg(long, value_name = "D", default_value = "d3", value_parser = distribution_parser())]
-    pub distribution: Distribution,
-    /// Torrance-Sparrow's Fresnel term.
-    #[arg(long, value_name = "F", default_value = "exact", value_parser = fresnel_parser())]
-    pub fresnel: FresnelKind,
+    /// Torrance-Sparrow's facet distribution [default: d3].
+    #[arg(long, value_name = "D", value_parser = distribution_parser())]
+    pub distribution: Option<Distribution>,
+    /// Torrance-Sparrow's Fresnel term [default: exact].
+    #[arg(long, value_name = "F", value_parser = fresnel_parser())]
+    pub fresnel: Option<FresnelKind>,
 }
 
 impl ModelArgs {
+    /// The distribution and Fresnel term, the paper's where not given.
+    pub fn choices(&self) -> (Distribution, FresnelKind) {
+        (
+            self.distribution.unwrap_or(Distribution::D3),
+            self.fresnel.unwrap_or(FresnelKind::Exact),
+        )
+    }
+
     /// `kind` with these choices.
     pub fn spec(&self, kind: ModelKind) -> ModelSpec {
+        let (distribution, fresnel) = self.choices();
         ModelSpec {
             kind,
-            distribution: self.distribution,
-            fresnel: self.fresnel,
+            distribution,
+            fresnel,
+        }
+    }
+
+    /// The flags given that only Torrance-Sparrow reads, with `--ior` if
+    /// `material` gives it: an error naming them when no model of `models`
+    /// is Torrance-Sparrow, since they would change nothing.
+    fn check_used(
+        &self,
+        material: &MaterialArgs,
+        models: &[ModelSpec],
+        command: &str,
+    ) -> Result<(), InputError> {
+        if models.iter().any(|m| m.kind == ModelKind::TorranceSparrow) {
+            return Ok(());
+        }
+        let given = [
+            ("--distribution", self.distribution.is_some()),
+            ("--fresnel", self.fresnel.is_some()),
+            ("--ior", material.ior.is_some()),
+        ];
+        let unused: Vec<&str> = (given.iter())
+            .filter(|(_, g)| *g)
+            .map(|(f, _)| *f)
+            .collect();
+        match unused.as_slice() {
+            [] => Ok(()),
+            flags => Err(InputError(format!(
+                "{} {} no effect on `{command}` without a torrance-sparrow model: only \
+                 Torrance-Sparrow has a facet distribution and a Fresnel term",
+                flags.join(", "),
+                if flags.len() == 1 { "has" } else { "have" }
+            ))),
         }
     }
 }
@@ -413,8 +463,10 @@ pub struct EvalArgs {
 impl EvalArgs {
     /// The library's request.
     pub fn request(&self) -> anyhow::Result<EvalRequest> {
+        let spec = self.choices.spec(self.model);
+        self.choices.check_used(&self.material, &[spec], "eval")?;
         Ok(EvalRequest {
-            spec: self.choices.spec(self.model),
+            spec,
             material: self.material.resolve().context("invalid material")?,
             normal: self.normal,
             light: self.light,
@@ -501,12 +553,22 @@ pub fn parse_fps(text: &str) -> Result<f32, String> {
 impl LobeArgs {
     /// The library's request.
     pub fn request(&self) -> anyhow::Result<LobeRequest> {
+        if self.material.pa.is_some() {
+            return Err(InputError(
+                "--pa has no effect on `lobe`: its values have no ambient term \
+                 (pd·max(0, N·L) + ps·s)"
+                    .into(),
+            )
+            .into());
+        }
         let material = self.material.resolve().context("invalid material")?;
-        let models = self
-            .models
-            .iter()
-            .map(|label| parse_model_label(label, self.choices.distribution, self.choices.fresnel))
+        let (d, f) = self.choices.choices();
+        let models = (self.models.iter())
+            .map(|label| {
+                ModelSpec::from_label(label.trim(), d, f).ok_or_else(|| unknown_model(label))
+            })
             .collect::<Result<Vec<_>, _>>()?;
+        self.choices.check_used(&self.material, &models, "lobe")?;
         Ok(LobeRequest {
             spec: LobeSpec {
                 material,
@@ -519,6 +581,16 @@ impl LobeArgs {
             png: self.png.clone(),
         })
     }
+}
+
+/// A model label [`ModelSpec::from_label`] does not know.
+fn unknown_model(label: &str) -> InputError {
+    let names = ModelKind::ALL.map(ModelKind::name);
+    InputError(format!(
+        "unknown model '{label}': the models are {} (torrance-sparrow may be followed by \
+         -d1, -d2, -d3 and -exact, -schlick, -one)",
+        names.join(", ")
+    ))
 }
 
 /// Parse `X,Y,Z`: exactly three comma-separated finite numbers (spaces
@@ -684,5 +756,7 @@ mod tests {
         let m = args.material.resolve().unwrap();
         assert_eq!((m.pa, m.pd, m.ior), (0.1, 0.333, 1.8));
         assert_eq!(m.shininess, Shininess::Beta(10f32.to_radians()));
+        let title = args.material.describe(&m);
+        assert_eq!(title, "mgo (modified): pd 0.333, ps 0.667, n 1.8, β 10.00°");
     }
 }

@@ -79,13 +79,27 @@ pub fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u
             kind: describe(&kind),
         });
     }
-    let mut bytes = Vec::new();
     let file = File::open(path).map_err(io_error)?;
+    read_limited(file, path, limit, what)
+}
+
+/// At most `limit` bytes of `reader` (`path` names it in messages).
+fn read_limited(
+    reader: impl Read,
+    path: &Path,
+    limit: u64,
+    what: &'static str,
+) -> Result<Vec<u8>, ReadError> {
+    let mut bytes = Vec::new();
     // One byte past the limit tells a file at the limit from a larger one,
     // and a file that grows while it is read is bounded all the same.
-    file.take(limit + 1)
+    reader
+        .take(limit + 1)
         .read_to_end(&mut bytes)
-        .map_err(io_error)?;
+        .map_err(|source| ReadError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
     if bytes.len() as u64 > limit {
         return Err(ReadError::TooLarge {
             path: path.to_path_buf(),
@@ -96,9 +110,32 @@ pub fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u
     Ok(bytes)
 }
 
+/// Whether `path` is `-`, which names the standard input on the command line.
+pub fn is_stdin(path: &Path) -> bool {
+    path == Path::new("-")
+}
+
+/// [`read_text`] of the file at `path`, or of the standard input for `-`
+/// (bounded the same way, and named "the standard input" in messages).
+pub fn read_text_or_stdin(
+    path: &Path,
+    limit: u64,
+    what: &'static str,
+) -> Result<String, ReadError> {
+    if !is_stdin(path) {
+        return read_text(path, limit, what);
+    }
+    let name = Path::new("the standard input");
+    let bytes = read_limited(io::stdin().lock(), name, limit, what)?;
+    utf8(bytes, name)
+}
+
 /// [`read_bounded`] as UTF-8 text.
 pub fn read_text(path: &Path, limit: u64, what: &'static str) -> Result<String, ReadError> {
-    let bytes = read_bounded(path, limit, what)?;
+    utf8(read_bounded(path, limit, what)?, path)
+}
+
+fn utf8(bytes: Vec<u8>, path: &Path) -> Result<String, ReadError> {
     String::from_utf8(bytes).map_err(|e| ReadError::Io {
         path: path.to_path_buf(),
         source: io::Error::new(io::ErrorKind::InvalidData, e),

@@ -189,30 +189,17 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
         let rows = growth::growth(&scene, &settings, args.frames, args.runs)?;
         let frames = rows.first().map_or(0, |r| r.speed.frames);
         println!(
-            "{}: {frames} frames, output off, {threads} threads, median of {} runs\n",
+            "{}: {}, output off, {threads} threads, median of {}\n",
             scene.name,
-            args.runs.max(1)
+            hilight::bench::count(frames.into(), "frame"),
+            hilight::bench::count(args.runs as u64, "run")
         );
         print!("{}", growth::table(&rows));
         return Ok(());
     }
     let frames = growth::frames(scene.frames, args.frames)?;
     let speed = hilight::bench::core_speed_of(&scene, &frames, args.runs)?;
-    println!(
-        "{}: {} frames × {} models, output off, {threads} threads: median {:.3} s ({:.2} ms/frame), \
-         {:.0} million model-shades/s; runs {:?}",
-        scene.name,
-        speed.frames,
-        speed.models,
-        speed.median_s,
-        speed.ms_per_frame(),
-        speed.shades_per_s() / 1e6,
-        speed
-            .runs_s
-            .iter()
-            .map(|s| format!("{s:.3}"))
-            .collect::<Vec<_>>()
-    );
+    println!("{}", speed.report(&scene.name, threads));
     Ok(())
 }
 

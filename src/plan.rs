@@ -124,7 +124,9 @@ impl SequencePlan {
                 .to_string(),
         }];
         lines.push(if self.casts_shadows {
-            "shadow rays: yes (more than one object, or a torus, which shadows itself)".to_string()
+            "shadow rays: yes (more than one object, or a torus, a mesh or Bézier patches, \
+             which can shadow themselves)"
+                .to_string()
         } else {
             "shadow rays: none (nothing in the scene can shadow)".to_string()
         });

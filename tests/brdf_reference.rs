@@ -59,6 +59,9 @@
 //! D1 near α = 90° before its fix (`phong_distribution` used (1 − sin²α)^(c1/2)
 //! there, 0 instead of 0.33 at α = 89.999°, c1 = 0.1).
 
+mod common;
+
+use common::rng::Rng;
 use glam::{DQuat, DVec3, Vec3};
 use hilight::brdf::{
     Facets, Fresnel, Geometry, attenuation, attenuation_over_n_dot_e, beta_from_c1, beta_from_c2,
@@ -605,34 +608,6 @@ fn check_sweep(sweep: &str, cases: &[Case]) {
 
 // ---------------------------------------------------------------------------
 // Constructing points.
-
-/// SplitMix64: a fixed, dependency-free sequence, so every run tests the same points.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        hilight::trace::sampling::mix(self.0)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.uniform(lo.ln(), hi.ln()).exp()
-    }
-    fn pick<T: Copy>(&mut self, items: &[T]) -> T {
-        items[(self.next() % items.len() as u64) as usize]
-    }
-    fn unit(&mut self) -> DVec3 {
-        let z = self.uniform(-1.0, 1.0);
-        let phi = self.uniform(0.0, TAU);
-        let r = (1.0 - z * z).sqrt();
-        DVec3::new(r * phi.cos(), r * phi.sin(), z)
-    }
-    fn rotation(&mut self) -> DQuat {
-        DQuat::from_axis_angle(self.unit(), self.uniform(0.0, TAU))
-    }
-}
 
 /// The direction at polar angle `theta` from Z, azimuth `phi`.
 fn polar(theta: f64, phi: f64) -> DVec3 {

@@ -172,3 +172,64 @@ fn out_of_range_materials_exit_2() {
     assert_eq!(code, 2);
     assert!(stderr.contains("phong"), "{stderr}");
 }
+
+#[test]
+fn the_resolved_parameters_are_printed() {
+    use hilight::brdf::{beta_from_c1, c1_from_beta, c2_from_beta, c3_from_beta};
+    // --c1 10 is D1's and Blinn-Phong's exponent; Phong uses the exponent of
+    // half falloff 2β, 2.31.
+    let beta = beta_from_c1(10.0);
+    let phong = eval(&["--model", "phong", "--c1", "10"]);
+    assert_eq!(number(&phong, "exponent"), c1_from_beta(2.0 * beta));
+    assert!((number(&phong, "exponent") - 2.31).abs() < 0.005, "{phong}");
+    assert_eq!(number(&phong, "c1"), 10.0);
+    assert_eq!(number(&phong, "c2"), c2_from_beta(beta));
+    assert_eq!(number(&phong, "c3"), c3_from_beta(beta));
+    assert_eq!(number(&phong, "beta_deg"), beta.to_degrees());
+    let blinn = eval(&["--model", "blinn-phong", "--c1", "10"]);
+    assert_eq!(number(&blinn, "exponent"), 10.0);
+    for model in ["lambert", "torrance-sparrow"] {
+        let json = eval(&["--model", model, "--c1", "10"]);
+        assert!(json["exponent"].is_null(), "{json}");
+        assert_eq!(number(&json, "c1"), 10.0);
+    }
+    // c3 = 0.9 has no half-falloff angle: nothing to convert it to.
+    let dull = eval(&["--model", "torrance-sparrow", "--c3", "0.9"]);
+    assert_eq!(number(&dull, "c3"), 0.9);
+    for key in ["c1", "c2", "beta_deg"] {
+        assert!(dull[key].is_null(), "{key}: {dull}");
+    }
+}
+
+#[test]
+fn the_help_says_what_c1_means() {
+    let out = hilight(&["eval", "--help"]);
+    let help = String::from_utf8(out.stdout).unwrap();
+    assert!(!help.contains("D1 / Phong exponent"), "{help}");
+    assert!(help.contains("half falloff is 2β"), "{help}");
+    assert!(help.contains("\"exponent\""), "{help}");
+}
+
+#[test]
+fn torrance_sparrow_flags_without_it_exit_2() {
+    for flag in [
+        ["--distribution", "d1"],
+        ["--fresnel", "schlick"],
+        ["--ior", "2"],
+    ] {
+        let (code, stderr) = failure(&["eval", "--model", "phong", flag[0], flag[1]]);
+        assert_eq!(code, 2, "{flag:?}");
+        assert!(
+            stderr.contains(flag[0]) && stderr.contains("no effect"),
+            "{stderr}"
+        );
+    }
+    eval(&[
+        "--model",
+        "torrance-sparrow",
+        "--distribution",
+        "d1",
+        "--ior",
+        "2",
+    ]);
+}

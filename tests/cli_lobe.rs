@@ -162,3 +162,37 @@ fn bad_requests_exit_2_and_unwritable_files_exit_1() {
     let out = hilight(&["lobe", "--png", "/nonexistent-dir/lobe.png"]);
     assert_eq!(out.status.code(), Some(1));
 }
+
+#[test]
+fn flags_with_no_effect_exit_2_naming_them() {
+    for (args, flag) in [
+        (&["lobe", "--pa", "0.5"][..], "--pa"),
+        (
+            &["lobe", "--models", "phong", "--fresnel", "schlick"],
+            "--fresnel",
+        ),
+        (
+            &["lobe", "--models", "lambert,phong", "--ior", "3"],
+            "--ior",
+        ),
+    ] {
+        let out = hilight(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(flag) && stderr.contains("no effect"),
+            "{stderr}"
+        );
+    }
+}
+
+#[test]
+fn labels_name_the_torrance_sparrow_choices() {
+    let (header, _) = lobe_csv(&[
+        "--models",
+        "torrance-sparrow-d1-schlick,phong",
+        "--incidence",
+        "30",
+    ]);
+    assert_eq!(header, ["exit_deg", "torrance-sparrow-d1-schlick", "phong"]);
+}

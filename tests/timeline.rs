@@ -807,6 +807,130 @@ fn all_semantic_errors_are_reported_at_once() {
     assert!(error.to_string().starts_with("5 errors:\n"), "{error}");
 }
 
+/// Each error's path and message, sorted by path.
+fn paths_and_messages(error: &TimelineError) -> Vec<(String, String)> {
+    let mut found: Vec<(String, String)> = (error.errors().iter())
+        .map(|e| match e {
+            TimelineError::Invalid { path, message, .. } => (path.clone(), message.clone()),
+            other => panic!("{other}"),
+        })
+        .collect();
+    found.sort();
+    found
+}
+
+const ONE_LIGHT: &str = r#""lights": [{"keys": [{"frame": 1, "azimuth": 0}]}]"#;
+
+#[test]
+fn unknown_keys_and_semantic_errors_are_reported_at_once() {
+    // Issue 12's example, which took three runs.
+    let json = format!(
+        r#"{{"name": "t", "frames": 1, "resoluton": [64, 64], {ONE_LIGHT},
+           "objects": [{{"type": "sphere", "centre": [0, 0, 0], "radius": 1, "material": "aluminium"}}]}}"#
+    );
+    let error = parse(&json, "three.json").unwrap_err();
+    let found = paths_and_messages(&error);
+    let paths: Vec<&str> = found.iter().map(|(p, _)| p.as_str()).collect();
+    assert_eq!(
+        paths,
+        [
+            "objects[0].center",
+            "objects[0].centre",
+            "objects[0].material",
+            "resoluton"
+        ],
+        "{error}"
+    );
+    for (path, hint) in [
+        ("resoluton", "did you mean `resolution`?"),
+        ("objects[0].centre", "did you mean `center`?"),
+        ("objects[0].material", "did you mean `aluminum`?"),
+    ] {
+        let (_, message) = found.iter().find(|(p, _)| p == path).unwrap();
+        assert!(message.contains(hint), "{path}: {message}");
+    }
+    assert!(error.to_string().starts_with("4 errors:\n"), "{error}");
+}
+
+#[test]
+fn type_errors_and_missing_keys_are_reported_at_once() {
+    let json = r#"{"name": "t", "frames": "ten", "fps": "fast",
+        "lights": [{"keys": [{"azimuth": 0}]}],
+        "objects": [{"type": "sphere", "center": [0, "0", 0], "radius": [1], "material": "mgo"}]}"#;
+    let error = parse(json, "types.json").unwrap_err();
+    let found = paths_and_messages(&error);
+    let expected = [
+        ("fps", r#"invalid type: string "fast", expected f32"#),
+        ("frames", r#"invalid type: string "ten", expected u32"#),
+        (
+            "lights[0].keys[0].frame",
+            "missing key `frame`: it is required",
+        ),
+        (
+            "objects[0].center[1]",
+            r#"invalid type: string "0", expected f32"#,
+        ),
+        ("objects[0].radius", "invalid type: sequence, expected f32"),
+    ];
+    let expected: Vec<(String, String)> = (expected.iter())
+        .map(|(p, m)| (p.to_string(), m.to_string()))
+        .collect();
+    // The values put in their place are not judged: no "frames: 0 is out of range".
+    assert_eq!(found, expected, "{error}");
+}
+
+#[test]
+fn every_null_is_reported() {
+    let json = format!(
+        r#"{{"name": "t", "frames": 1, "fps": null, "seed": null, {ONE_LIGHT},
+           "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}]}}"#
+    );
+    let error = parse(&json, "nulls.json").unwrap_err();
+    let paths: Vec<String> = paths_and_messages(&error)
+        .into_iter()
+        .map(|(p, _)| p)
+        .collect();
+    assert_eq!(paths, ["fps", "seed"], "{error}");
+}
+
+#[test]
+fn a_byte_order_mark_is_allowed() {
+    let json = format!(
+        "\u{feff}{{\"name\": \"t\", \"frames\": 1, {ONE_LIGHT}, \"objects\": \
+         [{{\"type\": \"sphere\", \"center\": [0, 0, 0], \"radius\": 1, \"material\": \"mgo\"}}], \
+         \"variants\": [{{\"name\": \"v\", \"override\": {{\"ambient\": 0.1}}}}]}}"
+    );
+    let scene = parse(&json, "bom.json").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.variants.len(), 1);
+}
+
+#[test]
+fn a_model_label_names_its_choices_as_in_lobe() {
+    let json = format!(
+        r#"{{"name": "t", "frames": 1, {ONE_LIGHT},
+           "models": ["torrance-sparrow-d1-schlick", "torrance-sparrow-d2", "blinn-phong"],
+           "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}]}}"#
+    );
+    let scene = parse(&json, "labels.json").unwrap_or_else(|e| panic!("{e}"));
+    let labels: Vec<String> = scene.models.iter().map(ModelSpec::label).collect();
+    assert_eq!(
+        labels,
+        [
+            "torrance-sparrow-d1-schlick",
+            "torrance-sparrow-d2",
+            "blinn-phong"
+        ]
+    );
+    let spec = scene.models[0];
+    assert_eq!(
+        (spec.distribution, spec.fresnel),
+        (Distribution::D1, FresnelKind::Schlick)
+    );
+    let bad = json.replace("torrance-sparrow-d2", "torrance-sparrow-d4");
+    let error = parse(&bad, "labels.json").unwrap_err();
+    assert_eq!(error.path(), Some("models[1]"), "{error}");
+}
+
 #[test]
 fn a_missing_file_is_an_io_error() {
     let error = load(Path::new("no/such/timeline.json")).unwrap_err();

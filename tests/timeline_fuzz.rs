@@ -6,6 +6,9 @@
 //! through its resolved form) or an error message, never a panic, and in
 //! bounded time.
 
+mod common;
+
+use common::rng::Rng;
 use hilight::plan::SequencePlan;
 use hilight::scene::{Scene, parse};
 use proptest::prelude::*;
@@ -19,20 +22,6 @@ fn fixtures() -> Vec<String> {
         .iter()
         .map(|name| std::fs::read_to_string(dir.join(name)).unwrap())
         .collect()
-}
-
-/// splitmix64: a tiny deterministic generator driven by proptest's seed.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        hilight::trace::sampling::mix(self.0)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
 }
 
 fn extreme(rng: &mut Rng) -> Value {

@@ -7,7 +7,7 @@
 //! first ones. Every model is shaded from the same hit, so a model more
 //! should cost its shading and nothing else.
 
-use super::{CoreSpeed, core_speed_of};
+use super::{CoreSpeed, core_speed_of, significant};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
 use crate::scene::Scene;
@@ -207,14 +207,14 @@ pub fn table(rows: &[Row]) -> String {
     );
     for row in rows {
         text += &format!(
-            "| {}×{} | {} | {} | {:.2} | {:.0} | {:.2} |\n",
+            "| {}×{} | {} | {} | {} | {} | {} |\n",
             row.size.0,
             row.size.1,
             row.samples,
             row.models.len(),
-            row.speed.ms_per_frame(),
-            row.speed.shades_per_s() / 1e6,
-            row.ratio
+            significant(row.speed.ms_per_frame(), 3),
+            significant(row.speed.shades_per_s() / 1e6, 3),
+            significant(row.ratio, 3)
         );
     }
     if let Some(most) = rows.iter().max_by_key(|r| r.models.len()) {

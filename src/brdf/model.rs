@@ -84,6 +84,42 @@ impl ModelSpec {
         label
     }
 
+    /// The model a label names ([`ModelSpec::label`] read back): a model's
+    /// name, for torrance-sparrow followed by a distribution (`-d1`, `-d2`,
+    /// `-d3`) and a Fresnel term (`-exact`, `-schlick`, `-one`), each at most
+    /// once. The choices it does not name are `distribution` and `fresnel`.
+    /// The timeline's `models` and `hilight lobe --models` both read labels
+    /// with it.
+    pub fn from_label(
+        label: &str,
+        distribution: Distribution,
+        fresnel: FresnelKind,
+    ) -> Option<ModelSpec> {
+        let (kind, choices) = match ModelKind::from_name(label) {
+            Some(kind) => (kind, None),
+            None => {
+                let choices = label.strip_prefix("torrance-sparrow-")?;
+                (ModelKind::TorranceSparrow, Some(choices))
+            }
+        };
+        let mut spec = ModelSpec {
+            kind,
+            distribution,
+            fresnel,
+        };
+        let (mut named_distribution, mut named_fresnel) = (false, false);
+        for choice in choices.into_iter().flat_map(|c| c.split('-')) {
+            if let Some(d) = Distribution::from_name(choice).filter(|_| !named_distribution) {
+                (spec.distribution, named_distribution) = (d, true);
+            } else if let Some(f) = FresnelKind::from_name(choice).filter(|_| !named_fresnel) {
+                (spec.fresnel, named_fresnel) = (f, true);
+            } else {
+                return None;
+            }
+        }
+        Some(spec)
+    }
+
     /// The specular lobe of this model for `material`'s shininess and index.
     pub fn lobe(&self, material: &Material) -> Result<SpecularLobe, ParameterError> {
         let shininess = material.shininess;
@@ -198,6 +234,41 @@ impl SpecularLobe {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_parse_back() {
+        let (d, f) = (Distribution::D3, FresnelKind::Exact);
+        for kind in ModelKind::ALL {
+            assert_eq!(
+                ModelSpec::from_label(kind.name(), d, f),
+                Some(ModelSpec::new(kind))
+            );
+        }
+        for distribution in Distribution::ALL {
+            for fresnel in FresnelKind::ALL {
+                let spec = ModelSpec {
+                    kind: ModelKind::TorranceSparrow,
+                    distribution,
+                    fresnel,
+                };
+                assert_eq!(ModelSpec::from_label(&spec.label(), d, f), Some(spec));
+            }
+        }
+        let spec = ModelSpec::from_label("torrance-sparrow", Distribution::D2, f).unwrap();
+        assert_eq!(spec.distribution, Distribution::D2);
+        for bad in [
+            "cook-torrance",
+            "torrance-sparrow-d4",
+            "torrance-sparrow-d1-d2",
+            "torrance-sparrow-",
+            "torrance-sparrow-d1-",
+            "phong-d1",
+            "torrance-sparrowx",
+            "",
+        ] {
+            assert_eq!(ModelSpec::from_label(bad, d, f), None, "{bad}");
+        }
+    }
 
     #[test]
     fn names_round_trip() {

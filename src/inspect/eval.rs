@@ -6,7 +6,7 @@
 //! answer with s = 0 (and D = G = F = 0): a defined, finite answer, reported
 //! in [`EvalReport::opposite`]. Nothing non-finite is ever returned.
 
-use crate::brdf::{Geometry, Material, ModelSpec, Shader, intensity, lambert};
+use crate::brdf::{Geometry, Material, ModelSpec, Shader, SpecularLobe, intensity, lambert};
 use anyhow::Context;
 use glam::Vec3;
 use serde::Serialize;
@@ -43,6 +43,19 @@ pub struct EvalReport {
     pub f: Option<f32>,
     /// pa + pd·diffuse + ps·specular.
     pub intensity: f32,
+    /// The exponent the specular term used: c1 for Blinn-Phong's (N·H)^c1,
+    /// and for Phong's (R·E)^exponent the one of half falloff 2β (null for
+    /// the other models).
+    pub exponent: Option<f32>,
+    /// The shininess as the D1 exponent c1 (null where it has no β to
+    /// convert through, as for c3 ≥ 0.841).
+    pub c1: Option<f32>,
+    /// The shininess as the D2 Gaussian's c2, per radian.
+    pub c2: Option<f32>,
+    /// The shininess as the D3 eccentricity c3.
+    pub c3: Option<f32>,
+    /// The shininess as the half-falloff angle β, degrees.
+    pub beta_deg: Option<f32>,
     /// L and E are opposite, H is undefined and s is 0 by definition (not serialised).
     #[serde(skip)]
     pub opposite: bool,
@@ -61,6 +74,11 @@ impl EvalReport {
             self.d,
             self.g,
             self.f,
+            self.exponent,
+            self.c1,
+            self.c2,
+            self.c3,
+            self.beta_deg,
         ];
         let all = values.into_iter().flatten().chain([self.intensity]);
         if all.into_iter().all(f32::is_finite) {
@@ -82,6 +100,11 @@ pub fn evaluate(request: &EvalRequest) -> anyhow::Result<EvalReport> {
     let terms = shader.lobe.eval(&geometry);
     let diffuse = lambert(geometry.n_dot_l);
     let m = &shader.material;
+    let exponent = match shader.lobe {
+        SpecularLobe::Phong { c1 } | SpecularLobe::BlinnPhong { c1 } => Some(c1),
+        SpecularLobe::None | SpecularLobe::TorranceSparrow { .. } => None,
+    };
+    let shininess = m.shininess;
     let report = EvalReport {
         model: spec.label(),
         diffuse,
@@ -90,6 +113,11 @@ pub fn evaluate(request: &EvalRequest) -> anyhow::Result<EvalReport> {
         g: terms.g,
         f: terms.f,
         intensity: intensity(m.pa, m.pd, m.ps, diffuse, terms.s),
+        exponent,
+        c1: shininess.c1().ok(),
+        c2: shininess.c2().ok(),
+        c3: shininess.c3().ok(),
+        beta_deg: shininess.beta().ok().map(f32::to_degrees),
         opposite: geometry.opposite,
     };
     report.check_finite()?;

@@ -51,6 +51,18 @@ impl TimelineError {
         }
     }
 
+    /// The errors, flattened and owned: one for a single error, each of
+    /// [`TimelineError::Many`].
+    pub fn into_errors(self) -> Vec<TimelineError> {
+        match self {
+            TimelineError::Many(errors) => errors
+                .into_iter()
+                .flat_map(TimelineError::into_errors)
+                .collect(),
+            single => vec![single],
+        }
+    }
+
     /// The JSON path of the first [`TimelineError::Invalid`] error, if any.
     pub fn path(&self) -> Option<&str> {
         self.errors().into_iter().find_map(|e| match e {

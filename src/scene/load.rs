@@ -3,85 +3,133 @@
 
 use super::error::TimelineError;
 use super::raw::RawTimeline;
-use super::{Scene, validate, variants};
+use super::{Scene, recover, validate, variants};
 use crate::input::{self, ReadError};
 use serde_json::Value;
 use std::path::Path;
 
-/// Read, parse and validate the timeline at `path`.
+/// Read, parse and validate the timeline at `path` (`-`: the standard input).
 pub fn load(path: &Path) -> Result<Scene, TimelineError> {
-    let json =
-        input::read_text(path, input::TIMELINE_LIMIT, "a timeline").map_err(|e| match e {
+    let json = input::read_text_or_stdin(path, input::TIMELINE_LIMIT, "a timeline").map_err(
+        |e| match e {
             ReadError::Io { path, source } => TimelineError::Io { path, source },
             refused => TimelineError::Refused(refused),
-        })?;
-    let origin = path.file_name().map_or_else(
-        || path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
+        },
+    )?;
+    let origin = match path.file_name() {
+        _ if input::is_stdin(path) => "the standard input".to_owned(),
+        Some(name) => name.to_string_lossy().into_owned(),
+        None => path.display().to_string(),
+    };
     parse(&json, &origin)
 }
 
 /// Parse and validate a timeline; `origin` (a file name) prefixes the
 /// messages. Its variants are merged into it and validated each in turn.
+///
+/// Every structural error (unknown key, type error, missing key) is
+/// reported at once, and with them the semantic errors when the structural
+/// ones were only unknown keys (see `recover.rs`).
 pub fn parse(json: &str, origin: &str) -> Result<Scene, TimelineError> {
-    let raw = parse_raw(json, origin)?;
-    let scene = validate::validate(&raw, origin)?;
-    variants::expand(json, &raw, scene, origin)
+    let json = without_bom(json);
+    let (raw, mut errors) = read(json, origin)?;
+    match validate::validate(&raw, origin) {
+        Ok(scene) => match TimelineError::from_list(errors) {
+            None => variants::expand(json, &raw, scene, origin),
+            Some(error) => Err(error),
+        },
+        Err(semantic) if errors.is_empty() => Err(semantic),
+        Err(semantic) => {
+            errors.extend(semantic.into_errors());
+            Err(TimelineError::Many(errors))
+        }
+    }
 }
 
 /// Parse a timeline without validating it.
 pub fn parse_raw(json: &str, origin: &str) -> Result<RawTimeline, TimelineError> {
+    let (raw, errors) = read(without_bom(json), origin)?;
+    TimelineError::from_list(errors).map_or(Ok(raw), Err)
+}
+
+/// The raw timeline, with the structural errors it was read past (only
+/// unknown keys and `null`s of optional keys, which leave the rest as
+/// written); any other structural error is returned, with all the others, as
+/// the error.
+fn read(json: &str, origin: &str) -> Result<(RawTimeline, Vec<TimelineError>), TimelineError> {
+    // The direct read is the fast path, and the only one that sees a key
+    // given twice (a JSON value keeps the last).
     let mut deserializer = serde_json::Deserializer::from_str(json);
-    let raw: RawTimeline = serde_path_to_error::deserialize(&mut deserializer)
-        .map_err(|e| convert(e, json, origin))?;
-    deserializer
-        .end()
-        .map_err(|e| syntax_error(&e, json, origin))?;
-    let value: Value = serde_json::from_str(json).map_err(|e| syntax_error(&e, json, origin))?;
-    if let Some(path) = first_null(&value, "") {
-        return Err(TimelineError::Invalid {
-            origin: origin.to_owned(),
-            path,
-            message: "`null` is not a value: leave the key out for its default".into(),
-        });
-    }
-    Ok(raw)
-}
-
-/// The path of the first `null` in `value` (at `path`). A timeline gives a
-/// key or leaves it out, so that `"fps": null` cannot silently mean the
-/// default; only a variant's `override`, a merge patch (RFC 7386), uses
-/// `null`, to remove a key.
-fn first_null(value: &Value, path: &str) -> Option<String> {
-    let join = |key: &str| match path {
-        "" => key.to_owned(),
-        _ => format!("{path}.{key}"),
+    let direct: Result<RawTimeline, _> = serde_path_to_error::deserialize(&mut deserializer);
+    let first = match direct {
+        Ok(raw) => {
+            deserializer
+                .end()
+                .map_err(|e| syntax_error(&e, json, origin))?;
+            Ok(raw)
+        }
+        Err(error) if !error.inner().is_data() => {
+            return Err(syntax_error(error.inner(), json, origin));
+        }
+        Err(error) => Err(convert(error, origin)),
     };
-    match value {
-        Value::Null => Some(path.to_owned()),
-        Value::Array(items) => (items.iter().enumerate())
-            .find_map(|(index, item)| first_null(item, &format!("{path}[{index}]"))),
-        Value::Object(map) => (map.iter())
-            .filter(|(key, _)| !(key.as_str() == "override" && path.starts_with("variants[")))
-            .find_map(|(key, item)| first_null(item, &join(key))),
-        _ => None,
+    let value: Value = match serde_json::from_str(json) {
+        Ok(value) => value,
+        // Nested past serde_json's depth limit, where the direct read
+        // already found the first error.
+        Err(_) if first.is_err() => return first.map(|raw| (raw, Vec::new())),
+        Err(error) => return Err(syntax_error(&error, json, origin)),
+    };
+    let first = match first {
+        Ok(raw) if !has_null(&value) => return Ok((raw, Vec::new())),
+        other => other,
+    };
+    let duplicate = first
+        .err()
+        .filter(|e| matches!(e, TimelineError::Invalid { message, .. } if message.ends_with("is given twice")));
+    let recovered = recover::recover(value);
+    let errors: Vec<TimelineError> = (duplicate.into_iter())
+        .chain(recovered.errors.into_iter().map(|found| {
+            let (path, message) = explain(&found.path, found.message);
+            TimelineError::Invalid {
+                origin: origin.to_owned(),
+                path,
+                message,
+            }
+        }))
+        .collect();
+    match recovered.trusted {
+        Some(raw) => Ok((raw, errors)),
+        None => Err(
+            TimelineError::from_list(errors).unwrap_or_else(|| TimelineError::Invalid {
+                origin: origin.to_owned(),
+                path: ".".into(),
+                message: "cannot be read as a timeline".into(),
+            }),
+        ),
     }
 }
 
-/// A serde error as a syntax error (with line and column) or as a type error
-/// (with the JSON path).
-fn convert(
-    error: serde_path_to_error::Error<serde_json::Error>,
-    json: &str,
-    origin: &str,
-) -> TimelineError {
-    let path = error.path().to_string();
-    let inner = error.into_inner();
-    if !inner.is_data() {
-        return syntax_error(&inner, json, origin);
+/// `json` without a UTF-8 byte order mark, which some Windows editors
+/// write at the start of a file.
+fn without_bom(json: &str) -> &str {
+    json.strip_prefix('\u{feff}').unwrap_or(json)
+}
+
+/// Whether `value` holds a `null` anywhere.
+fn has_null(value: &Value) -> bool {
+    match value {
+        Value::Null => true,
+        Value::Array(items) => items.iter().any(has_null),
+        Value::Object(map) => map.values().any(has_null),
+        _ => false,
     }
-    let (path, message) = explain(&path, message_of(&inner));
+}
+
+/// A serde data error as a type error (with the JSON path).
+fn convert(error: serde_path_to_error::Error<serde_json::Error>, origin: &str) -> TimelineError {
+    let path = error.path().to_string();
+    let (path, message) = explain(&path, message_of(&error.into_inner()));
     TimelineError::Invalid {
         origin: origin.to_owned(),
         path,

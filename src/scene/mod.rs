@@ -14,6 +14,7 @@
 mod error;
 mod load;
 pub mod raw;
+mod recover;
 pub mod resolved;
 mod summary;
 pub mod track;

@@ -106,7 +106,7 @@
 //! | `pd` | number | diffuse proportion | ≥ 0, at most 1e6 | preset's, or 1 |
 //! | `ps` | number | specular proportion | ≥ 0, at most 1e6 | preset's, or 0 |
 //! | `ior` | number | index of refraction n | 1..=1e6 | preset's, or 1.5 |
-//! | `c1` | number | shininess as the D1 / Phong exponent | (0, 1e9] | |
+//! | `c1` | number | shininess as the exponent of D1 and Blinn-Phong's (N·H)^c1 (half falloff β); Phong's (R·E) exponent is the one of half falloff 2β (c1 10 gives Phong 2.31) | (0, 1e9] | |
 //! | `c2` | number | shininess as the D2 Gaussian's c2, per radian | (0, 1e9] | |
 //! | `c3` | number | shininess as the D3 eccentricity | [1e-4, 1] | |
 //! | `beta` | number | shininess as the half-falloff angle, degrees | (0, 90) | preset's, or 10 |
@@ -165,8 +165,11 @@
 //!
 //! ## Models
 //!
-//! Each entry is a model name (`lambert`, `phong`, `blinn-phong`,
-//! `torrance-sparrow`) or an object:
+//! Each entry is a model's label or an object. A label is a model name
+//! (`lambert`, `phong`, `blinn-phong`, `torrance-sparrow`), for
+//! torrance-sparrow optionally followed by its distribution and Fresnel term
+//! (`torrance-sparrow-d1-schlick`), as `hilight lobe --models` reads it and
+//! the EXR layers are named:
 //!
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
@@ -181,7 +184,7 @@
 //! | `dir` | string | the output directory | | `out/NAME` |
 //! | `exr` | string or bool | EXR frames: `"half"`, `"float"`, or `false` for none (`true` = `"half"`) | | `"half"` |
 //! | `png` | bool | PNG frames | not `false` together with `exr: false` | true |
-//! | `exposure` | number or `"auto"` | exposure of the PNG frames, movies and viewer, stops; `"auto"`: one exposure for every frame and model, that puts the 99th percentile of the lit pixels' values at 1 (from a pass at 1/8 of the size, printed and recorded) | finite | 0 |
+//! | `exposure` | number or `"auto"` | exposure of the PNG frames, movies and viewer, stops; `"auto"`: one exposure for every frame and model, that puts the 99th percentile of the lit pixels' values at 1 (from a pass at 1/8 of the size, printed and recorded) | −32..=32 | 0 |
 //! | `tonemap` | string | `clip` (to [0, 1]) or `filmic` (unchanged up to 0.6, then a shoulder that keeps highlights above 1 apart) | | `filmic` |
 //! | `movie` | bool | encode the comparison frames as `DIR/NAME-compare.mp4` (GIF without ffmpeg) | | true |
 //! | `movie_per_model` | bool | also one movie per model (and variant): `DIR/NAME[-VARIANT]-MODEL.mp4` | | false |

@@ -43,6 +43,11 @@ pub const FPS_RANGE: (f32, f32) = (0.01, 1000.0);
 /// 255 bytes file systems allow.
 pub const MAX_NAME_BYTES: usize = 100;
 
+/// The largest `output.exposure` either way: 32 stops, a factor of about
+/// 4e9, which takes the faintest light a timeline can describe to white or
+/// the brightest to black (1e9 stops was accepted and made every frame white).
+pub const MAX_EXPOSURE_STOPS: f32 = 32.0;
+
 /// Check `raw` and build the [`Scene`] it describes; `origin` names the file
 /// in the messages.
 pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError> {
@@ -275,15 +280,17 @@ fn models(c: &mut Checker, raw: Option<&[NameOr<RawModel>]>) -> Vec<ModelSpec> {
 
 fn model(c: &mut Checker, path: &str, raw: &NameOr<RawModel>) -> Option<ModelSpec> {
     let names = ModelKind::ALL.map(ModelKind::name);
-    let (name, name_path) = match raw {
-        NameOr::Name(name) => (name, path.to_owned()),
-        NameOr::Fields(fields) => (&fields.model, format!("{path}.model")),
+    let fields = match raw {
+        NameOr::Name(label) => {
+            let (d, f) = (Distribution::D3, FresnelKind::Exact);
+            let parse = |label: &str| ModelSpec::from_label(label, d, f);
+            return c.named(path, label, "model", &names, parse);
+        }
+        NameOr::Fields(fields) => fields,
     };
-    let kind = c.named(&name_path, name, "model", &names, ModelKind::from_name)?;
+    let at = format!("{path}.model");
+    let kind = c.named(&at, &fields.model, "model", &names, ModelKind::from_name)?;
     let mut spec = ModelSpec::new(kind);
-    let NameOr::Fields(fields) = raw else {
-        return Some(spec);
-    };
     if kind != ModelKind::TorranceSparrow {
         let given = [
             ("distribution", fields.distribution.is_some()),
@@ -339,7 +346,9 @@ fn output(c: &mut Checker, raw: Option<&RawOutput>, name: &str) -> Output {
         exposure: match &raw.exposure {
             Some(RawExposure::Stops(stops)) => {
                 let stops = Some(*stops as f32);
-                c.number("output.exposure", stops, 0.0, |_| true, "finite")
+                let ok = |v: f32| v.abs() <= MAX_EXPOSURE_STOPS;
+                let range = format!("in −{MAX_EXPOSURE_STOPS}..={MAX_EXPOSURE_STOPS} stops");
+                c.number("output.exposure", stops, 0.0, ok, &range)
             }
             _ => 0.0,
         },

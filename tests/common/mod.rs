@@ -1,10 +1,12 @@
-//! The binary as a child process, and the files it leaves: shared by the
-//! robustness tests of plain and comparison timelines and the farm tests.
+//! What the test crates share: the binary as a child process and the files
+//! it leaves (the robustness, farm and CLI tests), and the one test random
+//! number generator ([`rng`]).
 // Each test crate uses some of these.
 #![allow(dead_code)]
 
 pub mod exr;
 pub mod farm;
+pub mod rng;
 
 use hilight::scene;
 use hilight::verify::{Problem, verify};
