@@ -234,6 +234,8 @@ pub enum Command {
     /// models), intensity = pa + pd·diffuse + ps·specular, exponent the one
     /// Phong or Blinn-Phong used (null for the others), then the material's
     /// shininess in each unit (null where it has no half-falloff angle).
+    /// The numbers are the f32 results, each written as the shortest decimal
+    /// that reads back to it: 0.36 + 0.6 is 0.96000004 in f32.
     /// The vectors need not be unit length; a zero vector is an error (exit 2).
     /// L = −E leaves H undefined: the specular term (and d, g, f) is then 0 by
     /// definition, with a note on stderr.
