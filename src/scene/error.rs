@@ -38,7 +38,9 @@ pub enum TimelineError {
         /// What is wrong.
         message: String,
     },
-    /// Several semantic errors, in the order of the timeline.
+    /// Several errors: the unknown keys, type errors and missing keys (each
+    /// object's keys in alphabetical order), then the semantic errors in the
+    /// order of the timeline.
     Many(Vec<TimelineError>),
 }
 
