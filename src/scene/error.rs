@@ -38,7 +38,9 @@ pub enum TimelineError {
         /// What is wrong.
         message: String,
     },
-    /// Several semantic errors, in the order of the timeline.
+    /// Several errors: the unknown keys, type errors and missing keys (each
+    /// object's keys in alphabetical order), then the semantic errors in the
+    /// order of the timeline.
     Many(Vec<TimelineError>),
 }
 
@@ -47,6 +49,18 @@ impl TimelineError {
     pub fn errors(&self) -> Vec<&TimelineError> {
         match self {
             TimelineError::Many(errors) => errors.iter().flat_map(|e| e.errors()).collect(),
+            single => vec![single],
+        }
+    }
+
+    /// The errors, flattened and owned: one for a single error, each of
+    /// [`TimelineError::Many`].
+    pub fn into_errors(self) -> Vec<TimelineError> {
+        match self {
+            TimelineError::Many(errors) => errors
+                .into_iter()
+                .flat_map(TimelineError::into_errors)
+                .collect(),
             single => vec![single],
         }
     }
