@@ -125,34 +125,20 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
         eprintln!("warning: Ctrl-C will not write the manifest: {error}");
     }
     let summary = render_sequence(&scene, &args.options())?;
-    if summary.saturated > 0 {
-        eprintln!(
-            "warning: {} samples exceeded the half-float maximum 65504 and were clamped; \
-             set \"output\": {{\"exr\": \"float\"}} to keep them",
-            summary.saturated
-        );
+    for warning in &summary.warnings {
+        eprintln!("warning: {warning}");
     }
     if let Some(note) = &summary.note {
         eprintln!("note: {note}");
     }
     if !args.quiet {
-        if summary.skipped > 0 {
-            println!("{} frames were already done (--resume)", summary.skipped);
-        }
         if scene.output.auto_exposure {
             println!(
                 "exposure: auto, {:+.2} stops for every frame and model",
                 summary.exposure
             );
         }
-        println!(
-            "{} frames × {} models in {:.2} s ({:.0} Mpixel/s) → {}",
-            summary.frames,
-            summary.models,
-            summary.wall.as_secs_f64(),
-            summary.mpixels_per_s,
-            summary.dir.display()
-        );
+        print!("{summary}");
         print_watch(&summary.dir, &summary.movies);
     }
     Ok(())
@@ -244,17 +230,7 @@ fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
         .timeline
         .as_ref()
         .map_or("TIMELINE".into(), |p| p.display().to_string());
-    // Frames of another timeline are replaced only with --force.
-    let stale = (report.problems.iter()).any(|(_, p)| *p == hilight::verify::Problem::Stale);
-    let advice = match report.rerender.is_empty() {
-        true => "remove the extra files listed".to_string(),
-        false => format!(
-            "render the frames again with `hilight render {timeline} --out {} --frames {}{}`",
-            args.dir.display(),
-            report.rerender,
-            if stale { " --force" } else { "" }
-        ),
-    };
+    let advice = report.advice(&timeline);
     Err(
         hilight::Error::Incomplete(format!("{} is incomplete: {advice}", args.dir.display()))
             .into(),

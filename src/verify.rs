@@ -20,10 +20,11 @@ use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
 use crate::output::{self, layout::Layout};
 use crate::scene::{self, Scene};
+use crate::sequence::finish;
 use crate::sequence::frames::FrameRanges;
 use crate::sequence::parts::{Part, parts, variant_folders};
 use crate::sequence::resume::{
-    ExpectedExr, ExrCheck, check_exr, complete_png, frame_files, listed_frames, timeline_hash,
+    ExpectedExr, ExrCheck, check_exr, complete_png, frame_files, listed_frames,
 };
 use crate::sequence::shard::{read_manifest, shard_manifests};
 use rayon::prelude::*;
@@ -64,15 +65,40 @@ pub struct Report {
     pub extra: Vec<PathBuf>,
     /// The frames to render again.
     pub rerender: FrameRanges,
-    /// The comparison movie or contact sheet, where it is there but damaged,
-    /// and why (`hilight movie DIR` makes them again).
-    pub finished: Vec<(PathBuf, String)>,
+    /// Whether another timeline's frames or manifests are among them (an
+    /// earlier version of this one): rendering over them needs `--force`.
+    pub other_timeline: bool,
+    /// The movies and the contact sheet that are damaged, or missing though
+    /// every frame is there (`hilight movie DIR` makes them again).
+    pub finished: Vec<(PathBuf, Problem)>,
 }
 
 impl Report {
     /// Whether the sequence is complete and nothing else is there.
     pub fn is_complete(&self) -> bool {
         self.problems.is_empty() && self.extra.is_empty() && self.finished.is_empty()
+    }
+
+    /// What to do about an incomplete sequence of the timeline at
+    /// `timeline`: the render command that makes the frames again (with
+    /// `--force` over another timeline's files, which a render refuses to
+    /// replace otherwise), or the files to remove, or the movies to make.
+    pub fn advice(&self, timeline: &str) -> String {
+        if !self.rerender.is_empty() {
+            return format!(
+                "render the frames again with `hilight render {timeline} --out {} --frames {}{}`",
+                self.dir.display(),
+                self.rerender,
+                if self.other_timeline { " --force" } else { "" }
+            );
+        }
+        if !self.finished.is_empty() {
+            return format!(
+                "make the movies again with `hilight movie {}`",
+                self.dir.display()
+            );
+        }
+        "remove the extra files listed".to_owned()
     }
 }
 
@@ -105,13 +131,20 @@ impl fmt::Display for Report {
             }
         }
         more(f, self.problems.len())?;
-        for (path, why) in &self.finished {
-            writeln!(
-                f,
-                "damaged: {}: {why} (make it again with `hilight movie {}`)",
-                path.display(),
-                self.dir.display()
-            )?;
+        let dir = self.dir.display();
+        for (path, problem) in &self.finished {
+            match problem {
+                Problem::Damaged(why) => writeln!(
+                    f,
+                    "damaged: {}: {why} (make it again with `hilight movie {dir}`)",
+                    path.display()
+                )?,
+                _ => writeln!(
+                    f,
+                    "missing: {} (make it with `hilight movie {dir}`)",
+                    path.display()
+                )?,
+            }
         }
         for path in self.extra.iter().take(LISTED) {
             writeln!(f, "extra: {}", path.display())?;
@@ -170,12 +203,8 @@ pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
         other => other,
     })?;
     let origin = path.display().to_string();
-    let scene = scene::parse(&manifest["timeline"].to_string(), &origin)?;
-    let hash = match manifest["timeline_hash"].as_str() {
-        Some(hash) => hash.to_owned(),
-        None => timeline_hash(&scene),
-    };
-    Ok((scene, hash))
+    let scene = scene::parse(&manifest.timeline.to_string(), &origin)?;
+    Ok((scene, manifest.timeline_hash))
 }
 
 /// Verify the sequence of `scene` (frames carrying `hash`) in `dir`: for a
@@ -184,15 +213,13 @@ pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
 /// [`crate::sequence::parts`]).
 pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
     let layout = Layout::new(dir, &scene.name, scene.frames);
+    let parts = parts(scene, dir);
     // Without variants, the one part is the timeline's own sequence in `dir`.
-    let mut expected: Vec<Expected> = (parts(scene, dir).iter())
-        .flat_map(sequence_files)
-        .collect();
+    let mut expected: Vec<Expected> = parts.iter().flat_map(sequence_files).collect();
     let mut folders = vec![dir.to_path_buf()];
-    let mut finished = Vec::new();
-    if let Some(grid) = ComparePlan::new(scene) {
-        finished = finished_problems(scene, &layout);
-        expected.extend(grid_files(scene, &grid, &layout, hash));
+    let grid = ComparePlan::new(scene);
+    if let Some(grid) = &grid {
+        expected.extend(grid_files(scene, grid, &layout, hash));
         // Every variant folder, this timeline's or not: frames of a variant
         // no longer in the timeline are extra.
         folders.extend(variant_folders(dir));
@@ -202,6 +229,13 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
         .filter_map(|e| check(e).map(|problem| (e.frame, e.path.clone(), problem)))
         .collect();
     problems.sort_by(|a, b| a.1.cmp(&b.1));
+    let finished = finished_problems(scene, grid.is_some(), &parts, &layout, problems.is_empty());
+    // Another timeline's manifest in the comparison's folder or a part's.
+    let foreign_manifest = std::iter::once((dir, hash))
+        .chain(parts.iter().map(|p| (p.layout.dir(), p.hash.as_str())))
+        .any(|(folder, hash)| listed_frames(folder, hash, false).is_err());
+    let other_timeline =
+        foreign_manifest || (problems.iter()).any(|(_, _, problem)| *problem == Problem::Stale);
     let rerender: Vec<u32> = problems.iter().map(|(frame, _, _)| *frame).collect();
     let files_per_frame = expected.len() / scene.frames.max(1) as usize;
     let expected: BTreeSet<PathBuf> = expected.into_iter().map(|e| e.path).collect();
@@ -213,29 +247,60 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
         problems: problems.into_iter().map(|(_, p, why)| (p, why)).collect(),
         extra: extra_files(&folders, &expected),
         rerender: FrameRanges::covering(&rerender),
+        other_timeline,
         finished,
     }
 }
 
-/// The comparison movie (its frame count, by ffprobe where it is on PATH)
-/// and contact sheet of `scene` in `top`, where they are there: a render
-/// that does not complete the frames makes neither.
-fn finished_problems(scene: &Scene, top: &Layout) -> Vec<(PathBuf, String)> {
+/// The movies of `scene` (see [`crate::sequence::finish::movies`]) and its
+/// contact sheet in `top`: each damaged one (an MP4's frames counted by
+/// ffprobe where it is on PATH, a GIF's decoded), and when the frames are
+/// `complete` (the render that completes them makes these), each missing.
+fn finished_problems(
+    scene: &Scene,
+    has_grid: bool,
+    parts: &[Part<'_>],
+    top: &Layout,
+    complete: bool,
+) -> Vec<(PathBuf, Problem)> {
     let mut problems = Vec::new();
-    let movie = top.beside("compare", "mp4");
-    if let (true, Some(ffprobe)) = (movie.is_file(), output::movie::find_program("ffprobe")) {
-        match output::movie::count_frames(&ffprobe, &movie) {
-            Ok(count) if count == u64::from(scene.frames) => {}
-            Ok(count) => problems.push((movie, format!("{count} frames, not {}", scene.frames))),
-            Err(error) => problems.push((movie, error.to_string())),
+    let ffprobe = output::movie::find_program("ffprobe");
+    for movie in finish::movies(scene, has_grid, parts, top) {
+        let gif = movie.mp4.with_extension("gif");
+        let counted = match (movie.mp4.is_file(), gif.is_file(), &ffprobe) {
+            (true, _, Some(ffprobe)) => {
+                Some((output::movie::count_frames(ffprobe, &movie.mp4), movie.mp4))
+            }
+            (true, _, None) => None,
+            (false, true, _) => Some((output::movie::count_gif_frames(&gif), gif)),
+            (false, false, _) => {
+                if complete {
+                    problems.push((movie.mp4, Problem::Missing));
+                }
+                None
+            }
+        };
+        match counted {
+            Some((Ok(count), _)) if count == u64::from(scene.frames) => {}
+            Some((Ok(count), path)) => problems.push((
+                path,
+                Problem::Damaged(format!("{count} frames, not {}", scene.frames)),
+            )),
+            Some((Err(error), path)) => problems.push((path, Problem::Damaged(error.to_string()))),
+            None => {}
         }
     }
     let sheet = top.beside("contact", "png");
-    if sheet.is_file() {
-        if let Err(error) = output::png::read_size(&sheet) {
-            problems.push((sheet, error.to_string()));
+    if has_grid && finish::has_contact_sheet(scene) {
+        if !sheet.is_file() {
+            if complete {
+                problems.push((sheet, Problem::Missing));
+            }
+        } else if let Err(error) = output::png::read_size(&sheet) {
+            problems.push((sheet, Problem::Damaged(error.to_string())));
         } else if !complete_png(&sheet) {
-            problems.push((sheet, "bytes follow its end (the IEND chunk)".into()));
+            let why = "bytes follow its end (the IEND chunk)".to_owned();
+            problems.push((sheet, Problem::Damaged(why)));
         }
     }
     problems
@@ -309,7 +374,7 @@ fn grid_files(scene: &Scene, grid: &ComparePlan, top: &Layout, hash: &str) -> Ve
 fn listed(dir: &Path, hash: &str) -> BTreeSet<u32> {
     // With `force`, another timeline's manifest is passed over, not an error.
     listed_frames(dir, hash, true)
-        .map(|entries| entries.into_keys().collect())
+        .map(|listed| listed.entries.into_keys().collect())
         .unwrap_or_default()
 }
 

@@ -521,3 +521,155 @@ fn inside_dir(dir: &Path) -> PathBuf {
     std::fs::create_dir_all(dir).unwrap();
     dir.to_path_buf()
 }
+
+/// A point light on the surface it lights: at the lit point itself the
+/// inverse-square falloff is 1/0 and the direction 0/0 (one sample at the
+/// pixel's centre hits it). A light 10⁴ from the camera target and 10⁻³
+/// above a surface: the falloff there is 10¹⁴, and with colours and
+/// coefficients at their bound of 1e6 four samples sum past f32's range.
+/// Every value a float EXR holds is finite and at most `MAX_RADIANCE` all
+/// the same, and the render warns how many it clamped, as the half-float
+/// path does.
+#[test]
+fn a_point_light_on_the_surface_writes_only_finite_values() {
+    let work = tempfile::tempdir().unwrap();
+    let material = r#"{"pd": 1e6, "ps": 1e6, "color": [1e6, 0, 1e6]}"#;
+    let on_the_surface = (1, r#"[0, 0, 5]"#, r#"[0, 0, 0]"#, 1);
+    let far_and_near = (4, r#"[0, 0, 20000]"#, r#"[0, 0, 9998.999]"#, 10000);
+    for (samples, eye, center, distance) in [on_the_surface, far_and_near] {
+        let json = format!(
+            r#"{{"name": "p", "frames": 1, "resolution": [17, 17], "samples": {samples},
+ "camera": {{"eye": {eye}, "target": [0, 0, 0]}},
+ "objects": [{{"type": "sphere", "center": {center}, "radius": 1, "material": {material}}}],
+ "lights": [{{"type": "point", "distance": {distance}, "intensity": 1e6,
+              "color": [1e6, 1e6, 1e6], "keys": [{{"frame": 1, "azimuth": 0}}]}}],
+ "output": {{"exr": "float"}}}}"#
+        );
+        let timeline = work.path().join(format!("p{samples}.json"));
+        std::fs::write(&timeline, json).unwrap();
+        let out = work.path().join(format!("out{samples}"));
+        let output = render(&timeline, &out, &[]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let (channels, _) = common::exr::channels(&out.join("exr/p.0001.exr"));
+        for (name, values) in &channels {
+            let bad = (values.iter())
+                .filter(|v| !(v.abs() <= hilight::film::MAX_RADIANCE))
+                .count();
+            assert_eq!(
+                bad, 0,
+                "{samples} samples: {bad} non-finite or huge values in {name}"
+            );
+        }
+        assert!(
+            stderr(&output).contains("were clamped"),
+            "{samples} samples: no warning: {}",
+            stderr(&output)
+        );
+        assert_verified(&out);
+    }
+}
+
+/// A kill during the movie step of a plain timeline leaves a per-model
+/// movie's temporary file (and a comparison's with `movie_per_model`, a
+/// variant's): `verify` reports them, and `--resume` removes them.
+#[test]
+fn per_model_movie_leftovers_are_reported_and_removed() {
+    let work = tempfile::tempdir().unwrap();
+    let plain = write_timeline(work.path(), "d", 2, r#", "models": ["phong"]"#);
+    let extra = r#", "models": ["phong"], "variants": [{"name": "a", "override": {}}],
+        "output": {"movie_per_model": true}"#;
+    let compare = write_timeline(work.path(), "c", 2, extra);
+    for (timeline, leftover) in [
+        (plain, ".d-phong.mp4.4242.tmp"),
+        (compare, ".c-a-phong.gif.4242.tmp"),
+    ] {
+        let out = work.path().join(leftover);
+        let output = render(&timeline, &out, &[]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let leftover = out.join(leftover);
+        std::fs::write(&leftover, b"half a movie").unwrap();
+        let check = run(&["verify", path(&out)]);
+        let report = String::from_utf8_lossy(&check.stdout);
+        assert_eq!(check.status.code(), Some(3), "{report}");
+        assert!(
+            report.contains(&format!("extra: {}", leftover.display())),
+            "{report}"
+        );
+        let resumed = render(&timeline, &out, &["--resume"]);
+        assert!(resumed.status.success(), "{}", stderr(&resumed));
+        assert!(!leftover.exists(), "--resume left {}", leftover.display());
+        assert_verified(&out);
+    }
+}
+
+/// `hilight movie DIR` writes the movies of the sequence a render may be
+/// writing: it takes the directory's lock, and stops (exit 1) while a
+/// render (or a shard) holds it.
+#[test]
+fn movie_stops_while_a_render_holds_the_directory() {
+    let work = tempfile::tempdir().unwrap();
+    let timeline = write_timeline(work.path(), "l", 2, r#", "models": ["phong"]"#);
+    let out = work.path().join("out");
+    assert!(render(&timeline, &out, &[]).status.success());
+    for manifest in ["manifest.json", "manifest.shard-1-of-2.json"] {
+        let held = hilight::sequence::guard::lock(&out.join(manifest)).unwrap();
+        let movie = run(&["movie", path(&out)]);
+        assert_fails(&movie, 1, &["another hilight process"]);
+        drop(held);
+    }
+    let movie = run(&["movie", path(&out)]);
+    assert!(movie.status.success(), "{}", stderr(&movie));
+}
+
+/// The movie of `stem` in `out` (MP4, or GIF without ffmpeg).
+fn movie_of(out: &Path, stem: &str) -> PathBuf {
+    let mp4 = out.join(format!("{stem}.mp4"));
+    match mp4.exists() {
+        true => mp4,
+        false => out.join(format!("{stem}.gif")),
+    }
+}
+
+/// `verify` checks every movie a complete sequence has (each model's, the
+/// comparison's) and the contact sheet: missing, or cut short.
+#[test]
+fn verify_checks_every_movie_and_the_contact_sheet() {
+    let work = tempfile::tempdir().unwrap();
+    let extra = r#", "models": ["phong", "lambert"], "output": {"movie_per_model": true}"#;
+    let timeline = write_timeline(work.path(), "d", 3, extra);
+    let out = work.path().join("plain");
+    assert!(render(&timeline, &out, &[]).status.success());
+    let gone = movie_of(&out, "d-phong");
+    let cut = movie_of(&out, "d-lambert");
+    std::fs::remove_file(&gone).unwrap();
+    let bytes = std::fs::read(&cut).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let check = run(&["verify", path(&out)]);
+    let report = String::from_utf8_lossy(&check.stdout);
+    assert_eq!(check.status.code(), Some(3), "{report}");
+    assert!(
+        report.contains(&format!("missing: {}", gone.display())),
+        "{report}"
+    );
+    assert!(
+        report.contains(&format!("damaged: {}", cut.display())),
+        "{report}"
+    );
+    assert!(run(&["movie", path(&out)]).status.success());
+    assert_verified(&out);
+
+    let compare = comparison(work.path());
+    let out = work.path().join("compare");
+    assert!(render(&compare, &out, &[]).status.success());
+    let sheet = out.join("c-contact.png");
+    std::fs::remove_file(&sheet).unwrap();
+    let check = run(&["verify", path(&out)]);
+    let report = String::from_utf8_lossy(&check.stdout);
+    assert_eq!(check.status.code(), Some(3), "{report}");
+    assert!(
+        report.contains(&format!("missing: {}", sheet.display())),
+        "{report}"
+    );
+    assert!(run(&["movie", path(&out)]).status.success());
+    assert_verified(&out);
+}

@@ -2,9 +2,11 @@
 
 mod buckets;
 mod differences;
+mod finite;
 mod tonemap;
 
 pub use differences::{ModelDifference, differences};
+pub use finite::{MAX_RADIANCE, clamp_to_finite};
 pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use glam::Vec3;

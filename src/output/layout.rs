@@ -104,6 +104,16 @@ impl Layout {
     pub fn manifest(&self) -> PathBuf {
         self.dir.join("manifest.json")
     }
+
+    /// `DIR/index.html`, the viewer page.
+    pub fn page(&self) -> PathBuf {
+        self.dir.join("index.html")
+    }
+
+    /// `DIR/metrics.csv`, the models' differences per frame.
+    pub fn metrics(&self) -> PathBuf {
+        self.dir.join("metrics.csv")
+    }
 }
 
 #[cfg(test)]
@@ -121,6 +131,8 @@ mod tests {
         let long = Layout::new(Path::new("o"), "s", 123_456);
         assert_eq!(long.exr(12), Path::new("o/exr/s.000012.exr"));
         assert_eq!(long.manifest(), Path::new("o/manifest.json"));
+        assert_eq!(long.page(), Path::new("o/index.html"));
+        assert_eq!(long.metrics(), Path::new("o/metrics.csv"));
         assert_eq!(short.viewer(5), Path::new("out/x/viewer/orbit.0005.js"));
         assert_eq!(long.viewer_prefix(), ("s.".to_owned(), 6));
         assert_eq!(

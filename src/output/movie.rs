@@ -146,6 +146,19 @@ pub fn count_frames(ffprobe: &Path, path: &Path) -> io::Result<u64> {
     }
 }
 
+/// The frames of the GIF at `path`, decoded (a GIF cut short is an error).
+pub fn count_gif_frames(path: &Path) -> io::Result<u64> {
+    use image::AnimationDecoder;
+    let file = io::BufReader::new(File::open(path)?);
+    let decoder = image::codecs::gif::GifDecoder::new(file).map_err(io::Error::other)?;
+    let mut count = 0;
+    for frame in decoder.into_frames() {
+        frame.map_err(io::Error::other)?;
+        count += 1;
+    }
+    Ok(count)
+}
+
 /// An endlessly looping GIF; each frame lasts 1/fps s (GIF counts in 10 ms).
 fn gif(frames: &FrameSequence, out: &Path) -> io::Result<()> {
     let file = BufWriter::new(File::create(out)?);

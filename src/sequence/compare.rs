@@ -10,7 +10,7 @@
 //! variant's directory gets its own manifest (a shard's own, for a shard),
 //! and so does the comparison's directory.
 
-use super::metadata::FrameRecord;
+use super::metadata::{FrameLights, FrameRecord};
 use super::parts::{CompareSurvey, Part, parts};
 use super::shard::Shard;
 use super::{
@@ -27,7 +27,7 @@ use crate::plan::SequencePlan;
 use crate::scene::Scene;
 use crate::trace::render::Renderer;
 use image::RgbImage;
-use serde_json::{Map, Value};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -124,11 +124,12 @@ pub(super) fn render_compare(
     create_dir(&dir)?;
     let _claim = super::guard::lock(&manifest_path(&top, options.shard))?;
     let hash = resume::timeline_hash(scene);
-    let survey = CompareSurvey::new(&parts, &top, &hash, &scope, options.force)?;
+    let replace = options.force || options.resume;
+    let survey = CompareSurvey::new(&parts, &top, &hash, &scope, replace)?;
     let todo: Vec<u32> = (selected.iter().copied())
         .filter(|&f| !(options.resume && survey.done(f)))
         .collect();
-    remove_leftovers(&tracks, &top, &scope, options)?;
+    remove_leftovers(scene, &parts, &top, &scope, options)?;
     let comparison = Comparison {
         scene,
         grid,
@@ -151,43 +152,44 @@ pub(super) fn render_compare(
     let written = comparison.write_manifests(&manifests, &survey, &ran.done);
     ran.outcome(&dir, written)?;
     let (movies, note) =
-        super::finish::if_complete(scene, Some(grid), &parts, &top, options.force, exposure)?;
+        super::finish::if_complete(scene, Some(grid), &parts, &top, replace, exposure)?;
     let records: Vec<&FrameRecord> = ran.done.iter().map(|f| &f.top).collect();
-    let shaded = records.len() as f64
-        * f64::from(scene.width * scene.height)
-        * (scene.models.len() * tracks.len()) as f64;
-    Ok(RenderSummary {
+    // Each variant is traced once per sample, whatever its models.
+    let traced = records.len() as f64 * f64::from(scene.width * scene.height) * tracks.len() as f64;
+    let mut summary = RenderSummary {
         dir,
         frames: records.len(),
+        skipped: selected.len() - todo.len(),
+        replaced: todo.iter().filter(|&&f| survey.stale(f)).count(),
+        variants: scene.variants.len(),
         models: scene.models.len(),
         wall,
-        mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
+        mpixels_per_s: traced / wall.as_secs_f64() / 1e6,
         saturated: records.iter().map(|r| r.saturated).sum(),
+        clamped: records.iter().map(|r| r.clamped).sum(),
         exposure,
-        skipped: selected.len() - todo.len(),
         movies,
         note,
-    })
+        warnings: survey.warnings(),
+    };
+    summary.warn_of_clamping();
+    Ok(summary)
 }
 
 /// Remove the temporary files a killed render left beside this render's
-/// frames (every variant's and the grid's), manifests, comparison movie
-/// and contact sheet, once their folders are known to be real ones.
+/// frames (every variant's and the grid's), manifests, movies, contact
+/// sheet and viewer page, once their folders are known to be real ones.
 fn remove_leftovers(
-    tracks: &[Track<'_, '_>],
+    scene: &Scene,
+    parts: &[Part<'_>],
     top: &Layout,
     scope: &[u32],
     options: &RenderOptions,
 ) -> Result<()> {
     let mut files: Vec<PathBuf> = scope.iter().map(|&f| top.compare_png(f)).collect();
     files.push(manifest_path(top, options.shard));
-    files.extend([
-        top.beside("compare", "mp4"),
-        top.beside("compare", "gif"),
-        top.beside("contact", "png"),
-    ]);
-    for track in tracks {
-        let part = &track.part;
+    files.extend(super::finish::finished_files(scene, true, parts, top));
+    for part in parts {
         files.extend(
             (scope.iter())
                 .flat_map(|&f| resume::frame_files(part.scene, &part.labels, &part.layout, f)),
@@ -266,19 +268,21 @@ impl Comparison<'_, '_> {
     /// variants' timings and `grid_ms` for the grid.
     fn top_record(&self, frame: u32, variants: &[FrameRecord], grid_ms: f64) -> FrameRecord {
         let mut files = Vec::new();
-        let mut by_variant = Map::new();
+        let mut by_variant = BTreeMap::new();
         for (track, record) in self.tracks.iter().zip(variants) {
             let prefix = relative(track.part.layout.dir(), self.top.dir());
             files.extend(record.files.iter().map(|f| match prefix.as_str() {
                 "" => f.clone(),
                 prefix => format!("{prefix}/{f}"),
             }));
-            by_variant.insert(track.part.slug.clone(), record.lights.clone());
+            if let FrameLights::One(lights) = &record.lights {
+                by_variant.insert(track.part.slug.clone(), lights.clone());
+            }
         }
         files.push(relative(&self.top.compare_png(frame), self.top.dir()));
         let lights = match (self.scene.variants.is_empty(), variants.first()) {
             (true, Some(record)) => record.lights.clone(),
-            _ => Value::Object(by_variant),
+            _ => FrameLights::ByVariant(by_variant),
         };
         FrameRecord {
             frame,
@@ -287,6 +291,7 @@ impl Comparison<'_, '_> {
             render_ms: variants.iter().map(|r| r.render_ms).sum(),
             write_ms: variants.iter().map(|r| r.write_ms).sum::<f64>() + grid_ms,
             saturated: variants.iter().map(|r| r.saturated).sum(),
+            clamped: variants.iter().map(|r| r.clamped).sum(),
             // Without variants the comparison's manifest is the timeline's
             // own; with them, each variant's lists its differences.
             differences: match self.scene.variants.is_empty() {

@@ -80,6 +80,9 @@ pub(super) fn if_complete(
 /// else the error lists the frames to render. Returns the files written
 /// and a note (a GIF made for want of ffmpeg).
 pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<(Vec<PathBuf>, Option<String>)> {
+    // Not while a render (or a shard) writes into `dir`: its frames could
+    // change under the encoder, its finishing step race this one.
+    let _claims = super::guard::lock_all(dir)?;
     let grid = ComparePlan::new(scene);
     let top = Layout::new(dir, &scene.name, scene.frames);
     let parts = parts(scene, dir);
@@ -128,14 +131,20 @@ fn contact_frames(frames: &[u32], count: u32) -> Vec<u32> {
     }
 }
 
+/// Whether the comparison timeline `scene` has a contact sheet (some
+/// frames, and `compare.contact_frames` above 0).
+pub(crate) fn has_contact_sheet(scene: &Scene) -> bool {
+    scene.frames > 0 && scene.compare.is_some_and(|c| c.contact_frames > 0)
+}
+
 /// The contact sheet of `compare.contact_frames` frames, its cells cut out
-/// of the grid frames on disk; None when it has no frames.
+/// of the grid frames on disk; None when it has none.
 fn write_contact_sheet(scene: &Scene, grid: &ComparePlan, top: &Layout) -> Result<Option<PathBuf>> {
-    let all: Vec<u32> = (1..=scene.frames).collect();
-    let frames = contact_frames(&all, scene.compare.map_or(0, |c| c.contact_frames));
-    if frames.is_empty() {
+    if !has_contact_sheet(scene) {
         return Ok(None);
     }
+    let all: Vec<u32> = (1..=scene.frames).collect();
+    let frames = contact_frames(&all, scene.compare.map_or(0, |c| c.contact_frames));
     let sheets = (frames.iter())
         .map(|&frame| {
             let path = top.compare_png(frame);
@@ -151,31 +160,33 @@ fn write_contact_sheet(scene: &Scene, grid: &ComparePlan, top: &Layout) -> Resul
     Ok(Some(path))
 }
 
-/// The comparison movie, if there is a grid, and one per model and variant
-/// on request or when there is no grid: MP4 through ffmpeg, or GIF with a
-/// note when ffmpeg is not on PATH.
-fn write_movies(
+/// One movie of a sequence: the PNG frames it is made of, and its path as
+/// an MP4 (as a GIF, without ffmpeg, `with_extension("gif")`).
+pub(crate) struct Movie {
+    /// The frames' pattern (see [`FrameSequence`]).
+    pub frames: PathBuf,
+    /// `DIR/NAME-SUFFIX.mp4`.
+    pub mp4: PathBuf,
+}
+
+/// The movies of `scene` (a comparison with a grid when `has_grid`, of
+/// parts `parts`): the comparison movie if there is a grid, and one per
+/// model and variant on request or when there is no grid.
+pub(crate) fn movies(
     scene: &Scene,
     has_grid: bool,
     parts: &[Part<'_>],
     top: &Layout,
-) -> Result<(Vec<PathBuf>, Option<String>)> {
+) -> Vec<Movie> {
     if !scene.output.movie || scene.frames == 0 {
-        return Ok((Vec::new(), None));
+        return Vec::new();
     }
-    let ffmpeg = movie::find_program("ffmpeg");
-    let sequence = |pattern: PathBuf| FrameSequence {
-        pattern,
-        first: 1,
-        last: scene.frames,
-        fps: scene.fps,
-    };
-    let mut jobs = Vec::new();
+    let mut movies = Vec::new();
     if has_grid {
-        jobs.push((
-            top.png_pattern(COMPARE_FOLDER),
-            top.beside("compare", "mp4"),
-        ));
+        movies.push(Movie {
+            frames: top.png_pattern(COMPARE_FOLDER),
+            mp4: top.beside("compare", "mp4"),
+        });
     }
     if (scene.output.movie_per_model || !has_grid) && scene.output.png {
         for part in parts {
@@ -184,15 +195,59 @@ fn write_movies(
                     "" => label.clone(),
                     slug => format!("{slug}-{label}"),
                 };
-                jobs.push((part.layout.png_pattern(label), top.beside(&suffix, "mp4")));
+                movies.push(Movie {
+                    frames: part.layout.png_pattern(label),
+                    mp4: top.beside(&suffix, "mp4"),
+                });
             }
         }
     }
-    let written = jobs
-        .into_iter()
-        .map(|(pattern, stem)| {
-            movie::encode(&sequence(pattern), ffmpeg.as_deref(), &stem)
-                .map_err(|source| Error::Io { path: stem, source })
+    movies
+}
+
+/// Every file the finishing step may write for `scene` (see [`movies`]):
+/// each movie as MP4 and as GIF, the contact sheet, the viewer page,
+/// metrics.csv and the differences plot.
+pub(crate) fn finished_files(
+    scene: &Scene,
+    has_grid: bool,
+    parts: &[Part<'_>],
+    top: &Layout,
+) -> Vec<PathBuf> {
+    let movies = movies(scene, has_grid, parts, top).into_iter();
+    let mut files: Vec<PathBuf> = movies
+        .flat_map(|movie| [movie.mp4.with_extension("gif"), movie.mp4])
+        .collect();
+    files.extend([
+        top.beside("contact", "png"),
+        top.page(),
+        top.metrics(),
+        top.beside("differences", "png"),
+    ]);
+    files
+}
+
+/// The movies of [`movies`]: MP4 through ffmpeg, or GIF with a note when
+/// ffmpeg is not on PATH.
+fn write_movies(
+    scene: &Scene,
+    has_grid: bool,
+    parts: &[Part<'_>],
+    top: &Layout,
+) -> Result<(Vec<PathBuf>, Option<String>)> {
+    let ffmpeg = movie::find_program("ffmpeg");
+    let written = (movies(scene, has_grid, parts, top).into_iter())
+        .map(|movie| {
+            let frames = FrameSequence {
+                pattern: movie.frames,
+                first: 1,
+                last: scene.frames,
+                fps: scene.fps,
+            };
+            movie::encode(&frames, ffmpeg.as_deref(), &movie.mp4).map_err(|source| Error::Io {
+                path: movie.mp4,
+                source,
+            })
         })
         .collect::<Result<Vec<_>>>()?;
     let gif = ffmpeg.is_none() && !written.is_empty();

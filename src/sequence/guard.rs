@@ -46,6 +46,28 @@ pub fn lock(manifest: &Path) -> Result<Claim> {
     }
 }
 
+/// Lock every manifest of `dir`, without waiting: `manifest.json`, and each
+/// shard's that a shard ever locked there (its lock file is there), for
+/// `hilight movie DIR`, which reads every frame and writes the whole
+/// sequence's movies: no render of any part of `dir` may run meanwhile.
+pub fn lock_all(dir: &Path) -> Result<Vec<Claim>> {
+    let mut manifests = vec![dir.join("manifest.json")];
+    let entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut shards: Vec<PathBuf> = (entries.filter_map(std::result::Result::ok))
+        .filter_map(|entry| {
+            let name = entry.file_name().into_string().ok()?;
+            let manifest = name.strip_prefix('.')?.strip_suffix(".lock")?;
+            super::shard::is_shard_manifest(manifest).then(|| dir.join(manifest))
+        })
+        .collect();
+    shards.sort();
+    manifests.extend(shards);
+    manifests.iter().map(|manifest| lock(manifest)).collect()
+}
+
 /// Refuse to write through a symbolic link: every folder between `dir` and
 /// each of `files` must be a real directory, or not there yet (bad input,
 /// naming the link, otherwise).

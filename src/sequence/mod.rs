@@ -13,7 +13,10 @@ pub mod progress;
 pub mod resume;
 mod run;
 pub mod shard;
+mod summary;
 mod watch;
+
+pub use summary::RenderSummary;
 
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
@@ -23,8 +26,7 @@ use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
 use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use metadata::{FrameDifferences, FrameRecord};
-use serde_json::json;
+use metadata::{ExposureEntry, FrameDifferences, FrameLights, FrameRecord, Manifest, ManifestHead};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -42,36 +44,12 @@ pub struct RenderOptions {
     pub progress: progress::Progress,
     /// Only this shard's part of the frames (see [`shard`]).
     pub shard: Option<shard::Shard>,
-    /// Skip the frames already complete on disk (see [`resume`]).
+    /// Skip the frames already complete on disk, and render again those
+    /// another timeline (an earlier version of this one) made (see
+    /// [`resume`]).
     pub resume: bool,
     /// Render over another timeline's frames instead of refusing to.
     pub force: bool,
-}
-
-/// What a render did.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RenderSummary {
-    /// The output directory.
-    pub dir: PathBuf,
-    /// Frames written.
-    pub frames: usize,
-    /// Frames skipped by `--resume` because they were already done.
-    pub skipped: usize,
-    /// Models per frame.
-    pub models: usize,
-    /// Wall time.
-    pub wall: Duration,
-    /// Shaded pixels (all models) per second, in millions.
-    pub mpixels_per_s: f64,
-    /// Half-float samples clamped at 65504.
-    pub saturated: usize,
-    /// The exposure the display images got, stops (chosen with
-    /// `exposure: "auto"`).
-    pub exposure: f32,
-    /// Movies, contact sheets, the viewer page and the differences written.
-    pub movies: Vec<PathBuf>,
-    /// Something the user should know (a GIF written for want of ffmpeg).
-    pub note: Option<String>,
 }
 
 /// Render every frame (or `options.frames`, or a shard of them) of `scene`
@@ -101,7 +79,8 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     let _claim = guard::lock(&manifest)?;
     let hash = resume::timeline_hash(scene);
     let labels = &renderer.plan().labels;
-    let survey = resume::survey(scene, labels, &layout, &hash, &scope, options.force)?;
+    let replace = options.force || options.resume;
+    let survey = resume::survey(scene, labels, &layout, &hash, &scope, replace)?;
     let todo: Vec<u32> = (selected.iter().copied())
         .filter(|f| !(options.resume && survey.done.contains_key(f)))
         .collect();
@@ -111,6 +90,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         .flat_map(|&f| resume::frame_files(scene, labels, &layout, f))
         .collect();
     leftovers.push(manifest.clone());
+    leftovers.extend(finish::finished_files(scene, false, &own, &layout));
     guard::check_folders(&dir, &leftovers)?;
     resume::remove_leftovers(&leftovers);
     let context = FrameContext {
@@ -142,27 +122,33 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     };
     let written = write_manifest(scene, renderer.plan(), &info, &all, wall);
     ran.outcome(&dir, written)?;
-    let (movies, note) = finish::if_complete(scene, None, &own, &layout, options.force, exposure)?;
+    let (movies, note) = finish::if_complete(scene, None, &own, &layout, replace, exposure)?;
     let records = ran.done;
-    let shaded =
-        records.len() as f64 * f64::from(scene.width * scene.height) * scene.models.len() as f64;
-    Ok(RenderSummary {
+    let traced = records.len() as f64 * f64::from(scene.width * scene.height);
+    let mut summary = RenderSummary {
         dir,
         frames: records.len(),
         skipped: selected.len() - todo.len(),
+        replaced: todo.iter().filter(|f| survey.stale.contains(f)).count(),
+        variants: 0,
         models: scene.models.len(),
         wall,
-        mpixels_per_s: shaded / wall.as_secs_f64() / 1e6,
+        mpixels_per_s: traced / wall.as_secs_f64() / 1e6,
         saturated: records.iter().map(|r| r.saturated).sum(),
+        clamped: records.iter().map(|r| r.clamped).sum(),
         exposure,
         movies,
         note,
-    })
+        warnings: survey.warnings,
+    };
+    summary.warn_of_clamping();
+    Ok(summary)
 }
 
 /// The frames to render (those of `--frames`, or all, then the shard's part
-/// of them), and the frames the manifest covers (all, or the shard's part
-/// of all).
+/// of them), and the frames the manifest covers: all, or for a shard the
+/// frames it renders (its manifest lists no other shard's frames, even of
+/// another selection rendered into the same directory).
 fn frame_list(scene: &Scene, options: &RenderOptions) -> Result<(Vec<u32>, Vec<u32>)> {
     let all: Vec<u32> = (1..=scene.frames).collect();
     let selected = match &options.frames {
@@ -176,7 +162,10 @@ fn frame_list(scene: &Scene, options: &RenderOptions) -> Result<(Vec<u32>, Vec<u
     };
     Ok(match options.shard {
         None => (selected, all),
-        Some(shard) => (shard.select(&selected), shard.select(&all)),
+        Some(shard) => {
+            let part = shard.select(&selected);
+            (part.clone(), part)
+        }
     })
 }
 
@@ -217,7 +206,7 @@ fn kept_records(
             let files = resume::frame_files(context.scene, labels, context.layout, frame);
             FrameRecord {
                 frame,
-                lights: metadata::lights(&plan),
+                lights: FrameLights::One(metadata::lights(&plan)),
                 files: files
                     .iter()
                     .map(|f| relative(f, context.layout.dir()))
@@ -225,6 +214,7 @@ fn kept_records(
                 render_ms: 0.0,
                 write_ms: 0.0,
                 saturated: 0,
+                clamped: 0,
                 differences,
                 resumed: true,
             }
@@ -273,17 +263,19 @@ fn render_frame(
     let started = Instant::now();
     let plan = context.renderer.plan().frame(context.scene, frame);
     context.renderer.render_into(&plan, film);
+    let clamped = film::clamp_to_finite(film);
     let rendered = Instant::now();
     let written = write_frame(context, &plan, film)?;
     let record = FrameRecord {
         frame,
-        lights: metadata::lights(&plan),
+        lights: FrameLights::One(metadata::lights(&plan)),
         files: (written.files.iter())
             .map(|f| relative(f, context.layout.dir()))
             .collect(),
         render_ms: (rendered - started).as_secs_f64() * 1e3,
         write_ms: rendered.elapsed().as_secs_f64() * 1e3,
         saturated: written.saturated,
+        clamped,
         differences: written.differences,
         resumed: false,
     };
@@ -414,16 +406,18 @@ fn write_manifest(
     records: &[FrameRecord],
     wall: Duration,
 ) -> Result<()> {
-    let mut manifest = metadata::manifest(scene, plan, records, wall.as_secs_f64());
-    if let Some(object) = manifest.as_object_mut() {
-        object.insert("timeline_hash".into(), info.hash.into());
-        let exposure = json!({"stops": info.exposure, "auto": scene.output.auto_exposure});
-        object.insert("exposure".into(), exposure);
-        if let Some(shard) = info.shard {
-            object.insert("shard".into(), shard.to_json());
-        }
-    }
+    let head = ManifestHead {
+        hash: info.hash.to_owned(),
+        exposure: ExposureEntry {
+            stops: info.exposure,
+            auto: scene.output.auto_exposure,
+        },
+        shard: info.shard.map(shard::Shard::entry),
+        wall_s: wall.as_secs_f64(),
+    };
+    let manifest = Manifest::new(scene, plan, head, records);
     let path = info.path.to_path_buf();
+    // A struct of strings, numbers and JSON values always serializes.
     let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     output::write_atomically(&path, |temporary| std::fs::write(temporary, &text)).map_err(
         |source| Error::Io {

@@ -81,30 +81,60 @@ pub struct CompareSurvey {
     /// The frames whose grid frame is on disk and listed by a manifest of
     /// the comparison timeline.
     pub grids: BTreeSet<u32>,
+    /// The frames that manifests of another comparison timeline (an earlier
+    /// version of this one) list in `DIR`.
+    pub other_grids: BTreeSet<u32>,
+    /// The damaged manifests of `DIR` passed over.
+    pub warnings: Vec<String>,
 }
 
 impl CompareSurvey {
     /// Survey the frames `scope` of a comparison timeline (hash `hash`,
     /// parts `parts`, top-level files `top`). Another timeline's files or
-    /// manifests are an error unless `force`, as in [`resume::survey`].
+    /// manifests are an error unless `replace`, as in [`resume::survey`].
     pub fn new(
         parts: &[Part<'_>],
         top: &Layout,
         hash: &str,
         scope: &[u32],
-        force: bool,
+        replace: bool,
     ) -> Result<CompareSurvey> {
         let surveys = (parts.iter())
-            .map(|p| resume::survey(p.scene, &p.labels, &p.layout, &p.hash, scope, force))
+            .map(|p| resume::survey(p.scene, &p.labels, &p.layout, &p.hash, scope, replace))
             .collect::<Result<Vec<_>>>()?;
-        let listed = resume::listed_frames(top.dir(), hash, force)?;
+        let listed = resume::listed_frames(top.dir(), hash, replace)?;
         let grids = (scope.iter().copied())
-            .filter(|f| listed.contains_key(f) && resume::complete_png(&top.compare_png(*f)))
+            .filter(|f| {
+                listed.entries.contains_key(f) && resume::complete_png(&top.compare_png(*f))
+            })
             .collect();
         Ok(CompareSurvey {
             parts: surveys,
             grids,
+            other_grids: listed.other,
+            warnings: listed.warnings,
         })
+    }
+
+    /// Whether another timeline made some of frame `frame`'s files.
+    pub fn stale(&self, frame: u32) -> bool {
+        self.other_grids.contains(&frame) || self.parts.iter().any(|s| s.stale.contains(&frame))
+    }
+
+    /// Every damaged manifest passed over, the comparison's and the parts'.
+    pub fn warnings(&self) -> Vec<String> {
+        // Without variants the one part's directory is the comparison's.
+        let mut all: Vec<String> = Vec::new();
+        for warning in self
+            .warnings
+            .iter()
+            .chain(self.parts.iter().flat_map(|s| &s.warnings))
+        {
+            if !all.contains(warning) {
+                all.push(warning.clone());
+            }
+        }
+        all
     }
 
     /// Whether frame `frame` is complete: every part's files and the grid.

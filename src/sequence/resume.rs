@@ -1,8 +1,8 @@
 //! What an output directory already holds: which frames of this timeline
 //! are complete on disk (so `--resume` can skip them and the manifest can
-//! list them), whether the directory holds another timeline's frames (which
-//! a render refuses to overwrite without `--force`), and the temporary files
-//! an earlier, killed render left behind.
+//! list them), which hold another timeline's frames (which a render
+//! refuses to overwrite unless `--resume` or `--force` asks it to replace
+//! them), and the temporary files an earlier, killed render left behind.
 //!
 //! A timeline is identified by its *timeline hash*: SHA-256 of the hilight
 //! version and the resolved timeline ([`Scene::resolved_json`]) without
@@ -16,6 +16,7 @@
 //! made from this timeline: its EXR's header says so, or (when the timeline
 //! writes no EXR) a manifest of this timeline in the directory lists it.
 
+use super::metadata::{ExrHeader, FrameEntry, SCHEMA};
 use crate::error::{Error, Result};
 use crate::output::{self, layout::Layout};
 use crate::scene::Scene;
@@ -81,13 +82,18 @@ pub fn check_exr(path: &Path, expected: &ExpectedExr) -> ExrCheck {
         Ok(header) => header,
         Err(error) => return ExrCheck::Damaged(error.to_string()),
     };
-    let value: Value = (header.attribute.as_deref())
-        .and_then(|text| serde_json::from_str(text).ok())
-        .unwrap_or_default();
-    match value["timeline_hash"].as_str() {
-        None => return ExrCheck::Damaged("its header carries no timeline hash".into()),
-        Some(found) if found != expected.hash => return ExrCheck::OtherTimeline,
-        Some(_) => {}
+    let Some(text) = header.attribute.as_deref() else {
+        return ExrCheck::Damaged("its header has no hilight attribute".into());
+    };
+    let frame: ExrHeader = match serde_json::from_str(text) {
+        Ok(frame) => frame,
+        Err(error) => {
+            return ExrCheck::Damaged(format!("its hilight attribute is not a frame's: {error}"));
+        }
+    };
+    // A newer hilight's frame carries another version, hence another hash.
+    if frame.timeline_hash != expected.hash || frame.schema > SCHEMA {
+        return ExrCheck::OtherTimeline;
     }
     let channels = output::exr::channel_names(expected.labels);
     let (w, h) = header.size;
@@ -99,10 +105,10 @@ pub fn check_exr(path: &Path, expected: &ExpectedExr) -> ExrCheck {
             channels.join(" ")
         ));
     }
-    if value["frame"].as_u64() != Some(u64::from(expected.frame)) {
+    if frame.frame != expected.frame {
         return ExrCheck::Damaged(format!(
             "its header says frame {}, not {}",
-            value["frame"], expected.frame
+            frame.frame, expected.frame
         ));
     }
     if header.trailing > 0 {
@@ -122,22 +128,32 @@ pub fn complete_png(path: &Path) -> bool {
 pub struct Survey {
     /// Frames complete on disk and made from this timeline, with their entry
     /// in an earlier manifest of it when there is one.
-    pub done: BTreeMap<u32, Option<Value>>,
+    pub done: BTreeMap<u32, Option<FrameEntry>>,
+    /// Frames whose files (or whose manifest entry, for a timeline without
+    /// EXR) another timeline made: an earlier version of this one, to be
+    /// rendered again.
+    pub stale: BTreeSet<u32>,
+    /// What the caller should tell the user: the damaged manifests passed
+    /// over.
+    pub warnings: Vec<String>,
 }
 
 /// Survey `layout`'s directory for the frames `scope` of `scene` (hash
 /// `hash`). Another timeline's manifest or frame there is an error unless
-/// `force`.
+/// `replace` (`--resume`, `--force`): then its frames are stale.
 pub fn survey(
     scene: &Scene,
     labels: &[String],
     layout: &Layout,
     hash: &str,
     scope: &[u32],
-    force: bool,
+    replace: bool,
 ) -> Result<Survey> {
-    let listed = listed_frames(layout.dir(), hash, force)?;
-    let mut survey = Survey::default();
+    let listed = listed_frames(layout.dir(), hash, replace)?;
+    let mut survey = Survey {
+        warnings: listed.warnings,
+        ..Survey::default()
+    };
     for &frame in scope {
         let files = frame_files(scene, labels, layout, frame);
         let expected = ExpectedExr {
@@ -150,68 +166,90 @@ pub fn survey(
             Some(_) => match files.first().filter(|p| p.is_file()) {
                 Some(path) => match check_exr(path, &expected) {
                     ExrCheck::Frame => true,
-                    ExrCheck::OtherTimeline if !force => {
+                    ExrCheck::OtherTimeline if !replace => {
                         return Err(conflict(layout.dir(), path));
                     }
-                    _ => false,
+                    ExrCheck::OtherTimeline => {
+                        survey.stale.insert(frame);
+                        false
+                    }
+                    ExrCheck::Damaged(_) => false,
                 },
                 None => false,
             },
-            None => listed.contains_key(&frame),
+            None => {
+                if listed.other.contains(&frame) && !listed.entries.contains_key(&frame) {
+                    survey.stale.insert(frame);
+                }
+                listed.entries.contains_key(&frame)
+            }
         };
         let pngs = files
             .iter()
             .filter(|f| f.extension().is_some_and(|e| e == "png"));
         if made_here && pngs.into_iter().all(|f| complete_png(f)) {
-            survey.done.insert(frame, listed.get(&frame).cloned());
+            survey
+                .done
+                .insert(frame, listed.entries.get(&frame).cloned());
         }
     }
     Ok(survey)
 }
 
+/// What the manifests of a directory list.
+#[derive(Debug, Default)]
+pub struct Listed {
+    /// The frames listed by manifests of the timeline, with their entries.
+    pub entries: BTreeMap<u32, FrameEntry>,
+    /// The frames listed by manifests of another timeline (passed over).
+    pub other: BTreeSet<u32>,
+    /// The damaged manifests passed over, and what becomes of them.
+    pub warnings: Vec<String>,
+}
+
 /// The frames listed by the manifests in `dir` (`manifest.json` and the
 /// shards') made from timeline `hash`, with their entries; a manifest of
-/// another timeline is an error unless `force` (then it is passed over).
-pub fn listed_frames(dir: &Path, hash: &str, force: bool) -> Result<BTreeMap<u32, Value>> {
+/// another timeline is an error unless `replace` (then it is passed over,
+/// its frames listed as `other`). A damaged manifest is passed over with a
+/// warning: its frames are found again from their files, and the render
+/// writes it anew.
+pub fn listed_frames(dir: &Path, hash: &str, replace: bool) -> Result<Listed> {
     let mut paths = super::shard::shard_manifests(dir).unwrap_or_default();
     paths.push(dir.join("manifest.json"));
-    let mut entries = BTreeMap::new();
+    let mut listed = Listed::default();
     for path in paths.iter().filter(|p| p.exists()) {
         let manifest = match super::shard::read_manifest(path) {
             Ok(manifest) => manifest,
-            // Cut short (a full disk): passed over, its frames found again
-            // from their files, and written anew by the render.
             Err(Error::Incomplete(why)) => {
-                if !force {
-                    eprintln!(
-                        "warning: {why}: it is rebuilt from the frames on disk (their EXR \
-                         headers say which timeline made them)"
-                    );
-                }
+                listed.warnings.push(format!(
+                    "{why}: it is rebuilt from the frames on disk (their EXR headers say which \
+                     timeline made them)"
+                ));
                 continue;
             }
             Err(error) => return Err(error),
         };
-        if manifest["timeline_hash"].as_str() != Some(hash) {
-            if force {
-                continue;
-            }
+        let frames = manifest
+            .frames
+            .into_iter()
+            .map(|entry| (entry.frame, entry));
+        if manifest.timeline_hash == hash {
+            listed.entries.extend(frames);
+        } else if replace {
+            listed.other.extend(frames.map(|(frame, _)| frame));
+        } else {
             return Err(conflict(dir, path));
         }
-        for entry in manifest["frames"].as_array().into_iter().flatten() {
-            if let Some(frame) = entry["frame"].as_u64().and_then(|f| u32::try_from(f).ok()) {
-                entries.insert(frame, entry.clone());
-            }
-        }
     }
-    Ok(entries)
+    Ok(listed)
 }
 
 fn conflict(dir: &Path, file: &Path) -> Error {
     Error::Input(format!(
         "{} holds another timeline's render ({} was not made from this timeline, or by this \
-         version of hilight): render into another directory with --out DIR, or pass --force \
-         to re-render over it",
+         version of hilight): render into another directory with --out DIR, pass --resume to \
+         finish it as this timeline's (rendering its other frames again), or --force to \
+         render over it",
         dir.display(),
         file.display()
     ))

@@ -10,16 +10,18 @@
 //! ⌊(K−1)·M/N⌋ to ⌊K·M/N⌋ − 1 of the M selected), for tools that want
 //! contiguous chunks. Either way each frame belongs to exactly one shard.
 
+use super::metadata::{FrameEntry, Manifest, MergedTimings, SCHEMA, ShardEntry, Timings};
 use crate::error::{Error, Result};
 use crate::{input, output};
-use serde_json::{Value, json};
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 /// How frames are dealt out to the shards.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ShardMode {
     /// Shard K renders the K-th, (K+N)-th, (K+2N)-th ... selected frames.
     #[default]
@@ -58,12 +60,12 @@ impl Shard {
     }
 
     /// What the manifest records about the shard.
-    pub fn to_json(self) -> Value {
-        let mode = match self.mode {
-            ShardMode::Interleaved => "interleaved",
-            ShardMode::Blocked => "blocked",
-        };
-        json!({"index": self.index, "count": self.count, "mode": mode})
+    pub fn entry(self) -> ShardEntry {
+        ShardEntry {
+            index: self.index,
+            count: self.count,
+            mode: self.mode,
+        }
     }
 }
 
@@ -125,18 +127,34 @@ pub fn shard_manifests(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(paths)
 }
 
-/// Read a manifest as JSON. A manifest that is not JSON is damaged
+/// Read the manifest at `path`. One that is not a manifest (not JSON, cut
+/// short, a field missing or of another type) is damaged
 /// ([`Error::Incomplete`]: a render was cut short, the output is to be
-/// made again); one that is not a regular file or too large is bad input.
-pub fn read_manifest(path: &Path) -> Result<Value> {
+/// made again); one written by a newer hilight, not a regular file, or too
+/// large is bad input.
+pub fn read_manifest(path: &Path) -> Result<Manifest> {
     let text =
         input::read_text(path, input::MANIFEST_LIMIT, "a manifest").map_err(|e| match e {
             input::ReadError::Io { path, source } => Error::Io { path, source },
             refused => Error::Input(refused.to_string()),
         })?;
+    /// The schema alone, read first: a newer layout is not damage.
+    #[derive(Deserialize)]
+    struct Schema {
+        schema: u32,
+    }
+    if let Ok(Schema { schema }) = serde_json::from_str(&text)
+        && schema > SCHEMA
+    {
+        return Err(Error::Input(format!(
+            "{} was written by a newer hilight (manifest schema {schema}; this one reads \
+             schema {SCHEMA}): use that version, or render into another directory",
+            path.display()
+        )));
+    }
     serde_json::from_str(&text).map_err(|e| {
         Error::Incomplete(format!(
-            "{} is damaged (it is not JSON: {e})",
+            "{} is damaged (it is not a manifest: {e})",
             path.display()
         ))
     })
@@ -228,10 +246,10 @@ fn merge_directory(dir: &Path) -> Result<MergeReport> {
         .map(|path| read_manifest(path).map(|m| (path, m)))
         .collect::<Result<Vec<_>>>()?;
     let (first_path, first) = &manifests[0];
-    let mut frames: BTreeMap<u64, Value> = BTreeMap::new();
+    let mut frames: BTreeMap<u32, FrameEntry> = BTreeMap::new();
     let mut timings = Vec::new();
     for (path, manifest) in &manifests {
-        if manifest["timeline_hash"] != first["timeline_hash"] {
+        if manifest.timeline_hash != first.timeline_hash {
             return Err(Error::Input(format!(
                 "{} and {} were made from different timelines (timeline_hash differs): \
                  merge only the shards of one render",
@@ -239,19 +257,29 @@ fn merge_directory(dir: &Path) -> Result<MergeReport> {
                 path.display()
             )));
         }
-        for frame in manifest["frames"].as_array().into_iter().flatten() {
-            if let Some(number) = frame["frame"].as_u64() {
-                frames.insert(number, frame.clone());
+        for entry in &manifest.frames {
+            // The render that made a frame has its timings; one that kept
+            // it (`--resume`) has none, and does not replace them.
+            let keep = frames
+                .get(&entry.frame)
+                .is_some_and(|e| !e.resumed && entry.resumed);
+            if !keep {
+                frames.insert(entry.frame, entry.clone());
             }
         }
-        timings.push(json!({"manifest": path.file_name().map(|n| n.to_string_lossy()), "timings": manifest["timings"]}));
+        timings.push(MergedTimings {
+            manifest: (path.file_name()).map_or_else(String::new, |n| n.to_string_lossy().into()),
+            timings: manifest.timings.clone(),
+        });
     }
-    let mut merged = first.clone();
-    if let Some(object) = merged.as_object_mut() {
-        object.remove("shard");
-        object.insert("frames".into(), frames.values().cloned().collect());
-        object.insert("timings".into(), json!({"merged": timings}));
-    }
+    let count = frames.len();
+    let merged = Manifest {
+        shard: None,
+        frames: frames.into_values().collect(),
+        timings: Timings::Merged { merged: timings },
+        ..first.clone()
+    };
+    // A struct of strings, numbers and JSON values always serializes.
     let text = serde_json::to_string_pretty(&merged).unwrap_or_default();
     output::write_atomically(&target, |temporary| std::fs::write(temporary, &text)).map_err(
         |source| Error::Io {
@@ -262,7 +290,7 @@ fn merge_directory(dir: &Path) -> Result<MergeReport> {
     Ok(MergeReport {
         path: target,
         inputs: manifests.len(),
-        frames: frames.len(),
+        frames: count,
         variants: Vec::new(),
     })
 }

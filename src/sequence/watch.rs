@@ -63,7 +63,7 @@ pub(super) fn write(
         return Ok(Vec::new());
     }
     let mut written = Vec::new();
-    let index = top.dir().join("index.html");
+    let index = top.page();
     viewer::write(&index, &page).map_err(|source| io_error(&index, source))?;
     written.push(index);
     if models > 1 {
@@ -84,7 +84,7 @@ fn write_differences(scene: &Scene, top: &Layout, page: &Page) -> Result<Vec<Pat
         &page.metrics.series,
         scene.output.flip,
     );
-    let csv = top.dir().join("metrics.csv");
+    let csv = top.metrics();
     output::write_atomically(&csv, |temporary| std::fs::write(temporary, &text))
         .map_err(|source| io_error(&csv, source))?;
     let plot = top.beside("differences", "png");
@@ -137,7 +137,7 @@ fn series(scene: &Scene, parts: &[Part<'_>], reference: usize) -> Vec<Series> {
     for part in parts {
         let listed = listed_frames(part.layout.dir(), &part.hash, true).unwrap_or_default();
         let frames: Vec<Option<FrameDifferences>> = (1..=scene.frames)
-            .map(|f| FrameDifferences::from_entry(listed.get(&f), &part.labels))
+            .map(|f| FrameDifferences::from_entry(listed.entries.get(&f), &part.labels))
             .collect();
         for (model, label) in part.labels.iter().enumerate() {
             if model == reference {

@@ -13,3 +13,17 @@ pub fn channels(path: &Path) -> (BTreeMap<String, Vec<f32>>, (usize, usize)) {
         .collect();
     (channels, (layer.size.0, layer.size.1))
 }
+
+/// The text of the string attribute `name` of the EXR at `path`'s header.
+pub fn header_attribute(path: &Path, name: &str) -> String {
+    let meta = exr::meta::MetaData::read_from_file(path, false).expect("EXR header reads back");
+    let attribute = meta.headers[0]
+        .own_attributes
+        .other
+        .iter()
+        .find(|(key, _)| key.to_string() == name);
+    match attribute {
+        Some((_, exr::meta::attribute::AttributeValue::Text(text))) => text.to_string(),
+        other => panic!("{name} is not a text attribute: {other:?}"),
+    }
+}
