@@ -7,7 +7,7 @@ mod tonemap;
 
 pub use differences::{ModelDifference, differences};
 pub use finite::{MAX_RADIANCE, clamp_to_finite};
-pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
+pub use tonemap::{Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use glam::Vec3;
 use std::sync::Mutex;

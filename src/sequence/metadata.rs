@@ -282,7 +282,7 @@ pub enum Timings {
         wall_s: f64,
         /// Rayon threads.
         threads: usize,
-        /// The SIMD level (see `crate::simd`).
+        /// The SIMD level (see `crate::math::simd`).
         simd: String,
     },
     /// `hilight manifest merge`: each manifest merged with its timings.
@@ -377,7 +377,7 @@ impl Manifest {
             timings: Timings::Run {
                 wall_s: head.wall_s,
                 threads: rayon::current_num_threads(),
-                simd: crate::simd::Level::current().name().to_owned(),
+                simd: crate::math::simd::Level::current().name().to_owned(),
             },
         }
     }
