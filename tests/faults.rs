@@ -553,7 +553,7 @@ fn a_point_light_on_the_surface_writes_only_finite_values() {
         let (channels, _) = common::exr::channels(&out.join("exr/p.0001.exr"));
         for (name, values) in &channels {
             let bad = (values.iter())
-                .filter(|v| !(v.abs() <= hilight::film::MAX_RADIANCE))
+                .filter(|v| !v.is_finite() || v.abs() > hilight::film::MAX_RADIANCE)
                 .count();
             assert_eq!(
                 bad, 0,

@@ -21,7 +21,7 @@ pub fn header_attribute(path: &Path, name: &str) -> String {
         .own_attributes
         .other
         .iter()
-        .find(|(key, _)| key.to_string() == name);
+        .find(|(key, _)| key.as_slice() == name.as_bytes());
     match attribute {
         Some((_, exr::meta::attribute::AttributeValue::Text(text))) => text.to_string(),
         other => panic!("{name} is not a text attribute: {other:?}"),
