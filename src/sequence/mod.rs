@@ -24,6 +24,7 @@ use crate::film::{self, Framebuffers, ToneMap};
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
+use crate::trace::build::build;
 use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::{ExposureEntry, FrameDifferences, FrameLights, FrameRecord, Manifest, ManifestHead};
@@ -68,7 +69,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         context: scene.name.clone(),
         source,
     })?;
-    let renderer = Renderer::new(scene, plan);
+    let renderer = Renderer::new(scene, &build(scene)?, plan);
     let dir = output_dir(scene, options);
     let layout = Layout::new(&dir, &scene.name, scene.frames);
     let own = parts::parts(scene, &dir);
