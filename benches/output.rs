@@ -18,7 +18,7 @@ use hilight::film::Framebuffers;
 use hilight::output::{exr as exr_out, png};
 use hilight::plan::SequencePlan;
 use hilight::scene::{ExrPrecision, Scene};
-use hilight::trace::render::Renderer;
+use hilight::trace::Renderer;
 use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use std::hint::black_box;
@@ -71,7 +71,7 @@ fn frame() -> (Scene, Vec<String>, Framebuffers) {
     let scene = hilight::scene::load(&path).expect("the bench orbit loads");
     let plan = SequencePlan::new(&scene).expect("the bench orbit plans");
     let renderer = Renderer::new(&scene, plan);
-    let film = renderer.render(&renderer.plan().frame(&scene, 7));
+    let film = Framebuffers::rendered(&renderer, &renderer.plan().frame(&scene, 7));
     let labels = renderer.plan().labels.clone();
     (scene, labels, film)
 }

@@ -18,9 +18,10 @@ use hilight::brdf::{
     Distribution, F32x8, FresnelKind, Geometry, HalfVector, Material, ModelKind, ModelSpec,
     Vector3, lambert,
 };
+use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
+use hilight::trace::Renderer;
 use hilight::trace::ray::Ray;
-use hilight::trace::render::Renderer;
 use hilight::trace::shapes::{Shape, sphere_candidate};
 use std::hint::black_box;
 use std::path::Path;
@@ -226,7 +227,9 @@ fn frame(c: &mut Criterion) {
         let renderer = Renderer::new(&scene, plan);
         // Frame 7: the light at 45° azimuth, a typical highlight.
         let frame = renderer.plan().frame(&scene, 7);
-        group.bench_function(name, |b| b.iter(|| renderer.render(black_box(&frame))));
+        group.bench_function(name, |b| {
+            b.iter(|| Framebuffers::rendered(&renderer, black_box(&frame)))
+        });
     }
     group.finish();
 }

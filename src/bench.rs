@@ -9,10 +9,10 @@
 pub mod growth;
 
 use crate::error::{Error, Result};
-use crate::film::Pool;
+use crate::film::{Framebuffers, Pool};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
-use crate::trace::render::Renderer;
+use crate::trace::Renderer;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -65,8 +65,9 @@ pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreS
             .par_iter()
             .map(|&frame| {
                 // As a sequence renders: framebuffers reused from frame to frame.
-                let mut film = pool.take().unwrap_or_else(|| renderer.framebuffers());
-                renderer.render_into(&renderer.plan().frame(scene, frame), &mut film);
+                let mut film =
+                    (pool.take()).unwrap_or_else(|| Framebuffers::for_renderer(&renderer));
+                film.render(&renderer, &renderer.plan().frame(scene, frame));
                 let coverage = film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>();
                 pool.give(film);
                 coverage

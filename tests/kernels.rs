@@ -1,9 +1,10 @@
 //! Every specialised kernel gives the general kernel's pixels, to the bit,
 //! on every shipped sequence (issue: "plan each scene down to what it requires").
 
+use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene;
-use hilight::trace::render::Renderer;
+use hilight::trace::Renderer;
 
 #[test]
 fn specialised_kernels_match_the_general_one_on_every_sequence() {
@@ -19,8 +20,8 @@ fn specialised_kernels_match_the_general_one_on_every_sequence() {
         let fast = Renderer::new(&scene, plan);
         let general = Renderer::new(&scene, SequencePlan::general(&scene).unwrap());
         for frame in [1, scene.frames.div_ceil(2), scene.frames] {
-            let a = fast.render(&fast.plan().frame(&scene, frame));
-            let b = general.render(&general.plan().frame(&scene, frame));
+            let a = Framebuffers::rendered(&fast, &fast.plan().frame(&scene, frame));
+            let b = Framebuffers::rendered(&general, &general.plan().frame(&scene, frame));
             assert_eq!(
                 a.alpha,
                 b.alpha,
@@ -78,8 +79,8 @@ fn packets_match_the_general_kernel_at_the_edges() {
         let fast = Renderer::new(&scene, plan);
         let general = Renderer::new(&scene, SequencePlan::general(&scene).unwrap());
         for frame in 1..=2 {
-            let a = fast.render(&fast.plan().frame(&scene, frame));
-            let b = general.render(&general.plan().frame(&scene, frame));
+            let a = Framebuffers::rendered(&fast, &fast.plan().frame(&scene, frame));
+            let b = Framebuffers::rendered(&general, &general.plan().frame(&scene, frame));
             assert_eq!(a.alpha, b.alpha, "{material}: coverage, frame {frame}");
             assert!(
                 a.alpha.iter().any(|&c| c > 0.0 && c < 1.0),

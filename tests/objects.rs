@@ -2,9 +2,10 @@
 //! meshes and transforms load from a timeline and round-trip, and textured
 //! shininess renders without NaN or black dots.
 
+use hilight::film::Framebuffers;
 use hilight::plan::SequencePlan;
 use hilight::scene::{self, Scene};
-use hilight::trace::render::Renderer;
+use hilight::trace::Renderer;
 use std::io::Write;
 
 fn timeline(objects: &str, resolution: u32) -> String {
@@ -25,7 +26,7 @@ fn render(scene: &Scene) -> (Vec<f32>, Vec<glam::Vec3>) {
     let plan = SequencePlan::new(scene).unwrap();
     let renderer = Renderer::new(scene, plan);
     let frame = renderer.plan().frame(scene, 1);
-    let film = renderer.render(&frame);
+    let film = Framebuffers::rendered(&renderer, &frame);
     (film.alpha, film.color)
 }
 

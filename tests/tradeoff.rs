@@ -2,8 +2,9 @@
 //! table, CSV and plot written, every number finite; and the forced general
 //! kernel agreeing with the specialised one.
 
+use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
-use hilight::trace::render::Renderer;
+use hilight::trace::Renderer;
 use hilight::tradeoff::configurations;
 use std::path::Path;
 use std::process::Command;
@@ -103,8 +104,8 @@ fn the_forced_general_kernel_renders_the_same_pixels() {
     assert!(matches!(special.kernel, Kernel::OrthographicSphere { .. }));
     assert_eq!(general.kernel, Kernel::General);
     let frame = special.frame(&scene, 3);
-    let a = Renderer::new(&scene, special).render(&frame);
-    let b = Renderer::new(&scene, general).render(&frame);
+    let a = Framebuffers::rendered(&Renderer::new(&scene, special), &frame);
+    let b = Framebuffers::rendered(&Renderer::new(&scene, general), &frame);
     assert_eq!(a.alpha, b.alpha);
     for (a, b) in a.color.iter().zip(&b.color) {
         assert!(
@@ -121,8 +122,14 @@ fn f64_shading_agrees_with_f32_to_f32_precision() {
     assert_eq!(f64_plan.kernel, Kernel::GeneralF64);
     let f32_plan = SequencePlan::new(&scene).unwrap();
     for frame in 1..=3 {
-        let a = Renderer::new(&scene, f64_plan.clone()).render(&f64_plan.frame(&scene, frame));
-        let b = Renderer::new(&scene, f32_plan.clone()).render(&f32_plan.frame(&scene, frame));
+        let a = Framebuffers::rendered(
+            &Renderer::new(&scene, f64_plan.clone()),
+            &f64_plan.frame(&scene, frame),
+        );
+        let b = Framebuffers::rendered(
+            &Renderer::new(&scene, f32_plan.clone()),
+            &f32_plan.frame(&scene, frame),
+        );
         assert_eq!(a.alpha, b.alpha);
         let mut differ = 0;
         for (a, b) in a.color.iter().zip(&b.color) {

@@ -7,7 +7,10 @@ mod tonemap;
 pub use differences::{ModelDifference, differences};
 pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
+use crate::plan::FramePlan;
+use crate::trace::{BAND_ROWS, Band, Renderer};
 use glam::Vec3;
+use rayon::prelude::*;
 use std::sync::Mutex;
 
 /// One frame's linear radiance for every model, sharing one coverage plane.
@@ -73,6 +76,47 @@ impl Framebuffers {
             color: vec![Vec3::ZERO; pixels * models],
             alpha: vec![0.0; pixels],
         }
+    }
+
+    /// Black, transparent buffers of the size `renderer` renders.
+    pub fn for_renderer(renderer: &Renderer) -> Framebuffers {
+        let (width, height, models) = renderer.size();
+        Framebuffers::new(width, height, models)
+    }
+
+    /// One frame rendered into new framebuffers.
+    pub fn rendered(renderer: &Renderer, frame: &FramePlan) -> Framebuffers {
+        let mut film = Framebuffers::for_renderer(renderer);
+        film.render(renderer, frame);
+        film
+    }
+
+    /// Render one frame over these buffers, every value overwritten, so
+    /// that a sequence reuses its buffers ([`Pool`]).
+    pub fn render(&mut self, renderer: &Renderer, frame: &FramePlan) {
+        assert_eq!(
+            (self.width, self.height, self.models),
+            renderer.size(),
+            "framebuffers of another scene"
+        );
+        renderer.render_bands(frame, self.bands());
+    }
+
+    /// The buffers as bands of [`BAND_ROWS`] rows for the kernels, in
+    /// parallel.
+    pub fn bands(&mut self) -> impl IndexedParallelIterator<Item = Band<'_>> {
+        let (width, models) = (self.width, self.models);
+        let pixels = width as usize * BAND_ROWS;
+        (self.color.par_chunks_mut(pixels * models))
+            .zip(self.alpha.par_chunks_mut(pixels))
+            .enumerate()
+            .map(move |(band, (color, coverage))| Band {
+                first_row: (band * BAND_ROWS) as u32,
+                width,
+                models,
+                color,
+                coverage,
+            })
     }
 
     /// The linear RGB of `model` at pixel (x, y).

@@ -25,7 +25,7 @@ use crate::inspect::{lobe, plot};
 use crate::output::{self, layout::Layout};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
-use crate::trace::render::Renderer;
+use crate::trace::Renderer;
 use image::RgbImage;
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
@@ -138,7 +138,12 @@ pub(super) fn render_compare(
     let mut ran = run::run_frames(
         &todo,
         (options.progress, options.quiet),
-        || tracks.iter().map(|t| t.renderer.framebuffers()).collect(),
+        || {
+            tracks
+                .iter()
+                .map(|t| Framebuffers::for_renderer(&t.renderer))
+                .collect()
+        },
         |films: &mut Vec<Framebuffers>, frame| comparison.frame(frame, films),
     );
     let wall = start.elapsed();

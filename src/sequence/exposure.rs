@@ -13,9 +13,10 @@
 
 use super::parts::Part;
 use crate::error::{Error, Result};
+use crate::film::Framebuffers;
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
-use crate::trace::render::Renderer;
+use crate::trace::Renderer;
 use rayon::prelude::*;
 
 /// Bins per stop of the histogram.
@@ -50,8 +51,7 @@ pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>]) -> Result<f32> {
         let counts = (1..=small.frames)
             .into_par_iter()
             .map(|frame| {
-                let mut film = renderer.framebuffers();
-                renderer.render_into(&renderer.plan().frame(&small, frame), &mut film);
+                let film = Framebuffers::rendered(&renderer, &renderer.plan().frame(&small, frame));
                 let mut counts = vec![0_u64; bins];
                 let pixels = film.color.chunks_exact(film.models).zip(&film.alpha);
                 for (models, _) in pixels.filter(|(_, a)| **a > 0.0) {

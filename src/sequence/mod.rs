@@ -21,7 +21,7 @@ use crate::film::{self, Framebuffers, ToneMap};
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
-use crate::trace::render::Renderer;
+use crate::trace::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::{FrameDifferences, FrameRecord};
 use serde_json::json;
@@ -128,7 +128,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     let mut ran = run::run_frames(
         &todo,
         (options.progress, options.quiet),
-        || renderer.framebuffers(),
+        || Framebuffers::for_renderer(&renderer),
         |film, frame| render_frame(&context, frame, film),
     );
     let wall = start.elapsed();
@@ -272,7 +272,7 @@ fn render_frame(
 ) -> Result<FrameRecord> {
     let started = Instant::now();
     let plan = context.renderer.plan().frame(context.scene, frame);
-    context.renderer.render_into(&plan, film);
+    film.render(context.renderer, &plan);
     let rendered = Instant::now();
     let written = write_frame(context, &plan, film)?;
     let record = FrameRecord {

@@ -19,10 +19,11 @@ pub use table::{csv, markdown};
 
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
+use crate::film::Framebuffers;
 use crate::output::png::model_rgb8;
 use crate::plan::{Kernel, SequencePlan};
 use crate::scene::Scene;
-use crate::trace::render::Renderer;
+use crate::trace::Renderer;
 use metrics::ImageError;
 use std::path::Path;
 use std::time::Instant;
@@ -195,7 +196,7 @@ fn render(
     let frame_plan = renderer.plan().frame(&scene, frame);
     let time = || {
         let start = Instant::now();
-        let film = renderer.render(&frame_plan);
+        let film = Framebuffers::rendered(&renderer, &frame_plan);
         (film, start.elapsed().as_secs_f64() * 1e3)
     };
     let (film, first) = time();

@@ -1,0 +1,161 @@
+//! Tracing and shading one frame: one primary hit per sample, shaded with
+//! every model (trace once, shade N times), bands of rows in parallel.
+//!
+//! Two kernels compute the same pixels to the bit: `general.rs` (any scene,
+//! one sample at a time) and `packet.rs` (the paper's orthographic sphere,
+//! 8 pixels per SIMD packet). The plan chooses ([`Kernel`]).
+
+mod general;
+mod packet;
+
+use super::band::Band;
+use super::camera::RayGenerator;
+use super::ray::Ray;
+use super::sampling::{pixel_hash, sample_offset};
+use super::shapes::Shape;
+use super::world::World;
+use crate::brdf::{Geometry, Real, Shader, SpecularLobe, Vector3, lambert};
+use crate::plan::{FramePlan, Kernel, SequencePlan};
+use crate::scene::Scene;
+use crate::simd::Level;
+use glam::Vec3;
+use packet::{OrthographicSphere, PacketRow};
+use rayon::prelude::*;
+
+/// Everything needed to render any frame of a scene.
+#[derive(Debug)]
+pub struct Renderer<'s> {
+    scene: &'s Scene,
+    plan: SequencePlan,
+    world: World,
+    rays: RayGenerator,
+    two_sided: Vec<bool>,
+    /// The SIMD level the packet kernel runs at.
+    level: Level,
+}
+
+impl<'s> Renderer<'s> {
+    /// Prepare `scene` for rendering.
+    pub fn new(scene: &'s Scene, plan: SequencePlan) -> Renderer<'s> {
+        let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape.clone()).collect();
+        Renderer {
+            two_sided: shapes.iter().map(Shape::two_sided).collect(),
+            world: World::new(shapes),
+            rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
+            scene,
+            plan,
+            level: Level::current(),
+        }
+    }
+
+    /// The sequence plan.
+    pub fn plan(&self) -> &SequencePlan {
+        &self.plan
+    }
+
+    /// The frame's width and height in pixels and its number of models:
+    /// the size of what [`Renderer::render_bands`] fills.
+    pub fn size(&self) -> (u32, u32, usize) {
+        (self.scene.width, self.scene.height, self.plan.labels.len())
+    }
+
+    /// Render one frame into `bands` (which together cover the frame), with
+    /// the kernel the plan chose, every value overwritten, bands in
+    /// parallel.
+    pub fn render_bands<'b>(
+        &self,
+        frame: &FramePlan,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+    ) {
+        let models = self.plan.labels.len();
+        match self.plan.kernel {
+            Kernel::General => self.render_with(bands, |y, color, coverage| {
+                for (x, (out, coverage)) in color.chunks_mut(models).zip(coverage).enumerate() {
+                    *coverage = self.pixel(frame, x as u32, y, out);
+                }
+            }),
+            Kernel::GeneralF64 => self.render_with(bands, |y, color, coverage| {
+                for (x, (out, coverage)) in color.chunks_mut(models).zip(coverage).enumerate() {
+                    *coverage = self.pixel_in::<f64>(frame, x as u32, y, out);
+                }
+            }),
+            Kernel::OrthographicSphere { center, radius } => {
+                let sphere = OrthographicSphere::new(self, frame, center, radius);
+                self.render_with(bands, |y, color, coverage| {
+                    let row = PacketRow {
+                        sphere: &sphere,
+                        y,
+                        color,
+                        coverage,
+                    };
+                    self.level.run(row)
+                })
+            }
+        }
+    }
+
+    /// Call `row(y, models' radiance, coverage)` for every row of `bands`,
+    /// which overwrites the row's values, bands in parallel.
+    fn render_with<'b>(
+        &self,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+        row: impl Fn(u32, &mut [Vec3], &mut [f32]) + Sync,
+    ) {
+        let (width, height, models) = self.size();
+        bands.for_each(|mut band| {
+            let rows = band.coverage.len() / width as usize;
+            assert!(
+                band.width == width
+                    && band.models == models
+                    && band.first_row as usize + rows <= height as usize,
+                "a band of another scene's frame"
+            );
+            for (y, color, coverage) in band.rows() {
+                row(y, color, coverage);
+            }
+        });
+    }
+
+    /// The [`pixel_hash`] of pixel (x, y), which places its samples; one
+    /// sample is the pixel's centre and needs none.
+    #[inline]
+    fn hash(&self, frame: &FramePlan, x: u32, y: u32) -> u64 {
+        if self.scene.samples == 1 {
+            0
+        } else {
+            pixel_hash(frame.seed, x, y)
+        }
+    }
+
+    /// The ray of sample `k` of pixel (x, y), whose [`pixel_hash`] is `hash`.
+    #[inline]
+    fn sample_ray(&self, hash: u64, x: u32, y: u32, k: u32) -> Ray {
+        let samples = self.scene.samples;
+        let (dx, dy) = sample_offset(hash, k, samples);
+        let (width, height) = (self.scene.width, self.scene.height);
+        self.rays.ray(x as f32 + dx, y as f32 + dy, width, height)
+    }
+}
+
+/// The mean of `samples` samples summed in `out`, `hits` of which hit:
+/// `out` divided by `samples`, and the coverage returned.
+#[inline]
+fn average(out: &mut [Vec3], hits: u32, samples: u32) -> f32 {
+    if samples > 1 {
+        let weight = 1.0 / samples as f32;
+        out.iter_mut().for_each(|v| *v *= weight);
+    }
+    hits as f32 / samples as f32
+}
+
+/// One model's diffuse and specular parts for a white light of intensity 1
+/// at `geometry` (one point or a packet), with F given.
+#[inline(always)]
+fn reflected<R: Real>(
+    geometry: &Geometry<R>,
+    shader: &Shader,
+    lobe: SpecularLobe,
+    f: R,
+) -> Vector3<R> {
+    shader.reflected(lambert(geometry.n_dot_l), lobe.specular(geometry, f))
+}

@@ -1,0 +1,260 @@
+//! The orthographic-sphere kernel (the paper's case: one sphere, the eye
+//! and every light at infinity): 8 pixels per SIMD packet, without the
+//! object list, the shadow test, the (u, v) or a per-pixel F, each lane the
+//! general kernel's arithmetic so that each pixel is the same to the bit.
+
+use super::{Renderer, average, reflected};
+use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Vector3};
+use crate::plan::FramePlan;
+use crate::trace::ray::Ray;
+use crate::trace::shapes::{sphere_candidate, sphere_roots};
+use glam::Vec3;
+
+/// SIMD lanes per packet: pixels traced and shaded together.
+const LANES: usize = 8;
+
+/// A light of the orthographic-sphere kernel: its per-frame constants in
+/// every lane.
+struct PacketLight<'r> {
+    l: Vector3<F32x8>,
+    half: HalfVector<F32x8>,
+    radiance: Vector3<F32x8>,
+    /// F of each model.
+    fresnel: &'r [f32],
+}
+
+/// The orthographic-sphere kernel's per-frame constants: E, and each light's
+/// L, H, radiance and F (for the one object).
+pub(super) struct OrthographicSphere<'r> {
+    renderer: &'r Renderer<'r>,
+    frame: &'r FramePlan,
+    center: Vec3,
+    radius: f32,
+    eye: Vector3<F32x8>,
+    lights: Vec<PacketLight<'r>>,
+}
+
+impl<'r> OrthographicSphere<'r> {
+    pub(super) fn new(
+        renderer: &'r Renderer<'r>,
+        frame: &'r FramePlan,
+        center: Vec3,
+        radius: f32,
+    ) -> Self {
+        let eye = Vector3::splat(-renderer.plan.basis.forward);
+        let lights = frame
+            .lights
+            .iter()
+            // The kernel is chosen only where every light is at infinity, so
+            // every light has its F hoisted; a light without one is no light.
+            .filter_map(|light| {
+                let fresnel = light.fresnel.as_ref()?.first()?.as_slice();
+                let l = Vector3::splat(light.direction);
+                Some(PacketLight {
+                    l,
+                    half: HalfVector::new(l, eye),
+                    radiance: Vector3::splat(light.radiance),
+                    fresnel,
+                })
+            })
+            .collect();
+        OrthographicSphere {
+            renderer,
+            frame,
+            center,
+            radius,
+            eye,
+            lights,
+        }
+    }
+
+    /// Pixels (x0, y) to (x0 + 7, y), or as many as `coverage` holds: each lane
+    /// the same hit as the general kernel's (the same f32 ray, the same f64
+    /// sphere solution) and the same arithmetic, so the same pixel to the
+    /// bit, without the object list, the shadow test, the (u, v) or a
+    /// per-pixel F. Inlined, like everything it calls, into the row that
+    /// [`Level::run`] compiles for the CPU's level.
+    #[inline(always)]
+    fn packet(
+        &self,
+        x0: u32,
+        y: u32,
+        out: &mut [Vec3],
+        coverage: &mut [f32],
+        scratch: &mut Scratch,
+    ) {
+        let renderer = self.renderer;
+        let shaders = &renderer.plan.shaders[0];
+        let models = shaders.len();
+        let samples = renderer.scene.samples;
+        let hashes: [u64; LANES] =
+            std::array::from_fn(|i| renderer.hash(self.frame, x0 + i as u32, y));
+        let mut hits = [0u32; LANES];
+        let Scratch { sums, lit } = scratch;
+        sums.clear();
+        sums.resize(models, Vector3::splat(Vec3::ZERO));
+        for k in 0..samples {
+            let rays: [Ray; LANES] =
+                std::array::from_fn(|i| renderer.sample_ray(hashes[i], x0 + i as u32, y, k));
+            let mut normal = [[0f32; LANES]; 3];
+            let mut hit = [0f32; LANES];
+            let normals = self.normals(&rays);
+            for (i, n) in normals.into_iter().enumerate().take(coverage.len()) {
+                let Some(n) = n else { continue };
+                (normal[0][i], normal[1][i], normal[2][i]) = (n.x, n.y, n.z);
+                hit[i] = 1.0;
+                hits[i] += 1;
+            }
+            let hit = F32x8::new(hit).eq(F32x8::ONE);
+            if !hit.any() {
+                continue;
+            }
+            let [nx, ny, nz] = normal.map(F32x8::new);
+            let n = Vector3::new(nx, ny, nz);
+            lit.clear();
+            lit.extend(self.lights.iter().map(|light| {
+                let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
+                (geometry, hit & geometry.n_dot_l.gt(F32x8::ZERO))
+            }));
+            for (m, (shader, sum)) in shaders.iter().zip(sums.iter_mut()).enumerate() {
+                // The scalar kernel's sums in its order: ambient, then each
+                // lit light (adding 0 where a lane has none changes nothing).
+                *sum = *sum + masked(hit, Vector3::splat(shader.ambient()));
+                for (light, (geometry, lit)) in self.lights.iter().zip(lit.iter()) {
+                    let f = F32x8::splat(light.fresnel[m]);
+                    let contribution = reflected(geometry, shader, shader.lobe, f);
+                    *sum = *sum + masked(*lit, times(light.radiance, contribution));
+                }
+            }
+        }
+        for (m, sum) in sums.iter().enumerate() {
+            let [x, y, z] = [sum.x, sum.y, sum.z].map(F32x8::to_array);
+            for (i, pixel) in out.chunks_mut(models).enumerate() {
+                pixel[m] = Vec3::new(x[i], y[i], z[i]);
+            }
+        }
+        for ((pixel, coverage), hits) in out.chunks_mut(models).zip(coverage).zip(hits) {
+            *coverage = average(pixel, hits, samples);
+        }
+    }
+}
+
+/// One row of the orthographic-sphere kernel's packets, compiled for the
+/// CPU's SIMD level by [`Level::run`]: a [`pulp::NullaryFnOnce`] rather than
+/// a closure, because its `call` can be `#[inline(always)]` into the level's
+/// clone and a closure's cannot.
+pub(super) struct PacketRow<'a, 'r> {
+    pub sphere: &'a OrthographicSphere<'r>,
+    pub y: u32,
+    pub color: &'a mut [Vec3],
+    pub coverage: &'a mut [f32],
+}
+
+impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn call(self) {
+        let models = self.sphere.renderer.plan.labels.len();
+        let mut scratch = Scratch::default();
+        let packets = (self.color.chunks_mut(LANES * models)).zip(self.coverage.chunks_mut(LANES));
+        for (p, (out, coverage)) in packets.enumerate() {
+            (self.sphere).packet((p * LANES) as u32, self.y, out, coverage, &mut scratch);
+        }
+    }
+}
+
+impl OrthographicSphere<'_> {
+    /// Every ray of the packet passes the sphere by at least 0.1% of its
+    /// radius (in f32, whose rounding is a thousand times smaller): then
+    /// the f64 roots would find no hit either.
+    #[inline(always)]
+    fn all_miss(&self, rays: &[Ray; LANES]) -> bool {
+        let margin = 1.002 * self.radius * self.radius;
+        rays.iter().all(|ray| {
+            let f = ray.origin - self.center;
+            let perp = f - ray.dir * f.dot(ray.dir);
+            perp.length_squared() > margin
+        })
+    }
+
+    /// The sphere's unit normal where each ray of the packet hits it (None
+    /// for a miss), as [`sphere_candidate`] gives it: the roots four rays at
+    /// a time in f64 lanes with its arithmetic, and for a lane whose nearer
+    /// root it would not take (a ray starting inside the sphere, or at a
+    /// distance past f32's range) its own answer.
+    #[inline(always)]
+    fn normals(&self, rays: &[Ray; LANES]) -> [Option<Vec3>; LANES] {
+        let center = Vector3::<F64x4>::splat(self.center);
+        let radius = F64x4::splat(f64::from(self.radius));
+        // Orthographic: every ray has the camera's direction.
+        let dir = Vector3::<F64x4>::splat(rays[0].dir);
+        let mut normals = [None; LANES];
+        if self.all_miss(rays) {
+            return normals;
+        }
+        for (quad, rays) in normals.chunks_mut(4).zip(rays.chunks(4)) {
+            let lane =
+                |c: fn(&Ray) -> f32| F64x4::new(std::array::from_fn(|i| f64::from(c(&rays[i]))));
+            let origin = Vector3::new(
+                lane(|r| r.origin.x),
+                lane(|r| r.origin.y),
+                lane(|r| r.origin.z),
+            );
+            let ([near, _], meets) = sphere_roots(center, radius, origin, dir);
+            let point = origin + dir * near;
+            let outward = point - center;
+            let rcp = F64x4::ONE / outward.length_squared().sqrt();
+            let normal = outward * rcp;
+            let meets = meets.to_array();
+            let (near, rcp) = (near.to_array(), rcp.to_array());
+            let [px, py, pz, nx, ny, nz] =
+                [point.x, point.y, point.z, normal.x, normal.y, normal.z].map(F64x4::to_array);
+            for (i, out) in quad.iter_mut().enumerate() {
+                if !meets[i] {
+                    continue;
+                }
+                let t = near[i] as f32;
+                let point = Vec3::new(px[i] as f32, py[i] as f32, pz[i] as f32);
+                *out = if t > 0.0
+                    && t < f32::INFINITY
+                    && point.is_finite()
+                    && rcp[i].is_finite()
+                    && rcp[i] > 0.0
+                {
+                    Some(Vec3::new(nx[i] as f32, ny[i] as f32, nz[i] as f32))
+                } else {
+                    sphere_candidate(self.center, self.radius, &rays[i], 0.0, f32::INFINITY)
+                        .map(|hit| hit.normal.as_vec3())
+                };
+            }
+        }
+        normals
+    }
+}
+
+/// A packet row's working space, reused from packet to packet: each model's
+/// radiance summed over lights and samples, and each light's geometry with
+/// the lanes it lights.
+#[derive(Default)]
+struct Scratch {
+    sums: Vec<Vector3<F32x8>>,
+    lit: Vec<(Geometry<F32x8>, M32x8)>,
+}
+
+/// `v` where `mask` is set, 0 elsewhere.
+#[inline(always)]
+fn masked(mask: M32x8, v: Vector3<F32x8>) -> Vector3<F32x8> {
+    let zero = F32x8::ZERO;
+    Vector3::new(
+        F32x8::select(mask, v.x, zero),
+        F32x8::select(mask, v.y, zero),
+        F32x8::select(mask, v.z, zero),
+    )
+}
+
+/// The componentwise product.
+#[inline(always)]
+fn times(a: Vector3<F32x8>, b: Vector3<F32x8>) -> Vector3<F32x8> {
+    Vector3::new(a.x * b.x, a.y * b.y, a.z * b.z)
+}
