@@ -3,14 +3,16 @@
 //! Renders every frame of a timeline as `hilight render` does (frames in
 //! parallel, bands of rows in parallel within a frame) but writes nothing,
 //! several times, and reports the median. A model-shade is one model
-//! evaluated at one sample that hit an object. [`growth`] times the same
+//! evaluated at one sample that hit an object. The one-time setup (the
+//! world's build and, where the plan caches it, the trace of the primary
+//! visibility) is timed apart from the frames. [`growth`] times the same
 //! core under overrides of the resolution, the samples and the models.
 
 pub mod growth;
 
 use crate::error::{Error, Result};
 use crate::film::{Framebuffers, Pool};
-use crate::plan::SequencePlan;
+use crate::plan::{SequencePlan, Visibility};
 use crate::scene::Scene;
 use crate::trace::Renderer;
 use rayon::prelude::*;
@@ -29,6 +31,20 @@ pub struct CoreSpeed {
     pub runs_s: Vec<f64>,
     /// Samples that hit an object, per run.
     pub hits: f64,
+    /// The one-time setup before the first frame, seconds: the world built
+    /// and, where the plan caches it, the primary visibility traced.
+    pub setup_s: f64,
+    /// Whether the frames shaded a visibility traced once.
+    pub traced_once: bool,
+}
+
+/// How the timed frames trace their primary visibility.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tracing {
+    /// As the plan decides (once per sequence where it can).
+    Planned,
+    /// Every frame ([`SequencePlan::traced_per_frame`]).
+    PerFrame,
 }
 
 impl CoreSpeed {
@@ -46,16 +62,29 @@ impl CoreSpeed {
 /// Time `runs` renders of every frame of `scene`, writing nothing.
 pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
     let frames: Vec<u32> = (1..=scene.frames).collect();
-    core_speed_of(scene, &frames, runs)
+    core_speed_of(scene, &frames, runs, Tracing::Planned)
 }
 
-/// Time `runs` renders of `frames` of `scene`, writing nothing.
-pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreSpeed> {
+/// Time `runs` renders of `frames` of `scene`, writing nothing, tracing as
+/// `tracing` says.
+pub fn core_speed_of(
+    scene: &Scene,
+    frames: &[u32],
+    runs: usize,
+    tracing: Tracing,
+) -> Result<CoreSpeed> {
     let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
         context: scene.name.clone(),
         source,
     })?;
+    let plan = match tracing {
+        Tracing::Planned => plan,
+        Tracing::PerFrame => plan.traced_per_frame(),
+    };
+    let traced_once = matches!(plan.visibility, Visibility::Cached { .. });
+    let setup = Instant::now();
     let renderer = Renderer::new(scene, plan);
+    let setup_s = setup.elapsed().as_secs_f64();
     let mut runs_s = Vec::with_capacity(runs);
     let pool = Pool::default();
     let mut hits = 0.0;
@@ -84,5 +113,7 @@ pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreS
         median_s: sorted[sorted.len() / 2],
         runs_s,
         hits,
+        setup_s,
+        traced_once,
     })
 }

@@ -181,6 +181,10 @@ pub struct BenchArgs {
     /// Fresnel that it lacks. With several lists, every combination.
     #[arg(long, value_delimiter = ',', value_name = "N,..")]
     pub models: Vec<usize>,
+    /// Trace the primary visibility every frame, even where the plan would
+    /// trace it once for the sequence (the uncached path, for comparison).
+    #[arg(long)]
+    pub per_frame: bool,
 }
 
 /// `hilight tradeoff`.

@@ -184,9 +184,14 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
     use hilight::bench::growth;
     let scene = load(Some(&args.timeline))?;
     let threads = rayon::current_num_threads();
+    let tracing = if args.per_frame {
+        hilight::bench::Tracing::PerFrame
+    } else {
+        hilight::bench::Tracing::Planned
+    };
     if !(args.size.is_empty() && args.samples.is_empty() && args.models.is_empty()) {
         let settings = growth::settings(&args.size, &args.samples, &args.models);
-        let rows = growth::growth(&scene, &settings, args.frames, args.runs)?;
+        let rows = growth::growth(&scene, &settings, (args.frames, args.runs), tracing)?;
         let frames = rows.first().map_or(0, |r| r.speed.frames);
         println!(
             "{}: {frames} frames, output off, {threads} threads, median of {} runs\n",
@@ -197,10 +202,10 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let frames = growth::frames(scene.frames, args.frames)?;
-    let speed = hilight::bench::core_speed_of(&scene, &frames, args.runs)?;
+    let speed = hilight::bench::core_speed_of(&scene, &frames, args.runs, tracing)?;
     println!(
         "{}: {} frames × {} models, output off, {threads} threads: median {:.3} s ({:.2} ms/frame), \
-         {:.0} million model-shades/s; runs {:?}",
+         {:.0} million model-shades/s; runs {:?}; setup {:.3} s ({})",
         scene.name,
         speed.frames,
         speed.models,
@@ -211,7 +216,13 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
             .runs_s
             .iter()
             .map(|s| format!("{s:.3}"))
-            .collect::<Vec<_>>()
+            .collect::<Vec<_>>(),
+        speed.setup_s,
+        if speed.traced_once {
+            "world built, visibility traced once"
+        } else {
+            "world built; visibility traced every frame"
+        }
     );
     Ok(())
 }

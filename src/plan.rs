@@ -24,6 +24,57 @@ pub struct SequencePlan {
     pub eye_at_infinity: bool,
     /// The tracing kernel the scene gets.
     pub kernel: Kernel,
+    /// Whether the frames share one trace of the primary visibility.
+    pub visibility: Visibility,
+}
+
+/// The most memory the trace-once cache may take: 256 MiB, the size of a
+/// frame in flight's framebuffers at 2048² with 4 models (200 MB), so that
+/// caching at most doubles a render's memory (two frames are in flight on
+/// two cores). A larger cache would page where tracing every frame costs
+/// only time. It holds a 2048² general-kernel frame at 1 sample, or 512² at
+/// 16.
+pub const VISIBILITY_BUDGET_BYTES: u64 = 256 << 20;
+
+/// The cache's bytes per sample in the general kernel: hit point, normal,
+/// eye direction, texel and object (checked against the type in
+/// `trace::kernel::visibility`).
+pub const GENERAL_SAMPLE_BYTES: u64 = 48;
+
+/// The cache's bytes per sample of an 8-pixel packet in the
+/// orthographic-sphere kernel: 8 normals and the lanes hit (checked as
+/// above).
+pub const PACKET_SAMPLE_BYTES: u64 = 100;
+
+/// Whether a sequence traces its primary visibility once or every frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Visibility {
+    /// Traced once per sequence (per process: a shard traces its own), each
+    /// frame only shading it and tracing the shadow rays the plan requires:
+    /// the camera and the objects are static, the samples fall in the same
+    /// places every frame and the cache fits [`VISIBILITY_BUDGET_BYTES`].
+    Cached {
+        /// The most the cache takes (every sample a hit).
+        bytes: u64,
+    },
+    /// Traced with every frame.
+    PerFrame(PerFrame),
+}
+
+/// Why a sequence traces every frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PerFrame {
+    /// `seed_per_frame` with more than one sample: every frame places its
+    /// samples elsewhere.
+    MovingSamples,
+    /// The cache would take `bytes`, over [`VISIBILITY_BUDGET_BYTES`].
+    OverBudget {
+        /// The most it would take.
+        bytes: u64,
+    },
+    /// Asked for ([`SequencePlan::traced_per_frame`]): the uncached path the
+    /// cache is checked and measured against.
+    Asked,
 }
 
 /// How a scene's pixels are traced, chosen once per sequence from what the
@@ -79,6 +130,7 @@ impl SequencePlan {
             }
             _ => Kernel::General,
         };
+        let visibility = visibility(scene, kernel);
         Ok(SequencePlan {
             basis: scene.camera.basis(),
             shaders,
@@ -87,25 +139,39 @@ impl SequencePlan {
                 || scene.objects.iter().any(|o| o.shape.self_shadowing()),
             eye_at_infinity,
             kernel,
+            visibility,
         })
+    }
+
+    /// This plan tracing every frame: the reference the trace-once cache
+    /// gives the same bytes as.
+    pub fn traced_per_frame(self) -> SequencePlan {
+        SequencePlan {
+            visibility: Visibility::PerFrame(PerFrame::Asked),
+            ..self
+        }
     }
 
     /// The plan of [`SequencePlan::new`] with the general kernel forced:
     /// the reference the specialised kernels are measured against (`hilight
     /// tradeoff`). Everything else (shadow rays, hoisted F) is as `new` plans it.
     pub fn general(scene: &Scene) -> Result<SequencePlan, ParameterError> {
+        let plan = SequencePlan::new(scene)?;
         Ok(SequencePlan {
             kernel: Kernel::General,
-            ..SequencePlan::new(scene)?
+            visibility: visibility(scene, Kernel::General),
+            ..plan
         })
     }
 
     /// The plan of [`SequencePlan::general`] shading in f64
     /// ([`Kernel::GeneralF64`]).
     pub fn general_f64(scene: &Scene) -> Result<SequencePlan, ParameterError> {
+        let plan = SequencePlan::new(scene)?;
         Ok(SequencePlan {
             kernel: Kernel::GeneralF64,
-            ..SequencePlan::new(scene)?
+            visibility: visibility(scene, Kernel::GeneralF64),
+            ..plan
         })
     }
 
@@ -134,12 +200,39 @@ impl SequencePlan {
         } else {
             "F: per pixel (a perspective eye makes E·H vary)".to_string()
         });
+        lines.push(self.explain_visibility());
         lines.push(format!(
             "shading: one hit per sample shaded with {} models ({})",
             self.labels.len(),
             self.labels.join(", ")
         ));
         lines
+    }
+
+    /// The `--explain` line of [`SequencePlan::visibility`].
+    fn explain_visibility(&self) -> String {
+        let mib = |bytes: u64| bytes as f64 / f64::from(1 << 20);
+        let budget = mib(VISIBILITY_BUDGET_BYTES);
+        match self.visibility {
+            Visibility::Cached { bytes } => format!(
+                "visibility: traced once, each frame only shades it (the camera and the objects \
+                 are static, as in every timeline, which keys only lights; the samples fall in \
+                 the same places every frame; the cache takes at most {:.1} MiB of the {budget} \
+                 MiB budget)",
+                mib(bytes)
+            ),
+            Visibility::PerFrame(PerFrame::MovingSamples) => "visibility: traced every frame \
+                (seed_per_frame moves the samples every frame)"
+                .to_string(),
+            Visibility::PerFrame(PerFrame::OverBudget { bytes }) => format!(
+                "visibility: traced every frame (a trace-once cache would take {:.0} MiB, over \
+                 the {budget} MiB budget)",
+                mib(bytes)
+            ),
+            Visibility::PerFrame(PerFrame::Asked) => {
+                "visibility: traced every frame (asked for)".to_string()
+            }
+        }
     }
 
     /// The plan of frame `frame` (1-based).
@@ -204,6 +297,34 @@ impl SequencePlan {
                     .collect()
             })
             .collect()
+    }
+}
+
+/// Whether `scene`'s frames, traced by `kernel`, can share one trace of the
+/// primary visibility. The camera and the objects need no test: a timeline
+/// keys only its lights.
+fn visibility(scene: &Scene, kernel: Kernel) -> Visibility {
+    if scene.samples > 1 && scene.seed_per_frame {
+        return Visibility::PerFrame(PerFrame::MovingSamples);
+    }
+    let (width, height, samples) = (
+        u64::from(scene.width),
+        u64::from(scene.height),
+        u64::from(scene.samples),
+    );
+    let bytes = match kernel {
+        // Every sample a hit, and one end offset (u32) a pixel.
+        Kernel::General | Kernel::GeneralF64 => {
+            width * height * (samples * GENERAL_SAMPLE_BYTES + 4)
+        }
+        Kernel::OrthographicSphere { .. } => {
+            height * width.div_ceil(8) * samples * PACKET_SAMPLE_BYTES
+        }
+    };
+    if bytes > VISIBILITY_BUDGET_BYTES {
+        Visibility::PerFrame(PerFrame::OverBudget { bytes })
+    } else {
+        Visibility::Cached { bytes }
     }
 }
 

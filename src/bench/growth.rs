@@ -7,7 +7,7 @@
 //! first ones. Every model is shaded from the same hit, so a model more
 //! should cost its shading and nothing else.
 
-use super::{CoreSpeed, core_speed_of};
+use super::{CoreSpeed, Tracing, core_speed_of};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
 use crate::scene::Scene;
@@ -171,12 +171,12 @@ pub struct Row {
 }
 
 /// The core timed (`runs` runs of `frames` frames, see [`frames`]) under
-/// each of `settings`, in order.
+/// each of `settings`, in order, tracing as `tracing` says.
 pub fn growth(
     scene: &Scene,
     settings: &[Setting],
-    frame_count: Option<u32>,
-    runs: usize,
+    (frame_count, runs): (Option<u32>, usize),
+    tracing: Tracing,
 ) -> Result<Vec<Row>> {
     let scenes: Vec<Scene> = (settings.iter())
         .map(|s| apply(scene, s))
@@ -184,7 +184,7 @@ pub fn growth(
     let list = frames(scene.frames, frame_count)?;
     let mut rows: Vec<Row> = Vec::with_capacity(scenes.len());
     for scene in &scenes {
-        let speed = core_speed_of(scene, &list, runs)?;
+        let speed = core_speed_of(scene, &list, runs, tracing)?;
         let first = rows
             .first()
             .map_or(speed.ms_per_frame(), |r| r.speed.ms_per_frame());
@@ -323,7 +323,8 @@ mod tests {
     fn growth_rows_report_what_was_rendered() {
         // 24² and 4 samples: the unit sphere covers π/4·(2/2.2)² of the
         // view, so about 0.65 × 576 × 4 = 1500 hits a frame.
-        let rows = growth(&orbit(), &settings(&[24], &[1, 4], &[1, 6]), Some(2), 1).unwrap();
+        let settings = settings(&[24], &[1, 4], &[1, 6]);
+        let rows = growth(&orbit(), &settings, (Some(2), 1), Tracing::Planned).unwrap();
         assert_eq!(rows.len(), 4);
         assert_eq!(rows[0].ratio, 1.0);
         for row in &rows {

@@ -14,6 +14,23 @@ use glam::Vec3;
 /// origin, at least 1) along the normal, off the surface they leave.
 const SHADOW_OFFSET: f32 = 1e-4;
 
+/// What shading needs of one sample's hit, none of which depends on the
+/// light: what the trace-once cache keeps ([`super::visibility`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Surface {
+    /// The hit point.
+    point: Vec3,
+    /// The unit normal, turned towards the eye where the object is seen
+    /// from either side.
+    n: Vec3,
+    /// The unit direction to the eye.
+    e: Vec3,
+    /// The texel of a roughness texture at the hit's (u, v), if any.
+    texel: Option<f32>,
+    /// The object hit.
+    object: u32,
+}
+
 impl Renderer<'_> {
     /// Trace pixel (x, y) in the general kernel: its models' mean radiance
     /// written into `out`, its coverage returned.
@@ -21,7 +38,8 @@ impl Renderer<'_> {
         self.pixel_in::<f32>(frame, x, y, out)
     }
 
-    /// [`Renderer::pixel`] shading in `R`.
+    /// [`Renderer::pixel`] shading in `R`: the mean over the pixel's
+    /// stratified samples.
     pub(super) fn pixel_in<R: Scalar>(
         &self,
         frame: &FramePlan,
@@ -30,59 +48,80 @@ impl Renderer<'_> {
         out: &mut [Vec3],
     ) -> f32 {
         out.fill(Vec3::ZERO);
-        self.supersample(frame, x, y, out, |ray, out| {
-            let hit = self.world.nearest(ray, 0.0)?;
-            self.shade::<R>(frame, &hit, ray, out);
-            Some(())
-        })
-    }
-
-    /// Average `trace(ray, out)` over the pixel's stratified samples; `trace`
-    /// adds into `out` and returns None for a miss.
-    #[inline]
-    fn supersample(
-        &self,
-        frame: &FramePlan,
-        x: u32,
-        y: u32,
-        out: &mut [Vec3],
-        mut trace: impl FnMut(&Ray, &mut [Vec3]) -> Option<()>,
-    ) -> f32 {
         let samples = self.scene.samples;
-        let hash = self.hash(frame, x, y);
+        let hash = self.hash(frame.seed, x, y);
         let mut hits = 0u32;
         for k in 0..samples {
-            if trace(&self.sample_ray(hash, x, y, k), out).is_some() {
+            if let Some(surface) = self.trace(hash, x, y, k) {
+                self.shade::<R>(frame, &surface, out);
                 hits += 1;
             }
         }
         average(out, hits, samples)
     }
 
-    /// Add every model's radiance at `hit` into `out`, shading in `R`.
-    fn shade<R: Scalar>(&self, frame: &FramePlan, hit: &WorldHit, ray: &Ray, out: &mut [Vec3]) {
-        let shaders = &self.plan.shaders[hit.object];
+    /// [`Renderer::pixel_in`] from the pixel's hits traced earlier (those of
+    /// its samples that hit, in sample order): the same sums in the same
+    /// order.
+    pub(super) fn shade_pixel<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        surfaces: &[Surface],
+        out: &mut [Vec3],
+    ) -> f32 {
+        out.fill(Vec3::ZERO);
+        for surface in surfaces {
+            self.shade::<R>(frame, surface, out);
+        }
+        average(out, surfaces.len() as u32, self.scene.samples)
+    }
+
+    /// The hit of sample `k` of pixel (x, y), whose [`pixel_hash`] is
+    /// `hash`, or None for a miss.
+    ///
+    /// [`pixel_hash`]: crate::trace::sampling::pixel_hash
+    pub(super) fn trace(&self, hash: u64, x: u32, y: u32, k: u32) -> Option<Surface> {
+        let ray = self.sample_ray(hash, x, y, k);
+        let hit = self.world.nearest(&ray, 0.0)?;
+        Some(self.surface(&hit, &ray))
+    }
+
+    /// What shading needs of `hit`, which `ray` found.
+    fn surface(&self, hit: &WorldHit, ray: &Ray) -> Surface {
         let e = -ray.dir;
         let mut n = hit.hit.normal;
         if self.two_sided[hit.object] && n.dot(e) < 0.0 {
             // Planes, meshes and patches are seen from either side; closed shapes keep their outward normal.
             n = -n;
         }
+        Surface {
+            point: hit.hit.point,
+            n,
+            e,
+            // Texture-mapped shininess (Figure 8): this hit's texel, if any.
+            texel: (self.scene.objects[hit.object].roughness_texture.as_ref())
+                .map(|texture| texture.value(hit.hit.uv)),
+            object: hit.object as u32,
+        }
+    }
+
+    /// Add every model's radiance at `surface` into `out`, shading in `R`.
+    fn shade<R: Scalar>(&self, frame: &FramePlan, surface: &Surface, out: &mut [Vec3]) {
+        let object = surface.object as usize;
+        let shaders = &self.plan.shaders[object];
         add_ambient(shaders, out);
-        // Texture-mapped shininess (Figure 8): this hit's texel, if any.
-        let texel = (self.scene.objects[hit.object].roughness_texture.as_ref())
-            .map(|texture| texture.value(hit.hit.uv));
         for light in &frame.lights {
-            let Some((l, radiance)) = self.incident(light, hit.hit.point, n) else {
+            let Some((l, radiance)) = self.incident(light, surface.point, surface.n) else {
                 continue;
             };
-            let fresnel = light
-                .fresnel
-                .as_ref()
-                .map(|table| table[hit.object].as_slice());
-            let (n, l, e) = (Vector3::splat(n), Vector3::splat(l), Vector3::splat(e));
+            let fresnel = light.fresnel.as_ref().map(|table| table[object].as_slice());
+            let (n, l, e) = (
+                Vector3::splat(surface.n),
+                Vector3::splat(l),
+                Vector3::splat(surface.e),
+            );
             let geometry = Geometry::<R>::from_unit(n, l, e, &HalfVector::new(l, e));
-            add_light(&geometry, shaders, fresnel, texel, radiance, out);
+            add_light(&geometry, shaders, fresnel, surface.texel, radiance, out);
         }
     }
 

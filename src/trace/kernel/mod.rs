@@ -3,10 +3,13 @@
 //!
 //! Two kernels compute the same pixels to the bit: `general.rs` (any scene,
 //! one sample at a time) and `packet.rs` (the paper's orthographic sphere,
-//! 8 pixels per SIMD packet). The plan chooses ([`Kernel`]).
+//! 8 pixels per SIMD packet). The plan chooses ([`Kernel`]), and whether
+//! the frames share one trace of the primary visibility (`visibility.rs`,
+//! [`crate::plan::Visibility`]).
 
 mod general;
 mod packet;
+mod visibility;
 
 use super::band::Band;
 use super::camera::RayGenerator;
@@ -14,13 +17,14 @@ use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
 use super::shapes::Shape;
 use super::world::World;
-use crate::brdf::{Geometry, Real, Shader, SpecularLobe, Vector3, lambert};
-use crate::plan::{FramePlan, Kernel, SequencePlan};
+use crate::brdf::{Geometry, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
+use crate::plan::{self, FramePlan, Kernel, SequencePlan};
 use crate::scene::Scene;
 use crate::simd::Level;
 use glam::Vec3;
 use packet::{OrthographicSphere, PacketRow};
 use rayon::prelude::*;
+use visibility::Visibility;
 
 /// Everything needed to render any frame of a scene.
 #[derive(Debug)]
@@ -32,20 +36,29 @@ pub struct Renderer<'s> {
     two_sided: Vec<bool>,
     /// The SIMD level the packet kernel runs at.
     level: Level,
+    /// Every frame's primary visibility, traced once, where the plan says so.
+    visibility: Option<Visibility>,
 }
 
 impl<'s> Renderer<'s> {
-    /// Prepare `scene` for rendering.
+    /// Prepare `scene` for rendering: build its world and, where the plan
+    /// caches the visibility, trace it (the one-time trace of a sequence).
     pub fn new(scene: &'s Scene, plan: SequencePlan) -> Renderer<'s> {
         let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape.clone()).collect();
-        Renderer {
+        let cached = matches!(plan.visibility, plan::Visibility::Cached { .. });
+        let mut renderer = Renderer {
             two_sided: shapes.iter().map(Shape::two_sided).collect(),
             world: World::new(shapes),
             rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
             scene,
             plan,
             level: Level::current(),
+            visibility: None,
+        };
+        if cached {
+            renderer.visibility = Some(Visibility::trace(&renderer));
         }
+        renderer
     }
 
     /// The sequence plan.
@@ -67,18 +80,11 @@ impl<'s> Renderer<'s> {
         frame: &FramePlan,
         bands: impl ParallelIterator<Item = Band<'b>>,
     ) {
-        let models = self.plan.labels.len();
+        let samples = self.scene.samples;
+        let cached = (self.visibility.as_ref()).filter(|cached| cached.places(frame, samples));
         match self.plan.kernel {
-            Kernel::General => self.render_with(bands, |y, color, coverage| {
-                for (x, (out, coverage)) in color.chunks_mut(models).zip(coverage).enumerate() {
-                    *coverage = self.pixel(frame, x as u32, y, out);
-                }
-            }),
-            Kernel::GeneralF64 => self.render_with(bands, |y, color, coverage| {
-                for (x, (out, coverage)) in color.chunks_mut(models).zip(coverage).enumerate() {
-                    *coverage = self.pixel_in::<f64>(frame, x as u32, y, out);
-                }
-            }),
+            Kernel::General => self.render_general::<f32>(frame, cached, bands),
+            Kernel::GeneralF64 => self.render_general::<f64>(frame, cached, bands),
             Kernel::OrthographicSphere { center, radius } => {
                 let sphere = OrthographicSphere::new(self, frame, center, radius);
                 self.render_with(bands, |y, color, coverage| {
@@ -87,11 +93,38 @@ impl<'s> Renderer<'s> {
                         y,
                         color,
                         coverage,
+                        cached: cached.and_then(|cached| cached.packet_row(y)),
                     };
                     self.level.run(row)
                 })
             }
         }
+    }
+
+    /// [`Renderer::render_bands`] in the general kernel shading in `R`,
+    /// each pixel traced, or shaded from its hits in `cached`.
+    fn render_general<'b, R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        cached: Option<&Visibility>,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+    ) {
+        let models = self.plan.labels.len();
+        self.render_with(bands, |y, color, coverage| {
+            let pixels = color.chunks_mut(models).zip(coverage).enumerate();
+            match cached.and_then(|cached| cached.general_row(y)) {
+                Some(row) => {
+                    for (x, (out, coverage)) in pixels {
+                        *coverage = self.shade_pixel::<R>(frame, row.pixel(x), out);
+                    }
+                }
+                None => {
+                    for (x, (out, coverage)) in pixels {
+                        *coverage = self.pixel_in::<R>(frame, x as u32, y, out);
+                    }
+                }
+            }
+        });
     }
 
     /// Call `row(y, models' radiance, coverage)` for every row of `bands`,
@@ -116,14 +149,14 @@ impl<'s> Renderer<'s> {
         });
     }
 
-    /// The [`pixel_hash`] of pixel (x, y), which places its samples; one
-    /// sample is the pixel's centre and needs none.
+    /// The [`pixel_hash`] of pixel (x, y) under `seed`, which places its
+    /// samples; one sample is the pixel's centre and needs none.
     #[inline]
-    fn hash(&self, frame: &FramePlan, x: u32, y: u32) -> u64 {
+    fn hash(&self, seed: u64, x: u32, y: u32) -> u64 {
         if self.scene.samples == 1 {
             0
         } else {
-            pixel_hash(frame.seed, x, y)
+            pixel_hash(seed, x, y)
         }
     }
 

@@ -11,7 +11,24 @@ use crate::trace::shapes::{sphere_candidate, sphere_roots};
 use glam::Vec3;
 
 /// SIMD lanes per packet: pixels traced and shaded together.
-const LANES: usize = 8;
+pub(super) const LANES: usize = 8;
+
+/// One sample of a packet's pixels: the sphere's unit normal in each lane
+/// whose ray hits it (0 elsewhere), and which lanes hit, bit `i` for lane
+/// `i`: what the trace-once cache keeps ([`super::visibility`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PacketSample {
+    normal: [[f32; LANES]; 3],
+    hit: u8,
+}
+
+/// The one sphere of the orthographic-sphere kernel, traced a packet at a
+/// time; nothing of it depends on the frame.
+pub(super) struct Sphere<'r> {
+    renderer: &'r Renderer<'r>,
+    center: Vec3,
+    radius: f32,
+}
 
 /// A light of the orthographic-sphere kernel: its per-frame constants in
 /// every lane.
@@ -26,10 +43,8 @@ struct PacketLight<'r> {
 /// The orthographic-sphere kernel's per-frame constants: E, and each light's
 /// L, H, radiance and F (for the one object).
 pub(super) struct OrthographicSphere<'r> {
-    renderer: &'r Renderer<'r>,
+    sphere: Sphere<'r>,
     frame: &'r FramePlan,
-    center: Vec3,
-    radius: f32,
     eye: Vector3<F32x8>,
     lights: Vec<PacketLight<'r>>,
 }
@@ -59,10 +74,8 @@ impl<'r> OrthographicSphere<'r> {
             })
             .collect();
         OrthographicSphere {
-            renderer,
+            sphere: Sphere::new(renderer, center, radius),
             frame,
-            center,
-            radius,
             eye,
             lights,
         }
@@ -72,44 +85,42 @@ impl<'r> OrthographicSphere<'r> {
     /// the same hit as the general kernel's (the same f32 ray, the same f64
     /// sphere solution) and the same arithmetic, so the same pixel to the
     /// bit, without the object list, the shadow test, the (u, v) or a
-    /// per-pixel F. Inlined, like everything it calls, into the row that
-    /// [`Level::run`] compiles for the CPU's level.
+    /// per-pixel F. Each sample traced, or taken from `cached` (the
+    /// packet's samples traced earlier). Inlined, like everything it calls,
+    /// into the row that [`Level::run`](crate::simd::Level::run) compiles
+    /// for the CPU's level.
     #[inline(always)]
     fn packet(
         &self,
-        x0: u32,
-        y: u32,
+        (x0, y): (u32, u32),
         out: &mut [Vec3],
         coverage: &mut [f32],
+        cached: Option<&[PacketSample]>,
         scratch: &mut Scratch,
     ) {
-        let renderer = self.renderer;
+        let renderer = self.sphere.renderer;
         let shaders = &renderer.plan.shaders[0];
         let models = shaders.len();
         let samples = renderer.scene.samples;
-        let hashes: [u64; LANES] =
-            std::array::from_fn(|i| renderer.hash(self.frame, x0 + i as u32, y));
+        let hashes = self.sphere.hashes(self.frame.seed, x0, y);
         let mut hits = [0u32; LANES];
         let Scratch { sums, lit } = scratch;
         sums.clear();
         sums.resize(models, Vector3::splat(Vec3::ZERO));
         for k in 0..samples {
-            let rays: [Ray; LANES] =
-                std::array::from_fn(|i| renderer.sample_ray(hashes[i], x0 + i as u32, y, k));
-            let mut normal = [[0f32; LANES]; 3];
-            let mut hit = [0f32; LANES];
-            let normals = self.normals(&rays);
-            for (i, n) in normals.into_iter().enumerate().take(coverage.len()) {
-                let Some(n) = n else { continue };
-                (normal[0][i], normal[1][i], normal[2][i]) = (n.x, n.y, n.z);
-                hit[i] = 1.0;
-                hits[i] += 1;
+            let sample = match cached {
+                Some(cached) => cached[k as usize],
+                None => (self.sphere).trace(&hashes, x0, y, k, coverage.len()),
+            };
+            for (i, hits) in hits.iter_mut().enumerate() {
+                *hits += u32::from(sample.hit >> i & 1);
             }
-            let hit = F32x8::new(hit).eq(F32x8::ONE);
+            let hit = F32x8::new(std::array::from_fn(|i| f32::from(sample.hit >> i & 1)));
+            let hit = hit.eq(F32x8::ONE);
             if !hit.any() {
                 continue;
             }
-            let [nx, ny, nz] = normal.map(F32x8::new);
+            let [nx, ny, nz] = sample.normal.map(F32x8::new);
             let n = Vector3::new(nx, ny, nz);
             lit.clear();
             lit.extend(self.lights.iter().map(|light| {
@@ -148,6 +159,8 @@ pub(super) struct PacketRow<'a, 'r> {
     pub y: u32,
     pub color: &'a mut [Vec3],
     pub coverage: &'a mut [f32],
+    /// The row's packets traced earlier, `samples` a packet.
+    pub cached: Option<&'a [PacketSample]>,
 }
 
 impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
@@ -155,16 +168,64 @@ impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
 
     #[inline(always)]
     fn call(self) {
-        let models = self.sphere.renderer.plan.labels.len();
+        let renderer = self.sphere.sphere.renderer;
+        let models = renderer.plan.labels.len();
+        let samples = renderer.scene.samples as usize;
         let mut scratch = Scratch::default();
         let packets = (self.color.chunks_mut(LANES * models)).zip(self.coverage.chunks_mut(LANES));
         for (p, (out, coverage)) in packets.enumerate() {
-            (self.sphere).packet((p * LANES) as u32, self.y, out, coverage, &mut scratch);
+            let cached = (self.cached).map(|row| &row[p * samples..(p + 1) * samples]);
+            let x0 = (p * LANES) as u32;
+            (self.sphere).packet((x0, self.y), out, coverage, cached, &mut scratch);
         }
     }
 }
 
-impl OrthographicSphere<'_> {
+impl<'r> Sphere<'r> {
+    pub(super) fn new(renderer: &'r Renderer<'r>, center: Vec3, radius: f32) -> Self {
+        Sphere {
+            renderer,
+            center,
+            radius,
+        }
+    }
+
+    /// The [`pixel_hash`](crate::trace::sampling::pixel_hash) of each pixel
+    /// of the packet at (x0, y) under `seed`.
+    #[inline(always)]
+    pub(super) fn hashes(&self, seed: u64, x0: u32, y: u32) -> [u64; LANES] {
+        std::array::from_fn(|i| self.renderer.hash(seed, x0 + i as u32, y))
+    }
+
+    /// Sample `k` of the packet at (x0, y), whose pixels' hashes are
+    /// `hashes`, in its first `lanes` lanes (the rest lie past the row).
+    #[inline(always)]
+    pub(super) fn trace(
+        &self,
+        hashes: &[u64; LANES],
+        x0: u32,
+        y: u32,
+        k: u32,
+        lanes: usize,
+    ) -> PacketSample {
+        let rays: [Ray; LANES] =
+            std::array::from_fn(|i| self.renderer.sample_ray(hashes[i], x0 + i as u32, y, k));
+        let mut sample = PacketSample {
+            normal: [[0.0; LANES]; 3],
+            hit: 0,
+        };
+        for (i, n) in self.normals(&rays).into_iter().enumerate().take(lanes) {
+            let Some(n) = n else { continue };
+            (
+                sample.normal[0][i],
+                sample.normal[1][i],
+                sample.normal[2][i],
+            ) = (n.x, n.y, n.z);
+            sample.hit |= 1 << i;
+        }
+        sample
+    }
+
     /// Every ray of the packet passes the sphere by at least 0.1% of its
     /// radius (in f32, whose rounding is a thousand times smaller): then
     /// the f64 roots would find no hit either.

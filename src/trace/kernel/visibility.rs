@@ -1,0 +1,128 @@
+//! The trace-once cache (issue 14): when the camera and the objects are
+//! static and every frame puts its samples in the same places, every frame
+//! has the same primary visibility. It is traced once per sequence (per
+//! process, so per shard), keeping what shading needs of each sample that
+//! hit; each frame then only shades it, with the shadow rays the plan
+//! requires. The plan decides ([`crate::plan::Visibility`]), within a
+//! memory budget.
+//!
+//! A frame shaded from the cache is the same to the bit as one traced: the
+//! cache holds what the kernels' own trace returns, and the same shading
+//! functions take it in the same order (`tests/visibility.rs`).
+
+use super::Renderer;
+use super::general::Surface;
+use super::packet::{LANES, PacketSample, Sphere};
+use crate::plan::{FramePlan, GENERAL_SAMPLE_BYTES, Kernel, PACKET_SAMPLE_BYTES};
+use rayon::prelude::*;
+
+// The plan's budget counts these sizes.
+const _: () = assert!(size_of::<Surface>() as u64 <= GENERAL_SAMPLE_BYTES);
+const _: () = assert!(size_of::<PacketSample>() as u64 <= PACKET_SAMPLE_BYTES);
+
+/// Every sample's primary hit of a frame, row by row.
+#[derive(Debug)]
+pub(super) struct Visibility {
+    /// The seed the sample positions were placed with.
+    seed: u64,
+    hits: Hits,
+}
+
+/// A row's hits, in the form the kernel that traced them shades.
+#[derive(Debug)]
+enum Hits {
+    /// The general kernel's: `rows[y]`.
+    General(Vec<RowHits>),
+    /// The orthographic-sphere kernel's: `rows[y][packet · samples + k]`.
+    Packet(Vec<Vec<PacketSample>>),
+}
+
+/// One row's hits in the general kernel: the hits of each pixel in sample
+/// order, pixel after pixel, misses left out.
+#[derive(Debug)]
+pub(super) struct RowHits {
+    surfaces: Vec<Surface>,
+    /// `ends[x]`: one past pixel x's last hit in `surfaces`.
+    ends: Vec<u32>,
+}
+
+impl RowHits {
+    /// The hits of pixel `x`.
+    pub fn pixel(&self, x: usize) -> &[Surface] {
+        let start = x.checked_sub(1).map_or(0, |before| self.ends[before]);
+        &self.surfaces[start as usize..self.ends[x] as usize]
+    }
+}
+
+impl Visibility {
+    /// Trace every sample of a frame of `renderer`'s scene once, with the
+    /// kernel its plan chose.
+    pub fn trace(renderer: &Renderer) -> Visibility {
+        let scene = renderer.scene;
+        let (width, height, seed) = (scene.width, scene.height, scene.seed);
+        let samples = scene.samples;
+        let hits = match renderer.plan.kernel {
+            Kernel::General | Kernel::GeneralF64 => Hits::General(
+                (0..height)
+                    .into_par_iter()
+                    .map(|y| {
+                        let mut row = RowHits {
+                            surfaces: Vec::new(),
+                            ends: Vec::with_capacity(width as usize),
+                        };
+                        for x in 0..width {
+                            let hash = renderer.hash(seed, x, y);
+                            let traced = (0..samples).filter_map(|k| renderer.trace(hash, x, y, k));
+                            row.surfaces.extend(traced);
+                            row.ends.push(row.surfaces.len() as u32);
+                        }
+                        row.surfaces.shrink_to_fit();
+                        row
+                    })
+                    .collect(),
+            ),
+            Kernel::OrthographicSphere { center, radius } => {
+                let sphere = &Sphere::new(renderer, center, radius);
+                Hits::Packet(
+                    (0..height)
+                        .into_par_iter()
+                        .map(|y| {
+                            (0..width)
+                                .step_by(LANES)
+                                .flat_map(|x0| {
+                                    let lanes = LANES.min((width - x0) as usize);
+                                    let hashes = sphere.hashes(seed, x0, y);
+                                    (0..samples)
+                                        .map(move |k| sphere.trace(&hashes, x0, y, k, lanes))
+                                })
+                                .collect()
+                        })
+                        .collect(),
+                )
+            }
+        };
+        Visibility { seed, hits }
+    }
+
+    /// `frame` places its samples where the cache's were traced: one sample
+    /// is the pixel's centre whatever the seed.
+    pub fn places(&self, frame: &FramePlan, samples: u32) -> bool {
+        samples == 1 || frame.seed == self.seed
+    }
+
+    /// Row `y`'s hits, traced by the general kernel.
+    pub fn general_row(&self, y: u32) -> Option<&RowHits> {
+        match &self.hits {
+            Hits::General(rows) => rows.get(y as usize),
+            Hits::Packet(_) => None,
+        }
+    }
+
+    /// Row `y`'s packets, traced by the orthographic-sphere kernel.
+    pub fn packet_row(&self, y: u32) -> Option<&[PacketSample]> {
+        match &self.hits {
+            Hits::Packet(rows) => rows.get(y as usize).map(Vec::as_slice),
+            Hits::General(_) => None,
+        }
+    }
+}
