@@ -5,7 +5,7 @@ mod differences;
 mod tonemap;
 
 pub use differences::{ModelDifference, differences};
-pub use tonemap::{Curve, Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
+pub use tonemap::{Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use crate::plan::FramePlan;
 use crate::trace::{BAND_ROWS, Band, Renderer};

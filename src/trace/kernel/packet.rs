@@ -87,7 +87,7 @@ impl<'r> OrthographicSphere<'r> {
     /// bit, without the object list, the shadow test, the (u, v) or a
     /// per-pixel F. Each sample traced, or taken from `cached` (the
     /// packet's samples traced earlier). Inlined, like everything it calls,
-    /// into the row that [`Level::run`](crate::simd::Level::run) compiles
+    /// into the row that [`Level::run`](crate::math::simd::Level::run) compiles
     /// for the CPU's level.
     #[inline(always)]
     fn packet(
@@ -151,7 +151,7 @@ impl<'r> OrthographicSphere<'r> {
 }
 
 /// One row of the orthographic-sphere kernel's packets, compiled for the
-/// CPU's SIMD level by [`Level::run`]: a [`pulp::NullaryFnOnce`] rather than
+/// CPU's SIMD level by [`Level::run`](crate::math::simd::Level::run): a [`pulp::NullaryFnOnce`] rather than
 /// a closure, because its `call` can be `#[inline(always)]` into the level's
 /// clone and a closure's cannot.
 pub(super) struct PacketRow<'a, 'r> {
