@@ -15,6 +15,7 @@ use crate::film::{Framebuffers, Pool};
 use crate::plan::{SequencePlan, Visibility};
 use crate::scene::Scene;
 use crate::trace::Renderer;
+use crate::trace::build::build;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -83,7 +84,7 @@ pub fn core_speed_of(
     };
     let traced_once = matches!(plan.visibility, Visibility::Cached { .. });
     let setup = Instant::now();
-    let renderer = Renderer::new(scene, plan);
+    let renderer = Renderer::new(scene, &build(scene)?, plan);
     let setup_s = setup.elapsed().as_secs_f64();
     let mut runs_s = Vec::with_capacity(runs);
     let pool = Pool::default();

@@ -5,6 +5,7 @@ use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene;
 use hilight::trace::Renderer;
+use hilight::trace::build::build;
 
 #[test]
 fn specialised_kernels_match_the_general_one_on_every_sequence() {
@@ -17,8 +18,12 @@ fn specialised_kernels_match_the_general_one_on_every_sequence() {
             continue;
         }
         specialised += 1;
-        let fast = Renderer::new(&scene, plan);
-        let general = Renderer::new(&scene, SequencePlan::general(&scene).unwrap());
+        let fast = Renderer::new(&scene, &build(&scene).unwrap(), plan);
+        let general = Renderer::new(
+            &scene,
+            &build(&scene).unwrap(),
+            SequencePlan::general(&scene).unwrap(),
+        );
         for frame in [1, scene.frames.div_ceil(2), scene.frames] {
             let a = Framebuffers::rendered(&fast, &fast.plan().frame(&scene, frame));
             let b = Framebuffers::rendered(&general, &general.plan().frame(&scene, frame));
@@ -76,8 +81,12 @@ fn packets_match_the_general_kernel_at_the_edges() {
         let scene = scene::parse(&json, "edges.json").unwrap_or_else(|e| panic!("{e}"));
         let plan = SequencePlan::new(&scene).unwrap();
         assert_ne!(plan.kernel, Kernel::General, "{material}");
-        let fast = Renderer::new(&scene, plan);
-        let general = Renderer::new(&scene, SequencePlan::general(&scene).unwrap());
+        let fast = Renderer::new(&scene, &build(&scene).unwrap(), plan);
+        let general = Renderer::new(
+            &scene,
+            &build(&scene).unwrap(),
+            SequencePlan::general(&scene).unwrap(),
+        );
         for frame in 1..=2 {
             let a = Framebuffers::rendered(&fast, &fast.plan().frame(&scene, frame));
             let b = Framebuffers::rendered(&general, &general.plan().frame(&scene, frame));

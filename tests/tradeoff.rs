@@ -5,6 +5,7 @@
 use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::trace::Renderer;
+use hilight::trace::build::build;
 use hilight::tradeoff::configurations;
 use std::path::Path;
 use std::process::Command;
@@ -104,8 +105,14 @@ fn the_forced_general_kernel_renders_the_same_pixels() {
     assert!(matches!(special.kernel, Kernel::OrthographicSphere { .. }));
     assert_eq!(general.kernel, Kernel::General);
     let frame = special.frame(&scene, 3);
-    let a = Framebuffers::rendered(&Renderer::new(&scene, special), &frame);
-    let b = Framebuffers::rendered(&Renderer::new(&scene, general), &frame);
+    let a = Framebuffers::rendered(
+        &Renderer::new(&scene, &build(&scene).unwrap(), special),
+        &frame,
+    );
+    let b = Framebuffers::rendered(
+        &Renderer::new(&scene, &build(&scene).unwrap(), general),
+        &frame,
+    );
     assert_eq!(a.alpha, b.alpha);
     for (a, b) in a.color.iter().zip(&b.color) {
         assert!(
@@ -123,11 +130,11 @@ fn f64_shading_agrees_with_f32_to_f32_precision() {
     let f32_plan = SequencePlan::new(&scene).unwrap();
     for frame in 1..=3 {
         let a = Framebuffers::rendered(
-            &Renderer::new(&scene, f64_plan.clone()),
+            &Renderer::new(&scene, &build(&scene).unwrap(), f64_plan.clone()),
             &f64_plan.frame(&scene, frame),
         );
         let b = Framebuffers::rendered(
-            &Renderer::new(&scene, f32_plan.clone()),
+            &Renderer::new(&scene, &build(&scene).unwrap(), f32_plan.clone()),
             &f32_plan.frame(&scene, frame),
         );
         assert_eq!(a.alpha, b.alpha);

@@ -7,6 +7,7 @@ use hilight::film::Framebuffers;
 use hilight::plan::{PerFrame, SequencePlan, Visibility};
 use hilight::scene::{self, Scene};
 use hilight::trace::Renderer;
+use hilight::trace::build::build;
 
 /// Every value of a frame, as bits (so that -0 and 0 differ).
 fn bits(film: &Framebuffers) -> (Vec<[u32; 3]>, Vec<u32>) {
@@ -36,8 +37,9 @@ fn assert_cached_equals_traced(scene: &Scene, name: &str) {
         "{name}: {:?}",
         plan.visibility
     );
-    let cached = Renderer::new(scene, plan.clone());
-    let traced = Renderer::new(scene, plan.traced_per_frame());
+    let built = build(scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let cached = Renderer::new(scene, &built, plan.clone());
+    let traced = Renderer::new(scene, &built, plan.traced_per_frame());
     // One set of buffers over the frames, as a sequence reuses them.
     let mut film = Framebuffers::for_renderer(&cached);
     for frame in [1, scene.frames.div_ceil(2), scene.frames] {

@@ -27,6 +27,7 @@ use crate::output::{self, layout::Layout};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
 use crate::trace::Renderer;
+use crate::trace::build::build;
 use image::RgbImage;
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
@@ -89,7 +90,7 @@ fn tracks<'a, 's>(
                 source,
             })?;
             Ok(Track {
-                renderer: Renderer::new(part.scene, plan),
+                renderer: Renderer::new(part.scene, &build(part.scene)?, plan),
                 part,
                 index,
                 reference: scene.reference_model(),

@@ -17,6 +17,7 @@ use crate::film::Framebuffers;
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
 use crate::trace::Renderer;
+use crate::trace::build::build;
 use rayon::prelude::*;
 
 /// Bins per stop of the histogram.
@@ -47,7 +48,7 @@ pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>]) -> Result<f32> {
             context: scene.name.clone(),
             source,
         })?;
-        let renderer = Renderer::new(&small, plan);
+        let renderer = Renderer::new(&small, &build(&small)?, plan);
         let counts = (1..=small.frames)
             .into_par_iter()
             .map(|frame| {

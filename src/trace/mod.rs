@@ -3,6 +3,7 @@
 
 mod band;
 pub mod bezier;
+pub mod build;
 pub mod bvh;
 pub mod camera;
 pub mod kernel;
@@ -11,7 +12,6 @@ pub mod ray;
 pub mod sampling;
 pub mod shapes;
 pub mod texture;
-pub mod transform;
 pub mod triangle;
 pub mod world;
 

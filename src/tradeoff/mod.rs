@@ -24,6 +24,7 @@ use crate::output::png::model_rgb8;
 use crate::plan::{Kernel, SequencePlan};
 use crate::scene::Scene;
 use crate::trace::Renderer;
+use crate::trace::build::build;
 use metrics::ImageError;
 use std::path::Path;
 use std::time::Instant;
@@ -192,7 +193,7 @@ fn render(
         source,
     })?;
     let kernel = plan.kernel;
-    let renderer = Renderer::new(&scene, plan);
+    let renderer = Renderer::new(&scene, &build(&scene)?, plan);
     let frame_plan = renderer.plan().frame(&scene, frame);
     let time = || {
         let start = Instant::now();

@@ -99,8 +99,7 @@ impl Renderer<'_> {
             n,
             e,
             // Texture-mapped shininess (Figure 8): this hit's texel, if any.
-            texel: (self.scene.objects[hit.object].roughness_texture.as_ref())
-                .map(|texture| texture.value(hit.hit.uv)),
+            texel: (self.textures[hit.object].as_ref()).map(|texture| texture.value(hit.hit.uv)),
             object: hit.object as u32,
         }
     }

@@ -12,10 +12,11 @@ mod packet;
 mod visibility;
 
 use super::band::Band;
+use super::build::Geometry as Built;
 use super::camera::RayGenerator;
 use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
-use super::shapes::Shape;
+use super::texture::Texture;
 use super::world::World;
 use crate::brdf::{Geometry, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
 use crate::math::simd::Level;
@@ -34,6 +35,8 @@ pub struct Renderer<'s> {
     world: World,
     rays: RayGenerator,
     two_sided: Vec<bool>,
+    /// Each object's roughness texture, if any.
+    textures: Vec<Option<Texture>>,
     /// The SIMD level the packet kernel runs at.
     level: Level,
     /// Every frame's primary visibility, traced once, where the plan says so.
@@ -41,14 +44,17 @@ pub struct Renderer<'s> {
 }
 
 impl<'s> Renderer<'s> {
-    /// Prepare `scene` for rendering: build its world and, where the plan
-    /// caches the visibility, trace it (the one-time trace of a sequence).
-    pub fn new(scene: &'s Scene, plan: SequencePlan) -> Renderer<'s> {
-        let shapes: Vec<Shape> = scene.objects.iter().map(|o| o.shape.clone()).collect();
+    /// Prepare `scene`, whose objects `built` holds as geometry
+    /// ([`super::build::build`]), for rendering and, where the plan caches
+    /// the visibility, trace it (the one-time trace of a sequence).
+    pub fn new(scene: &'s Scene, built: &Built, plan: SequencePlan) -> Renderer<'s> {
         let cached = matches!(plan.visibility, plan::Visibility::Cached { .. });
         let mut renderer = Renderer {
-            two_sided: shapes.iter().map(Shape::two_sided).collect(),
-            world: World::new(shapes),
+            two_sided: scene.objects.iter().map(|o| o.shape.two_sided()).collect(),
+            textures: (0..scene.objects.len())
+                .map(|object| built.texture(object).cloned())
+                .collect(),
+            world: World::new(built.shapes().to_vec()),
             rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
             scene,
             plan,
