@@ -3,17 +3,19 @@
 //! Renders every frame of a timeline as `hilight render` does (frames in
 //! parallel, bands of rows in parallel within a frame) but writes nothing,
 //! several times, and reports the median. A model-shade is one model
-//! evaluated at one sample that hit an object. [`growth`] times the same
+//! evaluated at one sample that hit an object. The one-time setup (the
+//! world's build and, where the plan caches it, the trace of the primary
+//! visibility) is timed apart from the frames. [`growth`] times the same
 //! core under overrides of the resolution, the samples and the models.
 
 pub mod growth;
 
 use crate::error::{Error, Result};
-use crate::film::Pool;
-use crate::plan::SequencePlan;
+use crate::film::{Framebuffers, Pool};
+use crate::plan::{SequencePlan, Visibility};
 use crate::scene::Scene;
+use crate::trace::Renderer;
 use crate::trace::build::build;
-use crate::trace::render::Renderer;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -30,6 +32,20 @@ pub struct CoreSpeed {
     pub runs_s: Vec<f64>,
     /// Samples that hit an object, per run.
     pub hits: f64,
+    /// The one-time setup before the first frame, seconds: the world built
+    /// and, where the plan caches it, the primary visibility traced.
+    pub setup_s: f64,
+    /// Whether the frames shaded a visibility traced once.
+    pub traced_once: bool,
+}
+
+/// How the timed frames trace their primary visibility.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tracing {
+    /// As the plan decides (once per sequence where it can).
+    Planned,
+    /// Every frame ([`SequencePlan::traced_per_frame`]).
+    PerFrame,
 }
 
 impl CoreSpeed {
@@ -48,13 +64,19 @@ impl CoreSpeed {
         let runs: Vec<String> = self.runs_s.iter().map(|s| significant(*s, 3)).collect();
         format!(
             "{name}: {} × {}, output off, {threads} threads: median {} s ({} ms/frame), \
-             {} million model-shades/s; runs [{}] s",
+             {} million model-shades/s; runs [{}] s; setup {} s ({})",
             count(u64::from(self.frames), "frame"),
             count(self.models as u64, "model"),
             significant(self.median_s, 3),
             significant(self.ms_per_frame(), 3),
             significant(self.shades_per_s() / 1e6, 3),
-            runs.join(", ")
+            runs.join(", "),
+            significant(self.setup_s, 3),
+            if self.traced_once {
+                "world built, visibility traced once"
+            } else {
+                "world built; visibility traced every frame"
+            }
         )
     }
 }
@@ -82,16 +104,29 @@ pub fn significant(value: f64, digits: i32) -> String {
 /// Time `runs` renders of every frame of `scene`, writing nothing.
 pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
     let frames: Vec<u32> = (1..=scene.frames).collect();
-    core_speed_of(scene, &frames, runs)
+    core_speed_of(scene, &frames, runs, Tracing::Planned)
 }
 
-/// Time `runs` renders of `frames` of `scene`, writing nothing.
-pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreSpeed> {
+/// Time `runs` renders of `frames` of `scene`, writing nothing, tracing as
+/// `tracing` says.
+pub fn core_speed_of(
+    scene: &Scene,
+    frames: &[u32],
+    runs: usize,
+    tracing: Tracing,
+) -> Result<CoreSpeed> {
     let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
         context: scene.name.clone(),
         source,
     })?;
+    let plan = match tracing {
+        Tracing::Planned => plan,
+        Tracing::PerFrame => plan.traced_per_frame(),
+    };
+    let traced_once = matches!(plan.visibility, Visibility::Cached { .. });
+    let setup = Instant::now();
     let renderer = Renderer::new(scene, &build(scene)?, plan);
+    let setup_s = setup.elapsed().as_secs_f64();
     let mut runs_s = Vec::with_capacity(runs);
     let pool = Pool::default();
     let mut hits = 0.0;
@@ -101,8 +136,9 @@ pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreS
             .par_iter()
             .map(|&frame| {
                 // As a sequence renders: framebuffers reused from frame to frame.
-                let mut film = pool.take().unwrap_or_else(|| renderer.framebuffers());
-                renderer.render_into(&renderer.plan().frame(scene, frame), &mut film);
+                let mut film =
+                    (pool.take()).unwrap_or_else(|| Framebuffers::for_renderer(&renderer));
+                film.render(&renderer, &renderer.plan().frame(scene, frame));
                 let coverage = film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>();
                 pool.give(film);
                 coverage
@@ -119,6 +155,8 @@ pub fn core_speed_of(scene: &Scene, frames: &[u32], runs: usize) -> Result<CoreS
         median_s: sorted[sorted.len() / 2],
         runs_s,
         hits,
+        setup_s,
+        traced_once,
     })
 }
 

@@ -219,9 +219,14 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
     use hilight::bench::growth;
     let scene = load(Some(&args.timeline))?;
     let threads = rayon::current_num_threads();
+    let tracing = if args.per_frame {
+        hilight::bench::Tracing::PerFrame
+    } else {
+        hilight::bench::Tracing::Planned
+    };
     if !(args.size.is_empty() && args.samples.is_empty() && args.models.is_empty()) {
         let settings = growth::settings(&args.size, &args.samples, &args.models);
-        let rows = growth::growth(&scene, &settings, args.frames, args.runs)?;
+        let rows = growth::growth(&scene, &settings, (args.frames, args.runs), tracing)?;
         let frames = rows.first().map_or(0, |r| r.speed.frames);
         outln!(
             "{}: {}, output off, {threads} threads, median of {}\n",
@@ -233,7 +238,7 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let frames = growth::frames(scene.frames, args.frames)?;
-    let speed = hilight::bench::core_speed_of(&scene, &frames, args.runs)?;
+    let speed = hilight::bench::core_speed_of(&scene, &frames, args.runs, tracing)?;
     outln!("{}", speed.report(&scene.name, threads))?;
     Ok(())
 }

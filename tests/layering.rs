@@ -245,10 +245,7 @@ fn violations() -> Vec<String> {
 /// Imports that still break the order while the tree is being moved into
 /// it (issue 12); the list may only shrink: an entry that no longer occurs
 /// fails the test too, so that it is deleted.
-const NOT_YET: &[&str] = &[
-    "cli.rs: module `cli` has no layer",
-    "src/trace/render: `trace` imports `film`",
-];
+const NOT_YET: &[&str] = &["cli.rs: module `cli` has no layer"];
 
 #[test]
 fn imports_follow_the_pipeline() {

@@ -26,8 +26,8 @@ use crate::output::lobe_plot;
 use crate::output::{self, layout::Layout};
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
+use crate::trace::Renderer;
 use crate::trace::build::build;
-use crate::trace::render::Renderer;
 use image::RgbImage;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -141,7 +141,12 @@ pub(super) fn render_compare(
     let mut ran = run::run_frames(
         &todo,
         (options.progress, options.quiet),
-        || tracks.iter().map(|t| t.renderer.framebuffers()).collect(),
+        || {
+            tracks
+                .iter()
+                .map(|t| Framebuffers::for_renderer(&t.renderer))
+                .collect()
+        },
         |films: &mut Vec<Framebuffers>, frame| comparison.frame(frame, films),
     );
     let wall = start.elapsed();

@@ -24,8 +24,8 @@ use crate::film::{self, Framebuffers, ToneMap};
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
+use crate::trace::Renderer;
 use crate::trace::build::build;
-use crate::trace::render::Renderer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::{ExposureEntry, FrameDifferences, FrameLights, FrameRecord, Manifest, ManifestHead};
 use std::io::IsTerminal;
@@ -109,7 +109,7 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     let mut ran = run::run_frames(
         &todo,
         (options.progress, options.quiet),
-        || renderer.framebuffers(),
+        || Framebuffers::for_renderer(&renderer),
         |film, frame| render_frame(&context, frame, film),
     );
     let wall = start.elapsed();
@@ -263,7 +263,7 @@ fn render_frame(
 ) -> Result<FrameRecord> {
     let started = Instant::now();
     let plan = context.renderer.plan().frame(context.scene, frame);
-    context.renderer.render_into(&plan, film);
+    film.render(context.renderer, &plan);
     let clamped = film::clamp_to_finite(film);
     let rendered = Instant::now();
     let written = write_frame(context, &plan, film)?;

@@ -19,12 +19,12 @@ pub use table::{csv, markdown};
 
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
-use crate::film::ToneMap;
+use crate::film::{Framebuffers, ToneMap};
 use crate::output::png::model_rgb8;
 use crate::plan::{Kernel, SequencePlan};
 use crate::scene::Scene;
+use crate::trace::Renderer;
 use crate::trace::build::build;
-use crate::trace::render::Renderer;
 use metrics::ImageError;
 use std::path::Path;
 use std::time::Instant;
@@ -197,7 +197,7 @@ fn render(
     let frame_plan = renderer.plan().frame(&scene, frame);
     let time = || {
         let start = Instant::now();
-        let film = renderer.render(&frame_plan);
+        let film = Framebuffers::rendered(&renderer, &frame_plan);
         (film, start.elapsed().as_secs_f64() * 1e3)
     };
     let (film, first) = time();

@@ -1,0 +1,187 @@
+//! The general kernel: any scene, one sample at a time, every object
+//! intersected, shadow rays where the plan says something can shadow, and L
+//! and F per sample where a light or the eye is not at infinity.
+
+use super::{Renderer, average, reflected};
+use crate::brdf::{Geometry, HalfVector, Scalar, Shader, Vector3};
+use crate::plan::{FrameLight, FramePlan};
+use crate::trace::ray::Ray;
+use crate::trace::texture::textured_lobe;
+use crate::trace::world::WorldHit;
+use glam::Vec3;
+
+/// Shadow rays start this far (relative to the hit's distance from the
+/// origin, at least 1) along the normal, off the surface they leave.
+const SHADOW_OFFSET: f32 = 1e-4;
+
+/// What shading needs of one sample's hit, none of which depends on the
+/// light: what the trace-once cache keeps ([`super::visibility`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Surface {
+    /// The hit point.
+    point: Vec3,
+    /// The unit normal, turned towards the eye where the object is seen
+    /// from either side.
+    n: Vec3,
+    /// The unit direction to the eye.
+    e: Vec3,
+    /// The texel of a roughness texture at the hit's (u, v), if any.
+    texel: Option<f32>,
+    /// The object hit.
+    object: u32,
+}
+
+impl Renderer<'_> {
+    /// Trace pixel (x, y) in the general kernel: its models' mean radiance
+    /// written into `out`, its coverage returned.
+    pub fn pixel(&self, frame: &FramePlan, x: u32, y: u32, out: &mut [Vec3]) -> f32 {
+        self.pixel_in::<f32>(frame, x, y, out)
+    }
+
+    /// [`Renderer::pixel`] shading in `R`: the mean over the pixel's
+    /// stratified samples.
+    pub(super) fn pixel_in<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        x: u32,
+        y: u32,
+        out: &mut [Vec3],
+    ) -> f32 {
+        out.fill(Vec3::ZERO);
+        let samples = self.scene.samples;
+        let hash = self.hash(frame.seed, x, y);
+        let mut hits = 0u32;
+        for k in 0..samples {
+            if let Some(surface) = self.trace(hash, x, y, k) {
+                self.shade::<R>(frame, &surface, out);
+                hits += 1;
+            }
+        }
+        average(out, hits, samples)
+    }
+
+    /// [`Renderer::pixel_in`] from the pixel's hits traced earlier (those of
+    /// its samples that hit, in sample order): the same sums in the same
+    /// order.
+    pub(super) fn shade_pixel<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        surfaces: &[Surface],
+        out: &mut [Vec3],
+    ) -> f32 {
+        out.fill(Vec3::ZERO);
+        for surface in surfaces {
+            self.shade::<R>(frame, surface, out);
+        }
+        average(out, surfaces.len() as u32, self.scene.samples)
+    }
+
+    /// The hit of sample `k` of pixel (x, y), whose [`pixel_hash`] is
+    /// `hash`, or None for a miss.
+    ///
+    /// [`pixel_hash`]: crate::trace::sampling::pixel_hash
+    pub(super) fn trace(&self, hash: u64, x: u32, y: u32, k: u32) -> Option<Surface> {
+        let ray = self.sample_ray(hash, x, y, k);
+        let hit = self.world.nearest(&ray, 0.0)?;
+        Some(self.surface(&hit, &ray))
+    }
+
+    /// What shading needs of `hit`, which `ray` found.
+    fn surface(&self, hit: &WorldHit, ray: &Ray) -> Surface {
+        let e = -ray.dir;
+        let mut n = hit.hit.normal;
+        if self.two_sided[hit.object] && n.dot(e) < 0.0 {
+            // Planes, meshes and patches are seen from either side; closed shapes keep their outward normal.
+            n = -n;
+        }
+        Surface {
+            point: hit.hit.point,
+            n,
+            e,
+            // Texture-mapped shininess (Figure 8): this hit's texel, if any.
+            texel: (self.textures[hit.object].as_ref()).map(|texture| texture.value(hit.hit.uv)),
+            object: hit.object as u32,
+        }
+    }
+
+    /// Add every model's radiance at `surface` into `out`, shading in `R`.
+    fn shade<R: Scalar>(&self, frame: &FramePlan, surface: &Surface, out: &mut [Vec3]) {
+        let object = surface.object as usize;
+        let shaders = &self.plan.shaders[object];
+        add_ambient(shaders, out);
+        for light in &frame.lights {
+            let Some((l, radiance)) = self.incident(light, surface.point, surface.n) else {
+                continue;
+            };
+            let fresnel = light.fresnel.as_ref().map(|table| table[object].as_slice());
+            let (n, l, e) = (
+                Vector3::splat(surface.n),
+                Vector3::splat(l),
+                Vector3::splat(surface.e),
+            );
+            let geometry = Geometry::<R>::from_unit(n, l, e, &HalfVector::new(l, e));
+            add_light(&geometry, shaders, fresnel, surface.texel, radiance, out);
+        }
+    }
+
+    /// The direction to `light` from `point` and the radiance arriving there,
+    /// or None when the light is below the surface or shadowed.
+    #[inline]
+    fn incident(&self, light: &FrameLight, point: Vec3, n: Vec3) -> Option<(Vec3, Vec3)> {
+        let (l, distance, radiance) = match light.position {
+            None => (light.direction, f32::INFINITY, light.radiance),
+            Some(position) => {
+                let to_light = position - point;
+                let distance = to_light.length();
+                // Inverse-square falloff, 1 at the light's distance from the target.
+                let falloff = (light.distance / distance).powi(2);
+                (to_light / distance, distance, light.radiance * falloff)
+            }
+        };
+        if n.dot(l) <= 0.0 {
+            return None;
+        }
+        if self.plan.casts_shadows {
+            let offset = SHADOW_OFFSET * point.length().max(1.0);
+            let shadow = Ray {
+                origin: point + offset * n,
+                dir: l,
+            };
+            if self.world.occluded(&shadow, 0.0, distance) {
+                return None;
+            }
+        }
+        Some((l, radiance))
+    }
+}
+
+/// Add every model's ambient part into `out`.
+#[inline]
+fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
+    for (out, shader) in out.iter_mut().zip(shaders) {
+        *out += shader.ambient();
+    }
+}
+
+/// Add every model's diffuse and specular parts for one light into `out`;
+/// `fresnel[model]` where F is constant over the frame, `texel` where a
+/// roughness texture drives the shininess.
+#[inline]
+fn add_light<R: Scalar>(
+    geometry: &Geometry<R>,
+    shaders: &[Shader],
+    fresnel: Option<&[f32]>,
+    texel: Option<f32>,
+    radiance: Vec3,
+    out: &mut [Vec3],
+) {
+    for (m, (out, shader)) in out.iter_mut().zip(shaders).enumerate() {
+        let f = match fresnel {
+            Some(row) => R::splat(row[m]),
+            None => shader.lobe.fresnel(geometry),
+        };
+        let lobe = texel.map_or(shader.lobe, |t| textured_lobe(shader.lobe, t));
+        let v = reflected(geometry, shader, lobe, f);
+        *out += radiance * Vec3::new(v.x.to_f32(), v.y.to_f32(), v.z.to_f32());
+    }
+}

@@ -1,0 +1,200 @@
+//! Tracing and shading one frame: one primary hit per sample, shaded with
+//! every model (trace once, shade N times), bands of rows in parallel.
+//!
+//! Two kernels compute the same pixels to the bit: `general.rs` (any scene,
+//! one sample at a time) and `packet.rs` (the paper's orthographic sphere,
+//! 8 pixels per SIMD packet). The plan chooses ([`Kernel`]), and whether
+//! the frames share one trace of the primary visibility (`visibility.rs`,
+//! [`crate::plan::Visibility`]).
+
+mod general;
+mod packet;
+mod visibility;
+
+use super::band::Band;
+use super::build::Geometry as Built;
+use super::camera::RayGenerator;
+use super::ray::Ray;
+use super::sampling::{pixel_hash, sample_offset};
+use super::texture::Texture;
+use super::world::World;
+use crate::brdf::{Geometry, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
+use crate::math::simd::Level;
+use crate::plan::{self, FramePlan, Kernel, SequencePlan};
+use crate::scene::Scene;
+use glam::Vec3;
+use packet::{OrthographicSphere, PacketRow};
+use rayon::prelude::*;
+use visibility::Visibility;
+
+/// Everything needed to render any frame of a scene.
+#[derive(Debug)]
+pub struct Renderer<'s> {
+    scene: &'s Scene,
+    plan: SequencePlan,
+    world: World,
+    rays: RayGenerator,
+    two_sided: Vec<bool>,
+    /// Each object's roughness texture, if any.
+    textures: Vec<Option<Texture>>,
+    /// The SIMD level the packet kernel runs at.
+    level: Level,
+    /// Every frame's primary visibility, traced once, where the plan says so.
+    visibility: Option<Visibility>,
+}
+
+impl<'s> Renderer<'s> {
+    /// Prepare `scene`, whose objects `built` holds as geometry
+    /// ([`super::build::build`]), for rendering and, where the plan caches
+    /// the visibility, trace it (the one-time trace of a sequence).
+    pub fn new(scene: &'s Scene, built: &Built, plan: SequencePlan) -> Renderer<'s> {
+        let cached = matches!(plan.visibility, plan::Visibility::Cached { .. });
+        let mut renderer = Renderer {
+            two_sided: scene.objects.iter().map(|o| o.shape.two_sided()).collect(),
+            textures: (0..scene.objects.len())
+                .map(|object| built.texture(object).cloned())
+                .collect(),
+            world: World::new(built.shapes().to_vec()),
+            rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
+            scene,
+            plan,
+            level: Level::current(),
+            visibility: None,
+        };
+        if cached {
+            renderer.visibility = Some(Visibility::trace(&renderer));
+        }
+        renderer
+    }
+
+    /// The sequence plan.
+    pub fn plan(&self) -> &SequencePlan {
+        &self.plan
+    }
+
+    /// The frame's width and height in pixels and its number of models:
+    /// the size of what [`Renderer::render_bands`] fills.
+    pub fn size(&self) -> (u32, u32, usize) {
+        (self.scene.width, self.scene.height, self.plan.labels.len())
+    }
+
+    /// Render one frame into `bands` (which together cover the frame), with
+    /// the kernel the plan chose, every value overwritten, bands in
+    /// parallel.
+    pub fn render_bands<'b>(
+        &self,
+        frame: &FramePlan,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+    ) {
+        let samples = self.scene.samples;
+        let cached = (self.visibility.as_ref()).filter(|cached| cached.places(frame, samples));
+        match self.plan.kernel {
+            Kernel::General => self.render_general::<f32>(frame, cached, bands),
+            Kernel::GeneralF64 => self.render_general::<f64>(frame, cached, bands),
+            Kernel::OrthographicSphere { center, radius } => {
+                let sphere = OrthographicSphere::new(self, frame, center, radius);
+                self.render_with(bands, |y, color, coverage| {
+                    let row = PacketRow {
+                        sphere: &sphere,
+                        y,
+                        color,
+                        coverage,
+                        cached: cached.and_then(|cached| cached.packet_row(y)),
+                    };
+                    self.level.run(row)
+                })
+            }
+        }
+    }
+
+    /// [`Renderer::render_bands`] in the general kernel shading in `R`,
+    /// each pixel traced, or shaded from its hits in `cached`.
+    fn render_general<'b, R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        cached: Option<&Visibility>,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+    ) {
+        let models = self.plan.labels.len();
+        self.render_with(bands, |y, color, coverage| {
+            let pixels = color.chunks_mut(models).zip(coverage).enumerate();
+            match cached.and_then(|cached| cached.general_row(y)) {
+                Some(row) => {
+                    for (x, (out, coverage)) in pixels {
+                        *coverage = self.shade_pixel::<R>(frame, row.pixel(x), out);
+                    }
+                }
+                None => {
+                    for (x, (out, coverage)) in pixels {
+                        *coverage = self.pixel_in::<R>(frame, x as u32, y, out);
+                    }
+                }
+            }
+        });
+    }
+
+    /// Call `row(y, models' radiance, coverage)` for every row of `bands`,
+    /// which overwrites the row's values, bands in parallel.
+    fn render_with<'b>(
+        &self,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+        row: impl Fn(u32, &mut [Vec3], &mut [f32]) + Sync,
+    ) {
+        let (width, height, models) = self.size();
+        bands.for_each(|mut band| {
+            let rows = band.coverage.len() / width as usize;
+            assert!(
+                band.width == width
+                    && band.models == models
+                    && band.first_row as usize + rows <= height as usize,
+                "a band of another scene's frame"
+            );
+            for (y, color, coverage) in band.rows() {
+                row(y, color, coverage);
+            }
+        });
+    }
+
+    /// The [`pixel_hash`] of pixel (x, y) under `seed`, which places its
+    /// samples; one sample is the pixel's centre and needs none.
+    #[inline]
+    fn hash(&self, seed: u64, x: u32, y: u32) -> u64 {
+        if self.scene.samples == 1 {
+            0
+        } else {
+            pixel_hash(seed, x, y)
+        }
+    }
+
+    /// The ray of sample `k` of pixel (x, y), whose [`pixel_hash`] is `hash`.
+    #[inline]
+    fn sample_ray(&self, hash: u64, x: u32, y: u32, k: u32) -> Ray {
+        let samples = self.scene.samples;
+        let (dx, dy) = sample_offset(hash, k, samples);
+        let (width, height) = (self.scene.width, self.scene.height);
+        self.rays.ray(x as f32 + dx, y as f32 + dy, width, height)
+    }
+}
+
+/// The mean of `samples` samples summed in `out`, `hits` of which hit:
+/// `out` divided by `samples`, and the coverage returned.
+#[inline]
+fn average(out: &mut [Vec3], hits: u32, samples: u32) -> f32 {
+    if samples > 1 {
+        let weight = 1.0 / samples as f32;
+        out.iter_mut().for_each(|v| *v *= weight);
+    }
+    hits as f32 / samples as f32
+}
+
+/// One model's diffuse and specular parts for a white light of intensity 1
+/// at `geometry` (one point or a packet), with F given.
+#[inline(always)]
+fn reflected<R: Real>(
+    geometry: &Geometry<R>,
+    shader: &Shader,
+    lobe: SpecularLobe,
+    f: R,
+) -> Vector3<R> {
+    shader.reflected(lambert(geometry.n_dot_l), lobe.specular(geometry, f))
+}
