@@ -1,6 +1,8 @@
 //! Criterion benches of writing one frame: the EXR compressions the `exr`
 //! crate can encode (and its own ZIP encoder, which hilight replaced), the
-//! PNG encoder's settings and the tone map, on frame 7 of
+//! ZIP blocks' deflaters (zlib-rs, libdeflate's levels), the PNG encoders'
+//! settings (the `image` crate's, hilight's own on libdeflate) and the
+//! tone map, on frame 7 of
 //! `sequences/bench-orbit.json` (512², 4 models), rendered once outside the
 //! timed loops. Run with `cargo bench --bench output`; the figures are
 //! quoted in docs/speed.md. Each file's size is printed once, before its
@@ -148,6 +150,54 @@ fn exr(c: &mut Criterion) {
     group.finish();
 }
 
+/// The ZIP blocks' deflate alone (after the predictor), all 32 blocks of
+/// the frame: zlib-rs (through flate2) at level 2, the encoder before
+/// libdeflate, against libdeflate's levels. Each stream's total size is
+/// printed before its timing.
+fn deflate(c: &mut Criterion) {
+    let (_, labels, film) = frame();
+    let blocks = exr_out::zip_inputs(&film, &labels, ExrPrecision::Half);
+    let pool = one_thread();
+    let mut group = short(c, "exr ZIP blocks' deflate 512² 4 models, CPU");
+    let zlib_rs = |level: u32| {
+        let mut total = 0;
+        let mut deflate = flate2::Compress::new(flate2::Compression::new(level), true);
+        for block in &blocks {
+            deflate.reset();
+            let mut out = Vec::with_capacity(block.len());
+            let _ = deflate.compress_vec(block, &mut out, flate2::FlushCompress::Finish);
+            total += out.len();
+        }
+        total
+    };
+    let libdeflate = |level: i32| {
+        let level = libdeflater::CompressionLvl::new(level).expect("a libdeflate level");
+        let mut deflate = libdeflater::Compressor::new(level);
+        let mut total = 0;
+        for block in &blocks {
+            let mut out = vec![0; deflate.zlib_compress_bound(block.len())];
+            total += deflate
+                .zlib_compress(block, &mut out)
+                .expect("room for the stream");
+        }
+        total
+    };
+    eprintln!("deflate zlib-rs level 2: {} bytes", zlib_rs(2));
+    group.bench_function("zlib-rs level 2", |b| {
+        b.iter_custom(|n| on_one_thread(&pool, n, || drop(black_box(zlib_rs(2)))))
+    });
+    for level in [1, 2, 3, 4, 6] {
+        eprintln!(
+            "deflate libdeflate level {level}: {} bytes",
+            libdeflate(level)
+        );
+        group.bench_function(format!("libdeflate level {level}"), |b| {
+            b.iter_custom(|n| on_one_thread(&pool, n, || drop(black_box(libdeflate(level)))))
+        });
+    }
+    group.finish();
+}
+
 /// The tone map and the PNG encoder's settings on one model's frame.
 fn png(c: &mut Criterion) {
     let (scene, _, film) = frame();
@@ -213,6 +263,19 @@ fn png(c: &mut Criterion) {
             b.iter_custom(|n| on_one_thread(&pool, n, || drop(encode())))
         });
     }
+    for number in [1, 2, 4, 6] {
+        let level = libdeflater::CompressionLvl::new(number).expect("a libdeflate level");
+        let encode = || {
+            let mut compressor = libdeflater::Compressor::new(level);
+            png::encode_rgb8(film.width, film.height, &rgb, &mut compressor)
+                .expect("the frame encodes")
+        };
+        let name = format!("hilight's encoder, Up, libdeflate level {number}");
+        eprintln!("png {name}: {} bytes", encode().len());
+        group.bench_function(name, |b| {
+            b.iter_custom(|n| on_one_thread(&pool, n, || drop(encode())))
+        });
+    }
     group.finish();
 }
 
@@ -220,6 +283,6 @@ criterion_group! {
     name = benches;
     // No plots: the plotters backend needs system fonts this machine lacks.
     config = Criterion::default().without_plots();
-    targets = exr, png
+    targets = exr, deflate, png
 }
 criterion_main!(benches);

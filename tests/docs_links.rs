@@ -161,13 +161,13 @@ fn the_checker_finds_broken_links_and_anchors() {
 #[test]
 fn anchors_follow_githubs_rules() {
     let markdown = "# Speed\n## Cost growth: `hilight bench --size/--samples`\n## Speed\n\
-                    ```sh\n# not a heading\n```\n### Against the peers: `bench/peers.sh`\n";
+                    ```sh\n# not a heading\n```\n### Against the peers: `scripts/peers.sh`\n";
     let found = anchors(markdown);
     let expected = [
         "speed",
         "speed-1",
         "cost-growth-hilight-bench---size--samples",
-        "against-the-peers-benchpeerssh",
+        "against-the-peers-scriptspeerssh",
     ];
     assert_eq!(found, expected.iter().map(|s| s.to_string()).collect());
     // Code is not scanned for links.

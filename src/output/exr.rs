@@ -126,6 +126,23 @@ pub fn write(
     Ok(ExrReport { saturated })
 }
 
+/// The predicted bytes ([`zip_predict`]) of every 16-line ZIP block of
+/// `film`, what the deflater compresses: for benches that compare
+/// deflaters on a real frame.
+pub fn zip_inputs(film: &Framebuffers, labels: &[String], precision: ExrPrecision) -> Vec<Vec<u8>> {
+    let channels = blocks::channels(labels);
+    let mut scratch = blocks::Scratch::default();
+    let lines = Compression::ZIP16.scan_lines_per_block();
+    (block_indices(film.width as usize, film.height as usize, lines).into_iter())
+        .map(|index| {
+            let (words, _) = blocks::gather(film, &channels, index, precision, &mut scratch);
+            let mut predicted = Vec::new();
+            zip_predict(&words, &mut predicted);
+            predicted
+        })
+        .collect()
+}
+
 /// The text attribute `name` among `attributes`.
 fn find_text<'a>(
     mut attributes: impl Iterator<Item = (&'a Text, &'a AttributeValue)>,

@@ -34,6 +34,9 @@ use super::transform::Transform;
 use super::triangle::{TriangleHit, Triangles};
 use glam::{DVec3, Vec2, Vec3};
 
+mod grid;
+pub use grid::Grid;
+
 /// Newell's 32-patch Utah teapot (1975), z up, in BPT form.
 pub const TEAPOT_BPT: &str = include_str!("../../assets/teapot.bpt");
 
@@ -128,17 +131,22 @@ impl Patch {
     /// The unit normal S_u × S_v at (u, v); at a collapsed edge, a hair
     /// inside the patch. None where the patch has no normal at all.
     pub fn normal(&self, u: f64, v: f64) -> Option<DVec3> {
+        self.normal_at(&self.eval(u, v), u, v, self.size())
+    }
+
+    /// [`Patch::normal`] at (u, v) from `at` = S(u, v) already evaluated
+    /// there and the patch's [`Patch::size`], so that a hit reuses Newton's
+    /// last evaluation.
+    fn normal_at(&self, at: &PatchPoint, u: f64, v: f64, size: f64) -> Option<DVec3> {
         // |S_u × S_v| is compared with the patch's size squared: on a
         // collapsed edge a derivative is 0 up to rounding (~1e-16 of the
         // size), whose cross product would point anywhere.
-        let size = self.size();
-        let at = |u: f64, v: f64| {
-            let s = self.eval(u, v);
+        let defined = |s: &PatchPoint| {
             let n = s.du.cross(s.dv);
             (n.length() > 1e-10 * size * size).then(|| n.normalize())
         };
         let inside = |x: f64| x.clamp(1e-6, 1.0 - 1e-6);
-        at(u, v).or_else(|| at(inside(u), inside(v)))
+        defined(at).or_else(|| defined(&self.eval(inside(u), inside(v))))
     }
 
     /// The diagonal of the control points' box.
@@ -239,6 +247,8 @@ struct Facet {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PatchSurface {
     patches: Vec<Patch>,
+    /// Each patch's [`Patch::size`], which every normal compares with.
+    sizes: Vec<f64>,
     facets: Vec<Facet>,
     triangles: Triangles,
     grid: usize,
@@ -257,15 +267,25 @@ impl PatchSurface {
             .collect();
         let diagonal = bounds(&patches).length();
         let tolerance = CHORD_TOLERANCE * diagonal.max(f64::MIN_POSITIVE);
-        let grid = (GRID_RANGE.0..GRID_RANGE.1)
+        let cells = (GRID_RANGE.0..GRID_RANGE.1)
             .find(|&n| patches.iter().all(|p| p.chord_error(n) <= tolerance))
             .unwrap_or(GRID_RANGE.1);
-        let (corners, facets) = tessellate(&patches, grid);
+        let grid = Grid::new(&patches, cells);
+        let corners: Vec<[Vec3; 3]> = (grid.faces.iter())
+            .map(|face| face.map(|i| grid.positions[i as usize]))
+            .collect();
+        let facets = (grid.faces.iter().enumerate())
+            .map(|(index, face)| Facet {
+                patch: grid.patch_of_face(index) as u32,
+                uv: face.map(|i| grid.uvs[i as usize]),
+            })
+            .collect();
         PatchSurface {
             triangles: Triangles::new(&corners),
+            sizes: patches.iter().map(Patch::size).collect(),
             patches,
             facets,
-            grid,
+            grid: cells,
         }
     }
 
@@ -294,46 +314,66 @@ impl PatchSurface {
     pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
         let mut nearest = None;
         self.triangles.walk(ray, t_min, t_max, false, |hit, t_max| {
-            let refined = self.refine(ray, &hit, t_min, t_max)?;
-            nearest = Some(refined);
-            Some(refined.t)
+            let found = self.refine(ray, &hit, t_min, t_max)?;
+            nearest = Some((hit, found));
+            Some(found.t as f32)
         });
-        nearest
+        nearest.map(|(hit, found)| self.surface_at(&hit, &found))
     }
 
-    /// Whether the surface lies on the ray with t in (t_min, t_max).
+    /// Whether the surface lies on the ray with t in (t_min, t_max): the
+    /// first refined hit in range ends the walk, and no hit's point or
+    /// normal is computed.
     pub fn occludes(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
         self.triangles.walk(ray, t_min, t_max, true, |hit, t_max| {
-            self.refine(ray, &hit, t_min, t_max).map(|h| h.t)
+            self.refine(ray, &hit, t_min, t_max)
+                .map(|found| found.t as f32)
         })
     }
 
     /// The patch hit seeded by a triangle hit, if within (t_min, t_max).
-    fn refine(&self, ray: &Ray, hit: &TriangleHit, t_min: f32, t_max: f32) -> Option<Hit> {
+    fn refine(&self, ray: &Ray, hit: &TriangleHit, t_min: f32, t_max: f32) -> Option<Refined> {
         let facet = &self.facets[hit.id as usize];
         let patch = &self.patches[facet.patch as usize];
         let [a, b, c] = facet.uv;
         let seed = ((1.0 - hit.b1 - hit.b2) * a + hit.b1 * b + hit.b2 * c).as_dvec2();
-        let (t, u, v) = newton(patch, ray, f64::from(hit.t), seed.x, seed.y).unwrap_or((
-            f64::from(hit.t),
-            seed.x.clamp(0.0, 1.0),
-            seed.y.clamp(0.0, 1.0),
-        ));
-        let t32 = t as f32;
-        if !(t32 > t_min && t32 < t_max) {
-            return None;
-        }
-        let point = patch.eval(u, v).point;
+        let found = newton(patch, ray, f64::from(hit.t), seed.x, seed.y).unwrap_or(Refined {
+            t: f64::from(hit.t),
+            u: seed.x.clamp(0.0, 1.0),
+            v: seed.y.clamp(0.0, 1.0),
+            at: None,
+        });
+        let t32 = found.t as f32;
+        (t32 > t_min && t32 < t_max).then_some(found)
+    }
+
+    /// The hit's point, normal and (u, v) on the patch of the triangle hit
+    /// that `found` refined.
+    fn surface_at(&self, hit: &TriangleHit, found: &Refined) -> Hit {
+        let facet = &self.facets[hit.id as usize];
+        let patch = &self.patches[facet.patch as usize];
+        let (u, v) = (found.u, found.v);
+        let at = found.at.unwrap_or_else(|| patch.eval(u, v));
         let normal = patch
-            .normal(u, v)
+            .normal_at(&at, u, v, self.sizes[facet.patch as usize])
             .unwrap_or_else(|| triangle_normal(patch, facet));
-        Some(Hit {
-            t: t32,
-            point: point.as_vec3(),
+        Hit {
+            t: found.t as f32,
+            point: at.point.as_vec3(),
             normal: normal.as_vec3(),
             uv: Vec2::new(u as f32, v as f32),
-        })
+        }
     }
+}
+
+/// A ray–patch hit: the ray's t, the patch's (u, v), and S there if
+/// Newton's last step evaluated it at exactly this (u, v).
+#[derive(Clone, Copy, Debug)]
+struct Refined {
+    t: f64,
+    u: f64,
+    v: f64,
+    at: Option<PatchPoint>,
 }
 
 /// The box of every control point (the convex hull property: it holds the surface).
@@ -354,17 +394,31 @@ fn triangle_normal(patch: &Patch, facet: &Facet) -> DVec3 {
     (b - a).cross(c - a).normalize_or(DVec3::Z)
 }
 
-/// Solve o + t·d = S(u, v) by Newton's method from (t, u, v), in f64:
-/// Some((t, u, v)) once the residual is below 1e-12 of the point's size with
-/// (u, v) in the patch, None if it does not converge there.
-fn newton(patch: &Patch, ray: &Ray, mut t: f64, mut u: f64, mut v: f64) -> Option<(f64, f64, f64)> {
+/// Solve o + t·d = S(u, v) by Newton's method from (t, u, v), in f64: the
+/// hit once the residual is below 1e-12 of the point's size with (u, v) in
+/// the patch, None if it does not converge there. Seeded from the
+/// tessellation, it converges in two or three steps; the evaluation that
+/// finds the residual small is returned with the hit, which saves the
+/// hit's point and normal two more (docs/speed.md).
+fn newton(patch: &Patch, ray: &Ray, mut t: f64, mut u: f64, mut v: f64) -> Option<Refined> {
     let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
     for _ in 0..NEWTON_STEPS {
         let s = patch.eval(u, v);
         let residual = o + t * d - s.point;
         if residual.length() <= 1e-12 * (1.0 + s.point.length()) {
             let inside = |x: f64| (-1e-9..=1.0 + 1e-9).contains(&x);
-            return (inside(u) && inside(v)).then(|| (t, u.clamp(0.0, 1.0), v.clamp(0.0, 1.0)));
+            if !(inside(u) && inside(v)) {
+                return None;
+            }
+            let (cu, cv) = (u.clamp(0.0, 1.0), v.clamp(0.0, 1.0));
+            // Clamped onto the edge, S must be evaluated again there.
+            let at = (cu == u && cv == v).then_some(s);
+            return Some(Refined {
+                t,
+                u: cu,
+                v: cv,
+                at,
+            });
         }
         // J·(Δt, Δu, Δv) = −residual with J = [d, −S_u, −S_v], by Cramer's rule.
         let (c1, c2, rhs) = (-s.du, -s.dv, -residual);
@@ -384,37 +438,6 @@ fn newton(patch: &Patch, ray: &Ray, mut t: f64, mut u: f64, mut v: f64) -> Optio
         }
     }
     None
-}
-
-/// The uniform grid of `n`×`n` cells on every patch, two triangles a cell,
-/// and which patch and (u, v) each triangle's corners have.
-fn tessellate(patches: &[Patch], n: usize) -> (Vec<[Vec3; 3]>, Vec<Facet>) {
-    let mut corners = Vec::with_capacity(patches.len() * n * n * 2);
-    let mut facets = Vec::with_capacity(corners.capacity());
-    for (index, patch) in patches.iter().enumerate() {
-        let param = |k: usize| k as f64 / n as f64;
-        let grid: Vec<Vec3> = (0..=n)
-            .flat_map(|i| (0..=n).map(move |j| (i, j)))
-            .map(|(i, j)| patch.eval(param(i), param(j)).point.as_vec3())
-            .collect();
-        let at = |i: usize, j: usize| grid[i * (n + 1) + j];
-        let uv = |i: usize, j: usize| Vec2::new(param(i) as f32, param(j) as f32);
-        for i in 0..n {
-            for j in 0..n {
-                for tri in [
-                    [(i, j), (i + 1, j), (i + 1, j + 1)],
-                    [(i, j), (i + 1, j + 1), (i, j + 1)],
-                ] {
-                    corners.push(tri.map(|(a, b)| at(a, b)));
-                    facets.push(Facet {
-                        patch: index as u32,
-                        uv: tri.map(|(a, b)| uv(a, b)),
-                    });
-                }
-            }
-        }
-    }
-    (corners, facets)
 }
 
 #[cfg(test)]
