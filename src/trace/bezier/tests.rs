@@ -195,3 +195,41 @@ fn bpt_errors_name_the_problem() {
     assert!(err("1\n3 3\n0 0 x").contains("`x`"));
     assert!(err("0").contains("whole number"));
 }
+
+/// The OBJ written for the peers is the grid the intersection is seeded
+/// from, loads as a mesh, and shades with the patches' normals: a ray at a
+/// patch point hits the mesh there, with the mesh's interpolated normal
+/// within a fraction of a degree of the patch's own.
+#[test]
+fn the_grid_written_as_obj_is_the_teapot_with_its_normals() {
+    let surface = teapot();
+    let cells = surface.grid();
+    let grid = Grid::new(surface.patches(), cells);
+    assert_eq!(grid.faces.len(), surface.triangle_count());
+    assert_eq!(grid.positions.len(), 32 * (cells + 1).pow(2));
+    let mut obj = tempfile::NamedTempFile::new().unwrap();
+    grid.write_obj(surface.patches(), &mut obj).unwrap();
+    let mesh = super::super::mesh::Mesh::load(obj.path(), &Transform::default()).unwrap();
+    assert_eq!(mesh.triangle_count(), surface.triangle_count());
+    let (mut worst_deg, mut checked) = (0f64, 0);
+    for patch in surface.patches() {
+        for (u, v) in samples() {
+            let Some(n) = patch.normal(u, v) else {
+                continue;
+            };
+            let p = patch.eval(u, v).point;
+            let ray = Ray {
+                origin: (p + 1e-2 * n).as_vec3(),
+                dir: (-n).as_vec3(),
+            };
+            let hit = mesh.intersect(&ray, 0.0, f32::INFINITY).unwrap();
+            if (hit.point.as_dvec3() - p).length() > 1e-3 {
+                continue; // another part of the teapot is in the way
+            }
+            worst_deg = worst_deg.max(angle_deg(hit.normal.as_dvec3(), n));
+            checked += 1;
+        }
+    }
+    assert!(checked > 32 * 70, "only {checked} points checked");
+    assert!(worst_deg < 0.5, "the mesh's normal is off by {worst_deg}°");
+}
