@@ -145,7 +145,7 @@ fn obvhs_ray(ray: &Ray) -> obvhs::ray::Ray {
     obvhs::ray::Ray::new_inf(Vec3A::from(ray.origin), Vec3A::from(ray.dir))
 }
 
-fn group<'c>(c: &'c mut Criterion, name: &str) -> BenchmarkGroup<'c, WallTime> {
+fn bench_group<'c>(c: &'c mut Criterion, name: &str) -> BenchmarkGroup<'c, WallTime> {
     let mut group = c.benchmark_group(name);
     group
         .sample_size(10)
@@ -216,7 +216,7 @@ fn bvh(c: &mut Criterion) {
             shadows.len(),
             agree.count()
         );
-        let mut group = group(c, &format!("{name}, nearest, {} rays", rays.len()));
+        let mut group = bench_group(c, &format!("{name}, nearest, {} rays", rays.len()));
         group.bench_function("hilight BVH", |b| {
             b.iter(pass(rays, |r| both.ours_nearest(r)))
         });
@@ -224,7 +224,7 @@ fn bvh(c: &mut Criterion) {
             b.iter(pass(rays, |r| both.theirs_nearest(r)))
         });
         group.finish();
-        let mut group = group(
+        let mut group = bench_group(
             c,
             &format!("{name}, any hit, {} shadow rays", shadows.len()),
         );
@@ -236,7 +236,7 @@ fn bvh(c: &mut Criterion) {
         });
         group.finish();
     }
-    let mut group = group(c, &format!("teapot patches, {} rays", teapot_rays.len()));
+    let mut group = bench_group(c, &format!("teapot patches, {} rays", teapot_rays.len()));
     group.bench_function("nearest triangle only", |b| {
         b.iter(pass(&teapot_rays, |r| teapot_triangles.ours_nearest(r)))
     });

@@ -1,8 +1,8 @@
 //! Criterion benches of writing one frame: the EXR compressions the `exr`
 //! crate can encode (and its own ZIP encoder, which hilight replaced), the
 //! ZIP blocks' deflaters (zlib-rs, libdeflate's levels), the PNG encoders'
-//! settings (the `image` crate's, hilight's own on libdeflate) and the
-//! tone map, on frame 7 of
+//! settings (the `image` crate's, and a PNG on libdeflate) and the tone
+//! map, on frame 7 of
 //! `sequences/bench-orbit.json` (512², 4 models), rendered once outside the
 //! timed loops. Run with `cargo bench --bench output`; the figures are
 //! quoted in docs/speed.md. Each file's size is printed once, before its
@@ -184,7 +184,11 @@ fn deflate(c: &mut Criterion) {
     };
     eprintln!("deflate zlib-rs level 2: {} bytes", zlib_rs(2));
     group.bench_function("zlib-rs level 2", |b| {
-        b.iter_custom(|n| on_one_thread(&pool, n, || drop(black_box(zlib_rs(2)))))
+        b.iter_custom(|n| {
+            on_one_thread(&pool, n, || {
+                black_box(zlib_rs(2));
+            })
+        })
     });
     for level in [1, 2, 3, 4, 6] {
         eprintln!(
@@ -192,7 +196,11 @@ fn deflate(c: &mut Criterion) {
             libdeflate(level)
         );
         group.bench_function(format!("libdeflate level {level}"), |b| {
-            b.iter_custom(|n| on_one_thread(&pool, n, || drop(black_box(libdeflate(level)))))
+            b.iter_custom(|n| {
+                on_one_thread(&pool, n, || {
+                    black_box(libdeflate(level));
+                })
+            })
         });
     }
     group.finish();
@@ -265,18 +273,59 @@ fn png(c: &mut Criterion) {
     }
     for number in [1, 2, 4, 6] {
         let level = libdeflater::CompressionLvl::new(number).expect("a libdeflate level");
-        let encode = || {
-            let mut compressor = libdeflater::Compressor::new(level);
-            png::encode_rgb8(film.width, film.height, &rgb, &mut compressor)
-                .expect("the frame encodes")
-        };
-        let name = format!("hilight's encoder, Up, libdeflate level {number}");
+        let encode = || libdeflate_png(film.width, film.height, &rgb, level);
+        let decoded = image::load_from_memory(&encode()).expect("a valid PNG");
+        assert_eq!(decoded.to_rgb8().into_raw(), rgb, "the PNG holds the frame");
+        let name = format!("Up, libdeflate level {number}");
         eprintln!("png {name}: {} bytes", encode().len());
         group.bench_function(name, |b| {
             b.iter_custom(|n| on_one_thread(&pool, n, || drop(encode())))
         });
     }
     group.finish();
+}
+
+/// A PNG of an RGB8 image with every row filtered `Up` and the rows
+/// deflated by libdeflate at `level` into one IDAT chunk: the candidate
+/// encoder the `image` crate's settings are measured against (it lost on
+/// time: docs/speed.md, "PNG settings").
+fn libdeflate_png(
+    width: u32,
+    height: u32,
+    rgb: &[u8],
+    level: libdeflater::CompressionLvl,
+) -> Vec<u8> {
+    let row = 3 * width as usize;
+    let mut filtered = Vec::with_capacity((row + 1) * height as usize);
+    let mut above: &[u8] = &vec![0; row];
+    for pixels in rgb.chunks_exact(row) {
+        filtered.push(2); // the filter type Up
+        filtered.extend(pixels.iter().zip(above).map(|(x, b)| x.wrapping_sub(*b)));
+        above = pixels;
+    }
+    let mut compressor = libdeflater::Compressor::new(level);
+    let mut zlib = vec![0; compressor.zlib_compress_bound(filtered.len())];
+    let length = (compressor.zlib_compress(&filtered, &mut zlib)).expect("room for the stream");
+    zlib.truncate(length);
+    let mut header = [0; 13];
+    header[..4].copy_from_slice(&width.to_be_bytes());
+    header[4..8].copy_from_slice(&height.to_be_bytes());
+    // Bit depth 8, colour type 2 (RGB), deflate, adaptive filtering, no interlace.
+    header[8..].copy_from_slice(&[8, 2, 0, 0, 0]);
+    let mut png = vec![0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
+    for (kind, data) in [
+        (b"IHDR", &header[..]),
+        (b"IDAT", &zlib[..]),
+        (b"IEND", &[][..]),
+    ] {
+        png.extend((data.len() as u32).to_be_bytes());
+        let start = png.len();
+        png.extend(kind);
+        png.extend(data);
+        let crc = libdeflater::crc32(&png[start..]);
+        png.extend(crc.to_be_bytes());
+    }
+    png
 }
 
 criterion_group! {

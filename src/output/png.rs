@@ -2,20 +2,11 @@
 
 use crate::film::{Encoder, Framebuffers};
 use glam::Vec3;
-use libdeflater::{CompressionLvl, Compressor, crc32};
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::{ExtendedColorType, ImageEncoder};
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::path::Path;
-
-/// libdeflate's level for the image data, chosen in `cargo bench --bench
-/// output` (docs/speed.md, "PNG settings").
-pub const PNG_LEVEL: i32 = 1;
-
-/// [`PNG_LEVEL`] as libdeflate's type (a level outside its range fails the build).
-const PNG_COMPRESSION: CompressionLvl = match CompressionLvl::new(PNG_LEVEL) {
-    Ok(level) => level,
-    Err(_) => panic!("PNG_LEVEL is not one of libdeflate's levels"),
-};
 
 /// One model's pixels of one row of the framebuffer (`models` colours a
 /// pixel) tone-mapped into `out`, 3 bytes a pixel.
@@ -55,71 +46,19 @@ pub fn models_rgb8(film: &Framebuffers, encoder: &Encoder) -> Vec<Vec<u8>> {
     images
 }
 
-/// Write an RGB8 image as PNG ([`encode_rgb8`]).
+/// Write an RGB8 image as PNG: each row stored as its difference to the
+/// row above (`Up`), deflated at zlib level 1. For a 512² frame that is
+/// 0.7 ms and 65 KB, against 1.0 ms and 84 KB for `Fast` with the adaptive
+/// filter; the default level's files are smaller still but take 9× as
+/// long (docs/speed.md).
 pub fn write_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> image::ImageResult<()> {
-    let png = encode_rgb8(width, height, rgb, &mut Compressor::new(PNG_COMPRESSION))?;
     let mut file = BufWriter::new(File::create(path)?);
-    file.write_all(&png)?;
+    PngEncoder::new_with_quality(&mut file, CompressionType::Level(1), FilterType::Up)
+        .write_image(rgb, width, height, ExtendedColorType::Rgb8)?;
     // Dropping a BufWriter discards the error of its last write: a PNG cut
     // short by a full disk would pass for complete and be renamed into place.
     file.flush()?;
     Ok(())
-}
-
-/// An RGB8 image (`width`×`height`, rows top down, 3 bytes a pixel) as a
-/// standard PNG: 8-bit RGB, not interlaced, every row stored as its
-/// difference to the row above (filter `Up`: the framebuffer's smooth
-/// shading leaves mostly small differences), the filtered rows deflated
-/// by libdeflate at [`PNG_LEVEL`] into one IDAT chunk.
-pub fn encode_rgb8(
-    width: u32,
-    height: u32,
-    rgb: &[u8],
-    compressor: &mut Compressor,
-) -> io::Result<Vec<u8>> {
-    let row = 3 * width as usize;
-    if width == 0 || height == 0 || rgb.len() != row * height as usize {
-        // PNG has no empty images.
-        let message = format!("{} bytes are not a {width}×{height} RGB8 image", rgb.len());
-        return Err(io::Error::new(io::ErrorKind::InvalidInput, message));
-    }
-    /// The filter type byte that opens a row filtered with `Up`.
-    const UP: u8 = 2;
-    let mut filtered = Vec::with_capacity((row + 1) * height as usize);
-    let mut above: &[u8] = &vec![0; row];
-    for pixels in rgb.chunks_exact(row) {
-        filtered.push(UP);
-        filtered.extend(pixels.iter().zip(above).map(|(x, b)| x.wrapping_sub(*b)));
-        above = pixels;
-    }
-    let mut zlib = vec![0; compressor.zlib_compress_bound(filtered.len())];
-    // The bound is libdeflate's worst case, so the stream always fits.
-    let length = (compressor.zlib_compress(&filtered, &mut zlib)).map_err(io::Error::other)?;
-    zlib.truncate(length);
-    let mut header = Vec::with_capacity(13);
-    header.extend(width.to_be_bytes());
-    header.extend(height.to_be_bytes());
-    // Bit depth 8, colour type 2 (RGB), deflate, adaptive filtering, no interlace.
-    header.extend([8, 2, 0, 0, 0]);
-    let mut png = Vec::with_capacity(zlib.len() + 64);
-    png.extend(SIGNATURE);
-    chunk(&mut png, b"IHDR", &header);
-    chunk(&mut png, b"IDAT", &zlib);
-    chunk(&mut png, b"IEND", &[]);
-    Ok(png)
-}
-
-/// The 8 bytes every PNG opens with.
-const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
-
-/// Append a PNG chunk: its length, type, data and the CRC-32 of type and data.
-fn chunk(png: &mut Vec<u8>, kind: &[u8; 4], data: &[u8]) {
-    png.extend((data.len() as u32).to_be_bytes());
-    let start = png.len();
-    png.extend(kind);
-    png.extend(data);
-    let crc = crc32(&png[start..]);
-    png.extend(crc.to_be_bytes());
 }
 
 /// Decode the PNG at `path` (so that a damaged file is an error) and
@@ -171,23 +110,5 @@ mod tests {
             );
         }
         assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 45]);
-    }
-
-    #[test]
-    fn encoded_pngs_decode_to_their_pixels() {
-        let mut compressor = Compressor::new(PNG_COMPRESSION);
-        for (width, height) in [(1, 1), (7, 5), (64, 3)] {
-            let rgb: Vec<u8> = (0..3 * width * height)
-                .map(|i| (i * 37 % 251) as u8)
-                .collect();
-            let png = encode_rgb8(width, height, &rgb, &mut compressor).unwrap();
-            assert_eq!(png[png.len() - IEND.len()..], IEND);
-            let decoded = image::load_from_memory(&png).unwrap().to_rgb8();
-            assert_eq!(decoded.dimensions(), (width, height));
-            assert_eq!(decoded.into_raw(), rgb, "{width}×{height}");
-        }
-        let short = encode_rgb8(2, 2, &[0; 11], &mut compressor).unwrap_err();
-        assert!(short.to_string().contains("2×2"), "{short}");
-        assert!(encode_rgb8(0, 0, &[], &mut compressor).is_err());
     }
 }

@@ -5,9 +5,9 @@
 //! deflates at miniz_oxide's fixed level 4 after copying each block three
 //! times: the same OpenEXR ZIP format (bytes split into even and odd
 //! halves, each byte stored as its difference to the previous one plus
-//! 128, zlib), deflated by libdeflate at [`ZIP_LEVEL`], which for a 512²
-//! 4-model frame is faster than zlib-rs at its fast level 2 and makes
-//! smaller files (docs/speed.md). Every other compression is the crate's.
+//! 128, zlib) with zlib-rs at [`ZIP_LEVEL`] writes a 512² 4-model frame in
+//! a quarter of the CPU time for files a quarter larger (docs/speed.md).
+//! Every other compression is the crate's.
 
 use crate::film::Framebuffers;
 use crate::scene::ExrPrecision;
@@ -15,16 +15,17 @@ use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
 use exr::block::{BlockIndex, UncompressedBlock};
 use exr::meta::Headers;
 use exr::prelude::{Compression, f16};
+use flate2::{Compress, FlushCompress, Status};
 use half::slice::{HalfBitsSliceExt, HalfFloatSliceExt};
-use libdeflater::{CompressionLvl, Compressor};
 
 /// The largest finite half float.
 pub const HALF_MAX: f32 = 65504.0;
 
-/// libdeflate's level for ZIP blocks (1 to 12): measured against zlib-rs
-/// and against libdeflate's other levels in `cargo bench --bench output`
-/// (docs/speed.md, "EXR ZIP: the deflater").
-pub const ZIP_LEVEL: i32 = 1;
+/// zlib's level for ZIP blocks: level 2 is zlib-rs's fast match finder with
+/// dynamic Huffman codes; 1 (static codes) makes files 1.5× as large, 4 to
+/// 6 make them 24–32% smaller for 1.5–2.4× the deflate time, which the
+/// end-to-end goal cannot spare (docs/speed.md).
+pub const ZIP_LEVEL: u32 = 2;
 
 /// Where a channel's samples come from in the framebuffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,10 +65,8 @@ pub struct Scratch {
     planes: Vec<f32>,
     /// The predicted bytes of a ZIP block.
     predicted: Vec<u8>,
-    /// Room for a block's zlib stream (kept, so that it is zeroed once).
-    compressed: Vec<u8>,
-    /// libdeflate's compressor (its match-finder tables, allocated once).
-    deflate: Compressor,
+    /// zlib's state (its allocation is a quarter of a megabyte).
+    deflate: Compress,
 }
 
 impl Default for Scratch {
@@ -75,8 +74,7 @@ impl Default for Scratch {
         Scratch {
             planes: Vec::new(),
             predicted: Vec::new(),
-            compressed: Vec::new(),
-            deflate: Compressor::new(ZIP_COMPRESSION),
+            deflate: Compress::new(flate2::Compression::new(ZIP_LEVEL), true),
         }
     }
 }
@@ -196,24 +194,20 @@ pub fn zip_predict(words: &[u16], out: &mut Vec<u8>) {
     }
 }
 
-/// [`ZIP_LEVEL`] as libdeflate's type (a level outside its range fails the build).
-const ZIP_COMPRESSION: CompressionLvl = match CompressionLvl::new(ZIP_LEVEL) {
-    Ok(level) => level,
-    Err(_) => panic!("ZIP_LEVEL is not one of libdeflate's levels"),
-};
-
 /// `words` as a zlib stream after [`zip_predict`], or None where that is
 /// not shorter than the raw bytes (OpenEXR then stores the block raw).
 fn zip(words: &[u16], scratch: &mut Scratch) -> Option<Vec<u8>> {
     zip_predict(words, &mut scratch.predicted);
-    // With room for fewer bytes than the raw ones, libdeflate either fits
-    // the stream or reports that it does not, and then the block is stored.
-    let room = scratch.predicted.len().saturating_sub(1);
-    scratch.compressed.resize(room, 0);
-    let length = (scratch.deflate)
-        .zlib_compress(&scratch.predicted, &mut scratch.compressed[..room])
-        .ok()?;
-    Some(scratch.compressed[..length].to_vec())
+    let raw_length = scratch.predicted.len();
+    let deflate = &mut scratch.deflate;
+    deflate.reset();
+    let mut out = Vec::with_capacity(raw_length);
+    // With `out` as long as the raw bytes, the stream either ends in one
+    // call or is not worth storing.
+    match deflate.compress_vec(&scratch.predicted, &mut out, FlushCompress::Finish) {
+        Ok(Status::StreamEnd) if out.len() < raw_length => Some(out),
+        _ => None,
+    }
 }
 
 /// The scan lines `index` covers, compressed into a chunk of the file, and
