@@ -16,10 +16,11 @@
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use exr::prelude::*;
-use hilight::film::Framebuffers;
+use hilight::film::{Framebuffers, ToneMap};
 use hilight::output::{exr as exr_out, png};
 use hilight::plan::SequencePlan;
 use hilight::scene::{ExrPrecision, Scene};
+use hilight::trace::build::build;
 use hilight::trace::render::Renderer;
 use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
@@ -72,7 +73,7 @@ fn frame() -> (Scene, Vec<String>, Framebuffers) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("sequences/bench-orbit.json");
     let scene = hilight::scene::load(&path).expect("the bench orbit loads");
     let plan = SequencePlan::new(&scene).expect("the bench orbit plans");
-    let renderer = Renderer::new(&scene, plan);
+    let renderer = Renderer::new(&scene, &build(&scene).unwrap(), plan);
     let film = renderer.render(&renderer.plan().frame(&scene, 7));
     let labels = renderer.plan().labels.clone();
     (scene, labels, film)
@@ -210,7 +211,7 @@ fn deflate(c: &mut Criterion) {
 fn png(c: &mut Criterion) {
     let (scene, _, film) = frame();
     let pool = one_thread();
-    let tone = scene.output.tone_map();
+    let tone = ToneMap::of(&scene.output);
     let model = 3; // torrance-sparrow: the highlight
     let encoder = tone.encoder();
     let rgb = png::model_rgb8(&film, model, &encoder);

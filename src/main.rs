@@ -25,8 +25,8 @@ fn main() -> ExitCode {
         }
     };
     // HILIGHT_SIMD is checked before any command runs: a bad one is bad input.
-    let result = hilight::simd::Level::from_env()
-        .map_err(anyhow::Error::from)
+    let result = hilight::math::simd::Level::from_env()
+        .map_err(|message| anyhow::Error::from(hilight::Error::Input(message)))
         .and_then(|_| run(cli.command));
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -175,8 +175,19 @@ fn print_watch(dir: &Path, written: &[PathBuf]) {
 
 fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
     let scene = load(Some(&args.timeline))?;
-    hilight::plan::SequencePlan::new(&scene)?;
+    // The scene and each variant's are planned and built (their OBJ, BPT
+    // and image files read) as a render would, so that what `check`
+    // accepts, `render` can start.
+    let mut triangles = 0;
+    for scene in std::iter::once(&scene).chain(scene.variants.iter().map(|v| &v.scene)) {
+        hilight::plan::SequencePlan::new(scene)?;
+        let geometry = hilight::trace::build::build(scene).map_err(hilight::Error::from)?;
+        triangles = triangles.max(geometry.triangle_count());
+    }
     println!("{}", scene.summary().trim_end());
+    if triangles > 0 {
+        println!("geometry: {triangles} triangles after tessellation");
+    }
     Ok(())
 }
 

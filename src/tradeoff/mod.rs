@@ -19,9 +19,11 @@ pub use table::{csv, markdown};
 
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
+use crate::film::ToneMap;
 use crate::output::png::model_rgb8;
 use crate::plan::{Kernel, SequencePlan};
 use crate::scene::Scene;
+use crate::trace::build::build;
 use crate::trace::render::Renderer;
 use metrics::ImageError;
 use std::path::Path;
@@ -191,7 +193,7 @@ fn render(
         source,
     })?;
     let kernel = plan.kernel;
-    let renderer = Renderer::new(&scene, plan);
+    let renderer = Renderer::new(&scene, &build(&scene)?, plan);
     let frame_plan = renderer.plan().frame(&scene, frame);
     let time = || {
         let start = Instant::now();
@@ -204,7 +206,7 @@ fn render(
         .collect();
     times.sort_by(f64::total_cmp);
     Ok(Rendered {
-        image: model_rgb8(&film, 0, &scene.output.tone_map().encoder()),
+        image: model_rgb8(&film, 0, &ToneMap::of(&scene.output).encoder()),
         kernel,
         ms: times[times.len() / 2],
     })
@@ -231,7 +233,7 @@ pub fn write(tradeoff: &Tradeoff, dir: &Path) -> Result<()> {
             .map_err(|source| Error::Io { path, source })?;
     }
     let path = dir.join("tradeoff.png");
-    let image = plot::render(tradeoff).map_err(|e| Error::Input(format!("plot: {e:#}")))?;
+    let image = plot::render(tradeoff)?;
     crate::output::write_atomically(&path, |temporary| {
         image.save_with_format(temporary, image::ImageFormat::Png)
     })
