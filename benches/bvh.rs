@@ -17,10 +17,10 @@ use criterion::{
     BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime,
 };
 use glam::{Vec2, Vec3, Vec3A};
+use hilight::math::transform::Transform;
 use hilight::trace::bezier::{Grid, PatchSurface, TEAPOT_BPT, parse_bpt};
 use hilight::trace::mesh::Mesh;
 use hilight::trace::ray::Ray;
-use hilight::math::transform::Transform;
 use hilight::trace::triangle::Triangles;
 use obvhs::cwbvh::{CwBvh, builder::build_cwbvh_from_tris};
 use obvhs::ray::RayHit;
