@@ -1,6 +1,8 @@
 //! Criterion benches of writing one frame: the EXR compressions the `exr`
 //! crate can encode (and its own ZIP encoder, which hilight replaced), the
-//! PNG encoder's settings and the tone map, on frame 7 of
+//! ZIP blocks' deflaters (zlib-rs, libdeflate's levels), the PNG encoders'
+//! settings (the `image` crate's, and a PNG on libdeflate) and the tone
+//! map, on frame 7 of
 //! `sequences/bench-orbit.json` (512², 4 models), rendered once outside the
 //! timed loops. Run with `cargo bench --bench output`; the figures are
 //! quoted in docs/speed.md. Each file's size is printed once, before its
@@ -149,6 +151,62 @@ fn exr(c: &mut Criterion) {
     group.finish();
 }
 
+/// The ZIP blocks' deflate alone (after the predictor), all 32 blocks of
+/// the frame: zlib-rs (through flate2) at level 2, the encoder before
+/// libdeflate, against libdeflate's levels. Each stream's total size is
+/// printed before its timing.
+fn deflate(c: &mut Criterion) {
+    let (_, labels, film) = frame();
+    let blocks = exr_out::zip_inputs(&film, &labels, ExrPrecision::Half);
+    let pool = one_thread();
+    let mut group = short(c, "exr ZIP blocks' deflate 512² 4 models, CPU");
+    let zlib_rs = |level: u32| {
+        let mut total = 0;
+        let mut deflate = flate2::Compress::new(flate2::Compression::new(level), true);
+        for block in &blocks {
+            deflate.reset();
+            let mut out = Vec::with_capacity(block.len());
+            let _ = deflate.compress_vec(block, &mut out, flate2::FlushCompress::Finish);
+            total += out.len();
+        }
+        total
+    };
+    let libdeflate = |level: i32| {
+        let level = libdeflater::CompressionLvl::new(level).expect("a libdeflate level");
+        let mut deflate = libdeflater::Compressor::new(level);
+        let mut total = 0;
+        for block in &blocks {
+            let mut out = vec![0; deflate.zlib_compress_bound(block.len())];
+            total += deflate
+                .zlib_compress(block, &mut out)
+                .expect("room for the stream");
+        }
+        total
+    };
+    eprintln!("deflate zlib-rs level 2: {} bytes", zlib_rs(2));
+    group.bench_function("zlib-rs level 2", |b| {
+        b.iter_custom(|n| {
+            on_one_thread(&pool, n, || {
+                black_box(zlib_rs(2));
+            })
+        })
+    });
+    for level in [1, 2, 3, 4, 6] {
+        eprintln!(
+            "deflate libdeflate level {level}: {} bytes",
+            libdeflate(level)
+        );
+        group.bench_function(format!("libdeflate level {level}"), |b| {
+            b.iter_custom(|n| {
+                on_one_thread(&pool, n, || {
+                    black_box(libdeflate(level));
+                })
+            })
+        });
+    }
+    group.finish();
+}
+
 /// The tone map and the PNG encoder's settings on one model's frame.
 fn png(c: &mut Criterion) {
     let (scene, _, film) = frame();
@@ -214,13 +272,67 @@ fn png(c: &mut Criterion) {
             b.iter_custom(|n| on_one_thread(&pool, n, || drop(encode())))
         });
     }
+    for number in [1, 2, 4, 6] {
+        let level = libdeflater::CompressionLvl::new(number).expect("a libdeflate level");
+        let encode = || libdeflate_png(film.width, film.height, &rgb, level);
+        let decoded = image::load_from_memory(&encode()).expect("a valid PNG");
+        assert_eq!(decoded.to_rgb8().into_raw(), rgb, "the PNG holds the frame");
+        let name = format!("Up, libdeflate level {number}");
+        eprintln!("png {name}: {} bytes", encode().len());
+        group.bench_function(name, |b| {
+            b.iter_custom(|n| on_one_thread(&pool, n, || drop(encode())))
+        });
+    }
     group.finish();
+}
+
+/// A PNG of an RGB8 image with every row filtered `Up` and the rows
+/// deflated by libdeflate at `level` into one IDAT chunk: the candidate
+/// encoder the `image` crate's settings are measured against (it lost on
+/// time: docs/speed.md, "PNG settings").
+fn libdeflate_png(
+    width: u32,
+    height: u32,
+    rgb: &[u8],
+    level: libdeflater::CompressionLvl,
+) -> Vec<u8> {
+    let row = 3 * width as usize;
+    let mut filtered = Vec::with_capacity((row + 1) * height as usize);
+    let mut above: &[u8] = &vec![0; row];
+    for pixels in rgb.chunks_exact(row) {
+        filtered.push(2); // the filter type Up
+        filtered.extend(pixels.iter().zip(above).map(|(x, b)| x.wrapping_sub(*b)));
+        above = pixels;
+    }
+    let mut compressor = libdeflater::Compressor::new(level);
+    let mut zlib = vec![0; compressor.zlib_compress_bound(filtered.len())];
+    let length = (compressor.zlib_compress(&filtered, &mut zlib)).expect("room for the stream");
+    zlib.truncate(length);
+    let mut header = [0; 13];
+    header[..4].copy_from_slice(&width.to_be_bytes());
+    header[4..8].copy_from_slice(&height.to_be_bytes());
+    // Bit depth 8, colour type 2 (RGB), deflate, adaptive filtering, no interlace.
+    header[8..].copy_from_slice(&[8, 2, 0, 0, 0]);
+    let mut png = vec![0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
+    for (kind, data) in [
+        (b"IHDR", &header[..]),
+        (b"IDAT", &zlib[..]),
+        (b"IEND", &[][..]),
+    ] {
+        png.extend((data.len() as u32).to_be_bytes());
+        let start = png.len();
+        png.extend(kind);
+        png.extend(data);
+        let crc = libdeflater::crc32(&png[start..]);
+        png.extend(crc.to_be_bytes());
+    }
+    png
 }
 
 criterion_group! {
     name = benches;
     // No plots: the plotters backend needs system fonts this machine lacks.
     config = Criterion::default().without_plots();
-    targets = exr, png
+    targets = exr, deflate, png
 }
 criterion_main!(benches);

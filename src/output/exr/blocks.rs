@@ -135,7 +135,7 @@ pub(crate) fn append_samples(
 /// The scan lines `index` covers (for each line, each channel's samples in
 /// turn) as 16-bit words of the file's little-endian bytes, and the number
 /// of samples clamped.
-fn gather(
+pub(super) fn gather(
     film: &Framebuffers,
     channels: &[(String, Source)],
     index: BlockIndex,
