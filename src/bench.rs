@@ -16,6 +16,7 @@ use crate::plan::{SequencePlan, Visibility};
 use crate::scene::Scene;
 use crate::trace::Renderer;
 use crate::trace::build::build;
+use crate::words::{count, significant};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -81,26 +82,6 @@ impl CoreSpeed {
     }
 }
 
-/// `n` and `noun`, in the plural unless `n` is 1: "1 frame", "48 frames".
-pub fn count(n: u64, noun: &str) -> String {
-    match n {
-        1 => format!("1 {noun}"),
-        _ => format!("{n} {noun}s"),
-    }
-}
-
-/// `value` to `digits` significant digits, or to the unit when its integer
-/// part has more (a timing is not known to the nanosecond, and `54.0787`
-/// claims more than a shared machine measures).
-pub fn significant(value: f64, digits: i32) -> String {
-    if value == 0.0 || !value.is_finite() {
-        return format!("{value}");
-    }
-    let magnitude = value.abs().log10().floor() as i32;
-    let decimals = (digits - 1 - magnitude).max(0) as usize;
-    format!("{value:.decimals$}")
-}
-
 /// Time `runs` renders of every frame of `scene`, writing nothing.
 pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
     let frames: Vec<u32> = (1..=scene.frames).collect();
@@ -158,27 +139,4 @@ pub fn core_speed_of(
         setup_s,
         traced_once,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_keep_three_significant_digits() {
-        let cases = [
-            (54.0787, "54.1"),
-            (0.012_345, "0.0123"),
-            (1234.5678, "1235"),
-            (0.96000004, "0.960"),
-            (0.0, "0"),
-        ];
-        for (value, text) in cases {
-            assert_eq!(significant(value, 3), text, "{value}");
-        }
-        assert_eq!(
-            (count(1, "frame"), count(2, "frame")),
-            ("1 frame".into(), "2 frames".into())
-        );
-    }
 }

@@ -4,29 +4,24 @@
 //! requests. A new subcommand is a new [`Command`] variant with its own
 //! `Args` struct that flattens the shared groups it needs.
 //!
-//! Errors a user can fix (a bad value, a degenerate vector, a material the
-//! models cannot use) end the program with exit code 2 ([`exit_code`]); other
-//! failures (a file that cannot be written) with 1.
+//! It is the binary's, not the library's: the library's API is what these
+//! flags are turned into. Errors are the library's [`Error`], whose
+//! [`Error::exit_code`] decides every exit code.
 
-use crate::Error;
-use crate::brdf::{
-    Distribution, FresnelKind, GeometryError, Material, ModelKind, ModelSpec, PRESETS,
-    ParameterError, Shininess,
-};
-use crate::inspect::InputError;
-use crate::inspect::eval::EvalRequest;
-use crate::inspect::lobe::{LobeRequest, LobeSpec};
-use crate::scene::TimelineError;
-use crate::sequence::RenderOptions;
-use crate::sequence::frames::FrameRanges;
-use crate::sequence::progress::Progress;
-use crate::sequence::shard::{Shard, ShardMode};
-use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
+use hilight::Error;
+use hilight::brdf::{
+    Distribution, FresnelKind, Material, ModelKind, ModelSpec, PRESETS, Shininess,
+};
+use hilight::inspect::eval::EvalRequest;
+use hilight::inspect::lobe::{LobeRequest, LobeSpec};
+use hilight::sequence::RenderOptions;
+use hilight::sequence::frames::FrameRanges;
+use hilight::sequence::progress::Progress;
+use hilight::sequence::shard::{Shard, ShardMode};
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 /// hilight: the reflection models of Blinn 1977 ("Models of Light Reflection
 /// for Computer Synthesized Pictures").
@@ -308,9 +303,9 @@ pub struct MaterialArgs {
 
 impl MaterialArgs {
     /// The material: the preset with the given parameters replaced, validated.
-    pub fn resolve(&self) -> anyhow::Result<Material> {
+    pub fn resolve(&self) -> hilight::Result<Material> {
         let mut material = Material::preset(&self.material).ok_or_else(|| {
-            InputError(format!(
+            Error::Input(format!(
                 "unknown material '{}': the presets are {}",
                 self.material,
                 PRESETS.join(", ")
@@ -323,7 +318,10 @@ impl MaterialArgs {
         if let Some(shininess) = self.shininess() {
             material.shininess = shininess;
         }
-        material.validate()?;
+        material.validate().map_err(|source| Error::Parameter {
+            context: "invalid material".into(),
+            source,
+        })?;
         Ok(material)
     }
 
@@ -399,7 +397,7 @@ impl ModelArgs {
         material: &MaterialArgs,
         models: &[ModelSpec],
         command: &str,
-    ) -> Result<(), InputError> {
+    ) -> hilight::Result<()> {
         if models.iter().any(|m| m.kind == ModelKind::TorranceSparrow) {
             return Ok(());
         }
@@ -414,7 +412,7 @@ impl ModelArgs {
             .collect();
         match unused.as_slice() {
             [] => Ok(()),
-            flags => Err(InputError(format!(
+            flags => Err(Error::Input(format!(
                 "{} {} no effect on `{command}` without a torrance-sparrow model: only \
                  Torrance-Sparrow has a facet distribution and a Fresnel term",
                 flags.join(", "),
@@ -468,12 +466,12 @@ pub struct EvalArgs {
 
 impl EvalArgs {
     /// The library's request.
-    pub fn request(&self) -> anyhow::Result<EvalRequest> {
+    pub fn request(&self) -> hilight::Result<EvalRequest> {
         let spec = self.choices.spec(self.model);
         self.choices.check_used(&self.material, &[spec], "eval")?;
         Ok(EvalRequest {
             spec,
-            material: self.material.resolve().context("invalid material")?,
+            material: self.material.resolve()?,
             normal: self.normal,
             light: self.light,
             eye: self.eye,
@@ -558,22 +556,21 @@ pub fn parse_fps(text: &str) -> Result<f32, String> {
 
 impl LobeArgs {
     /// The library's request.
-    pub fn request(&self) -> anyhow::Result<LobeRequest> {
+    pub fn request(&self) -> hilight::Result<LobeRequest> {
         if self.material.pa.is_some() {
-            return Err(InputError(
+            return Err(Error::Input(
                 "--pa has no effect on `lobe`: its values have no ambient term \
                  (pd·max(0, N·L) + ps·s)"
                     .into(),
-            )
-            .into());
+            ));
         }
-        let material = self.material.resolve().context("invalid material")?;
+        let material = self.material.resolve()?;
         let (d, f) = self.choices.choices();
         let models = (self.models.iter())
             .map(|label| {
                 ModelSpec::from_label(label.trim(), d, f).ok_or_else(|| unknown_model(label))
             })
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<hilight::Result<Vec<_>>>()?;
         self.choices.check_used(&self.material, &models, "lobe")?;
         Ok(LobeRequest {
             spec: LobeSpec {
@@ -590,9 +587,9 @@ impl LobeArgs {
 }
 
 /// A model label [`ModelSpec::from_label`] does not know.
-fn unknown_model(label: &str) -> InputError {
+fn unknown_model(label: &str) -> Error {
     let names = ModelKind::ALL.map(ModelKind::name);
-    InputError(format!(
+    Error::Input(format!(
         "unknown model '{label}': the models are {} (torrance-sparrow may be followed by \
          -d1, -d2, -d3 and -exact, -schlick, -one)",
         names.join(", ")
@@ -626,23 +623,6 @@ pub fn parse_incidence(text: &str) -> Result<f32, String> {
         Ok(deg) => Err(format!("{deg}° is outside [0, 90]")),
         Err(_) => Err(format!("'{text}' is not a number")),
     }
-}
-
-/// The exit code for an error: the crate [`Error`]'s own code if there is
-/// one in its chain ([`Error::exit_code`]), 2 when the input was bad (an
-/// [`InputError`], a [`ParameterError`], a [`GeometryError`] or a
-/// [`TimelineError`] anywhere in its chain), 1 otherwise.
-pub fn exit_code(error: &anyhow::Error) -> ExitCode {
-    let own = error
-        .chain()
-        .find_map(|cause| cause.downcast_ref::<Error>().map(Error::exit_code));
-    let bad_input = error.chain().any(|cause| {
-        cause.is::<InputError>()
-            || cause.is::<ParameterError>()
-            || cause.is::<GeometryError>()
-            || cause.is::<TimelineError>()
-    });
-    ExitCode::from(own.unwrap_or(if bad_input { 2 } else { 1 }))
 }
 
 #[cfg(test)]

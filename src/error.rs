@@ -72,6 +72,9 @@ pub enum Error {
     /// A chart could not be drawn.
     #[error("{0}")]
     Draw(#[from] DrawError),
+    /// A result hilight should never produce (a defect: please report it).
+    #[error("internal error: {0}")]
+    Internal(String),
     /// A PNG file could not be written or read.
     #[error("{}: {source}", path.display())]
     Image {

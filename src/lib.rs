@@ -12,7 +12,6 @@
 
 pub mod bench;
 pub mod brdf;
-pub mod cli;
 pub mod compare;
 pub mod error;
 pub mod film;
@@ -27,5 +26,6 @@ pub mod serve;
 pub mod trace;
 pub mod tradeoff;
 pub mod verify;
+pub mod words;
 
 pub use error::{Error, Result};

@@ -4,14 +4,17 @@
 //! output, 130 interrupted by SIGINT and 143 by SIGTERM, 1 other, among them
 //! a directory another render holds; docs/limits.md).
 
+mod cli;
+
 use clap::Parser;
-use hilight::cli::{
+use cli::{
     BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, MovieArgs, RenderArgs,
-    TradeoffArgs, VerifyArgs, ViewArgs, exit_code,
+    TradeoffArgs, VerifyArgs, ViewArgs,
 };
 use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
 use hilight::sequence::{interrupt, render_sequence, shard};
+use hilight::{Error, Result};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -34,7 +37,7 @@ fn emit(text: std::fmt::Arguments<'_>) -> hilight::Result<()> {
             STDOUT_CLOSED.store(true, Ordering::Relaxed);
             Ok(())
         }
-        result => result.map_err(|source| hilight::Error::Io {
+        result => result.map_err(|source| Error::Io {
             path: PathBuf::from("stdout"),
             source,
         }),
@@ -63,19 +66,19 @@ fn main() -> ExitCode {
     };
     // HILIGHT_SIMD is checked before any command runs: a bad one is bad input.
     let result = hilight::math::simd::Level::from_env()
-        .map_err(|message| anyhow::Error::from(hilight::Error::Input(message)))
+        .map_err(Error::Input)
         .and_then(|_| run(cli.command));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("error: {}", message(&error));
-            exit_code(&error)
+            ExitCode::from(error.exit_code())
         }
     }
 }
 
 /// Run `command` (None: render the embedded default sequence).
-fn run(command: Option<Command>) -> anyhow::Result<()> {
+fn run(command: Option<Command>) -> Result<()> {
     match command {
         // The embedded default always renders into out/default, replacing
         // what an older build of hilight left there.
@@ -101,9 +104,10 @@ fn run(command: Option<Command>) -> anyhow::Result<()> {
 /// The error and its causes, each cause only if the message does not
 /// already end with it (several of our errors and of serde's print their
 /// cause themselves).
-fn message(error: &anyhow::Error) -> String {
+fn message(error: &Error) -> String {
     let mut text = String::new();
-    for cause in error.chain() {
+    let chain = std::iter::successors(Some(error as &dyn std::error::Error), |e| e.source());
+    for cause in chain {
         let cause = cause.to_string();
         if !text.ends_with(&cause) {
             if !text.is_empty() {
@@ -115,7 +119,15 @@ fn message(error: &anyhow::Error) -> String {
     text
 }
 
-fn run_eval(args: &EvalArgs) -> anyhow::Result<()> {
+/// The plan of `scene`; a model its materials cannot take is bad input.
+fn plan(scene: &Scene) -> Result<hilight::plan::SequencePlan> {
+    hilight::plan::SequencePlan::new(scene).map_err(|source| Error::Parameter {
+        context: scene.name.clone(),
+        source,
+    })
+}
+
+fn run_eval(args: &EvalArgs) -> Result<()> {
     let report = eval::evaluate(&args.request()?)?;
     if report.opposite {
         eprintln!("note: L and E are opposite, so H is undefined: the specular term is 0");
@@ -124,7 +136,7 @@ fn run_eval(args: &EvalArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_lobe(args: &LobeArgs) -> anyhow::Result<()> {
+fn run_lobe(args: &LobeArgs) -> Result<()> {
     if let Some(range) = args.sweep {
         let report = sweep::run(&args.request()?, range, &args.out, args.fps)?;
         if !report.ffmpeg {
@@ -139,7 +151,7 @@ fn run_lobe(args: &LobeArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn load(timeline: Option<&Path>) -> anyhow::Result<Scene> {
+fn load(timeline: Option<&Path>) -> Result<Scene> {
     Ok(match timeline {
         Some(path) => scene::load(path)?,
         None => scene::parse(
@@ -149,10 +161,10 @@ fn load(timeline: Option<&Path>) -> anyhow::Result<Scene> {
     })
 }
 
-fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
+fn run_render(args: &RenderArgs) -> Result<()> {
     let scene = load(args.timeline.as_deref())?;
     if args.explain {
-        for line in hilight::plan::SequencePlan::new(&scene)?.explain() {
+        for line in plan(&scene)?.explain() {
             outln!("{line}")?;
         }
     }
@@ -197,15 +209,15 @@ fn print_watch(dir: &Path, written: &[PathBuf]) -> hilight::Result<()> {
     Ok(())
 }
 
-fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
+fn run_check(args: &CheckArgs) -> Result<()> {
     let scene = load(Some(&args.timeline))?;
     // The scene and each variant's are planned and built (their OBJ, BPT
     // and image files read) as a render would, so that what `check`
     // accepts, `render` can start.
     let mut triangles = 0;
     for scene in std::iter::once(&scene).chain(scene.variants.iter().map(|v| &v.scene)) {
-        hilight::plan::SequencePlan::new(scene)?;
-        let geometry = hilight::trace::build::build(scene).map_err(hilight::Error::from)?;
+        plan(scene)?;
+        let geometry = hilight::trace::build::build(scene).map_err(Error::from)?;
         triangles = triangles.max(geometry.triangle_count());
     }
     outln!("{}", scene.summary().trim_end())?;
@@ -215,7 +227,7 @@ fn run_check(args: &CheckArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
+fn run_bench(args: &BenchArgs) -> Result<()> {
     use hilight::bench::growth;
     let scene = load(Some(&args.timeline))?;
     let threads = rayon::current_num_threads();
@@ -231,8 +243,8 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
         outln!(
             "{}: {}, output off, {threads} threads, median of {}\n",
             scene.name,
-            hilight::bench::count(frames.into(), "frame"),
-            hilight::bench::count(args.runs as u64, "run")
+            hilight::words::count(frames.into(), "frame"),
+            hilight::words::count(args.runs as u64, "run")
         )?;
         out!("{}", growth::table(&rows))?;
         return Ok(());
@@ -243,7 +255,7 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_tradeoff(args: &TradeoffArgs) -> anyhow::Result<()> {
+fn run_tradeoff(args: &TradeoffArgs) -> Result<()> {
     let scene = load(Some(&args.timeline))?;
     let tradeoff = hilight::tradeoff::measure(&scene, args.frame, args.runs as usize)?;
     let dir = (args.out.clone()).unwrap_or_else(|| Path::new("out/tradeoff").join(&scene.name));
@@ -253,7 +265,7 @@ fn run_tradeoff(args: &TradeoffArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
+fn run_verify(args: &VerifyArgs) -> Result<()> {
     let (scene, hash) = match &args.timeline {
         Some(path) => {
             let scene = scene::load(path)?;
@@ -272,13 +284,13 @@ fn run_verify(args: &VerifyArgs) -> anyhow::Result<()> {
         .as_ref()
         .map_or("TIMELINE".into(), |p| p.display().to_string());
     let advice = report.advice(&timeline);
-    Err(
-        hilight::Error::Incomplete(format!("{} is incomplete: {advice}", args.dir.display()))
-            .into(),
-    )
+    Err(Error::Incomplete(format!(
+        "{} is incomplete: {advice}",
+        args.dir.display()
+    )))
 }
 
-fn run_merge(dir: &Path) -> anyhow::Result<()> {
+fn run_merge(dir: &Path) -> Result<()> {
     let report = shard::merge_manifests(dir)?;
     for merged in std::iter::once(&report).chain(&report.variants) {
         outln!(
@@ -291,7 +303,7 @@ fn run_merge(dir: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_view(args: &ViewArgs) -> anyhow::Result<()> {
+fn run_view(args: &ViewArgs) -> Result<()> {
     let viewer = hilight::serve::Viewer::bind(&args.dir, args.port)?;
     outln!("serving {} at {}", args.dir.display(), viewer.url())?;
     outln!("press Ctrl-C to stop")?;
@@ -300,7 +312,7 @@ fn run_view(args: &ViewArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_movie(args: &MovieArgs) -> anyhow::Result<()> {
+fn run_movie(args: &MovieArgs) -> Result<()> {
     let (scene, _) = hilight::verify::recorded_timeline(&args.dir)?;
     let (written, note) = hilight::sequence::finish::remake_movies(&scene, &args.dir)?;
     if let Some(note) = note {

@@ -193,3 +193,16 @@ fn a_timeline_takes_the_model_labels_lobe_takes() {
         stdout(&out)
     );
 }
+
+/// One frame is "1 frame" and one sample "1 sample" in the summary (it
+/// said "1 frames").
+#[test]
+fn the_summary_counts_in_words_that_agree() {
+    let out = with_stdin(&["check", "-"], SPHERE.as_bytes());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let first = stdout(&out).lines().next().unwrap_or_default().to_owned();
+    assert!(
+        first.starts_with("probe: 1 frame at ") && first.contains("1 sample per pixel"),
+        "{first}"
+    );
+}

@@ -2,7 +2,7 @@
 //! order the data flows (docs/architecture.md):
 //!
 //! ```text
-//! math, input  <-  brdf  <-  scene  <-  plan  <-  trace  <-  film  <-  output
+//! math, input, words  <-  brdf  <-  scene  <-  plan  <-  trace  <-  film  <-  output
 //!   <-  compare  <-  error  <-  sequence  <-  tools (inspect, tradeoff, bench, verify, serve)
 //! ```
 //!
@@ -18,7 +18,7 @@ use syn::visit::Visit;
 /// The layers, from the leaves up. Modules in one layer may not import each
 /// other (except a module itself).
 const LAYERS: &[&[&str]] = &[
-    &["math", "input"],
+    &["math", "input", "words"],
     &["brdf"],
     &["scene"],
     &["plan"],
@@ -53,8 +53,9 @@ fn library_files() -> Vec<PathBuf> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     walk(&src, &mut files);
-    let binary = ["main.rs", "lib.rs"].map(|name| src.join(name));
-    files.retain(|path| !binary.contains(path) && !path.starts_with(src.join("cli")));
+    // The binary's own files (main.rs, cli.rs) and the crate root.
+    let binary = ["main.rs", "cli.rs", "lib.rs"].map(|name| src.join(name));
+    files.retain(|path| !binary.contains(path));
     files.sort();
     files
 }
@@ -242,20 +243,9 @@ fn violations() -> Vec<String> {
     wrong
 }
 
-/// Imports that still break the order while the tree is being moved into
-/// it (issue 12); the list may only shrink: an entry that no longer occurs
-/// fails the test too, so that it is deleted.
-const NOT_YET: &[&str] = &["cli.rs: module `cli` has no layer"];
-
 #[test]
 fn imports_follow_the_pipeline() {
-    let mut wrong = violations();
-    let gone: Vec<&&str> = NOT_YET
-        .iter()
-        .filter(|known| !wrong.iter().any(|w| w.ends_with(**known)))
-        .collect();
-    assert!(gone.is_empty(), "fixed, delete from NOT_YET: {gone:?}");
-    wrong.retain(|w| !NOT_YET.iter().any(|known| w.ends_with(known)));
+    let wrong = violations();
     assert!(
         wrong.is_empty(),
         "imports against the order of docs/architecture.md:\n  {}",

@@ -7,11 +7,12 @@
 //! first ones. Every model is shaded from the same hit, so a model more
 //! should cost its shading and nothing else.
 
-use super::{CoreSpeed, Tracing, core_speed_of, significant};
+use super::{CoreSpeed, Tracing, core_speed_of};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
 use crate::scene::Scene;
 use crate::scene::validate::{MAX_SAMPLES, MAX_SIDE};
+use crate::words::significant;
 
 /// The models `--models` adds, in order: the paper's four, Torrance-Sparrow
 /// with D1 and with D2, then each distribution with Schlick's Fresnel.

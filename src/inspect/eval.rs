@@ -7,7 +7,7 @@
 //! in [`EvalReport::opposite`]. Nothing non-finite is ever returned.
 
 use crate::brdf::{Geometry, Material, ModelSpec, Shader, SpecularLobe, intensity, lambert};
-use anyhow::Context;
+use crate::error::{Error, Result};
 use glam::Vec3;
 use serde::Serialize;
 
@@ -63,11 +63,12 @@ pub struct EvalReport {
 
 impl EvalReport {
     /// The report as one line of JSON.
-    pub fn to_json(&self) -> anyhow::Result<String> {
-        serde_json::to_string(self).context("cannot serialise the evaluation")
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string(self)
+            .map_err(|e| Error::Internal(format!("cannot serialise the evaluation: {e}")))
     }
 
-    fn check_finite(&self) -> anyhow::Result<()> {
+    fn check_finite(&self) -> Result<()> {
         let values = [
             Some(self.diffuse),
             Some(self.specular),
@@ -84,19 +85,21 @@ impl EvalReport {
         if all.into_iter().all(f32::is_finite) {
             Ok(())
         } else {
-            anyhow::bail!("internal error: a non-finite result for {self:?}")
+            Err(Error::Internal(format!("a non-finite result for {self:?}")))
         }
     }
 }
 
 /// Evaluate `request` with the renderer's code: [`Shader::new`],
 /// [`Geometry::new`], [`crate::brdf::SpecularLobe::eval`], [`lambert`] and [`intensity`].
-pub fn evaluate(request: &EvalRequest) -> anyhow::Result<EvalReport> {
+pub fn evaluate(request: &EvalRequest) -> Result<EvalReport> {
     let spec = request.spec;
-    let shader = Shader::new(spec, request.material)
-        .with_context(|| format!("cannot use {spec} with this material"))?;
-    let geometry =
-        Geometry::new(request.normal, request.light, request.eye).context("invalid vectors")?;
+    let shader = Shader::new(spec, request.material).map_err(|source| Error::Parameter {
+        context: format!("cannot use {spec} with this material"),
+        source,
+    })?;
+    let geometry = Geometry::new(request.normal, request.light, request.eye)
+        .map_err(|e| Error::Input(format!("invalid vectors: {e}")))?;
     let terms = shader.lobe.eval(&geometry);
     let diffuse = lambert(geometry.n_dot_l);
     let m = &shader.material;

@@ -10,11 +10,10 @@
 //! ±89.9° and ±89.99° show how the specular part behaves on the way (the
 //! Torrance-Sparrow 1/(N·E) grows until G caps it).
 
-use super::InputError;
 use crate::brdf::lobe::{Lobe, exit_angles, sample_lobe};
 use crate::brdf::{Material, ModelSpec, Shader};
+use crate::error::{Error, Result};
 use crate::output::lobe_plot;
-use anyhow::Context;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -45,33 +44,37 @@ pub struct LobeRequest {
 }
 
 /// The models of `spec` resolved for its material, with their labels.
-fn shaders(spec: &LobeSpec) -> anyhow::Result<Vec<(String, Shader)>> {
+fn shaders(spec: &LobeSpec) -> Result<Vec<(String, Shader)>> {
     if spec.models.is_empty() {
-        return Err(InputError("--models needs at least one model".into()).into());
+        return Err(Error::Input("--models needs at least one model".into()));
     }
     let mut shaders: Vec<(String, Shader)> = Vec::new();
     for &model in &spec.models {
         let label = model.label();
         if shaders.iter().any(|(l, _)| *l == label) {
-            return Err(InputError(format!("the model {label} is listed twice")).into());
+            return Err(Error::Input(format!("the model {label} is listed twice")));
         }
-        let shader = Shader::new(model, spec.material)
-            .with_context(|| format!("cannot use {label} with this material"))?;
+        let shader = Shader::new(model, spec.material).map_err(|source| Error::Parameter {
+            context: format!("cannot use {label} with this material"),
+            source,
+        })?;
         shaders.push((label, shader));
     }
     Ok(shaders)
 }
 
 /// One lobe per angle of incidence of `spec`.
-pub fn sample(spec: &LobeSpec) -> anyhow::Result<Vec<Lobe>> {
+pub fn sample(spec: &LobeSpec) -> Result<Vec<Lobe>> {
     if spec.incidences_deg.is_empty() {
-        return Err(InputError("--incidence needs at least one angle".into()).into());
+        return Err(Error::Input("--incidence needs at least one angle".into()));
     }
     if let Some(bad) = (spec.incidences_deg.iter()).find(|d| !(0.0..=90.0).contains(*d)) {
-        return Err(InputError(format!("the incidence {bad}° is outside [0, 90]")).into());
+        return Err(Error::Input(format!(
+            "the incidence {bad}° is outside [0, 90]"
+        )));
     }
     let shaders = shaders(spec)?;
-    let exits = exit_angles(spec.step_deg).map_err(InputError)?;
+    let exits = exit_angles(spec.step_deg).map_err(Error::Input)?;
     Ok(spec
         .incidences_deg
         .iter()
@@ -111,17 +114,22 @@ pub fn to_csv(lobes: &[Lobe]) -> String {
 
 /// Sample `request`, write its CSV and PNG where asked, and return the CSV
 /// when neither was asked (for stdout).
-pub fn run(request: &LobeRequest) -> anyhow::Result<Option<String>> {
+pub fn run(request: &LobeRequest) -> Result<Option<String>> {
     let lobes = sample(&request.spec)?;
     let csv = to_csv(&lobes);
     if let Some(path) = &request.csv {
-        std::fs::write(path, &csv)
-            .with_context(|| format!("cannot write the CSV to {}", path.display()))?;
+        std::fs::write(path, &csv).map_err(|source| Error::Io {
+            path: path.clone(),
+            source,
+        })?;
     }
     if let Some(path) = &request.png {
         lobe_plot::render(&lobes, &request.title)?
             .save_with_format(path, image::ImageFormat::Png)
-            .with_context(|| format!("cannot write the PNG to {}", path.display()))?;
+            .map_err(|source| Error::Image {
+                path: path.clone(),
+                source,
+            })?;
     }
     Ok((request.csv.is_none() && request.png.is_none()).then_some(csv))
 }
@@ -232,7 +240,8 @@ mod tests {
     fn bad_requests_are_input_errors() {
         let twice = spec(&[ModelKind::Phong, ModelKind::Phong], &[30.0]);
         let err = sample(&twice).unwrap_err();
-        assert!(err.is::<InputError>(), "{err}");
+        assert!(matches!(err, Error::Input(_)), "{err}");
+        assert_eq!(err.exit_code(), 2);
         assert!(sample(&spec(&[], &[30.0])).is_err());
         assert!(sample(&spec(&[ModelKind::Phong], &[95.0])).is_err());
     }

@@ -9,11 +9,3 @@
 pub mod eval;
 pub mod lobe;
 pub mod sweep;
-
-use thiserror::Error;
-
-/// An input the user can correct: a bad value or a degenerate request
-/// (the binary's exit code 2).
-#[derive(Clone, Debug, PartialEq, Eq, Error)]
-#[error("{0}")]
-pub struct InputError(pub String);

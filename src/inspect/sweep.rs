@@ -8,10 +8,10 @@
 //! incidence, so the zoom is smooth, and the axes' ticks give the values.
 
 use super::lobe::{self, LobeRequest};
+use crate::error::{Error, Result};
 use crate::output::lobe_plot;
 use crate::output::movie::{self, FrameSequence};
 use crate::output::{layout::Layout, write_atomically};
-use anyhow::Context;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -35,7 +35,7 @@ pub fn run(
     (first, last): (u32, u32),
     dir: &Path,
     fps: f32,
-) -> anyhow::Result<SweepReport> {
+) -> Result<SweepReport> {
     let spec = lobe::LobeSpec {
         incidences_deg: (first..=last).map(|d| d as f32).collect(),
         ..request.spec.clone()
@@ -50,7 +50,10 @@ pub fn run(
                 .save_with_format(temporary, image::ImageFormat::Png)
                 .map_err(std::io::Error::other)
         })
-        .with_context(|| format!("cannot write {}", path.display()))
+        .map_err(|source| Error::Io {
+            path: path.clone(),
+            source,
+        })
     })?;
     let ffmpeg = movie::find_program("ffmpeg");
     let frames = FrameSequence {
@@ -60,8 +63,10 @@ pub fn run(
         fps,
     };
     let stem = layout.beside("sweep", "mp4");
-    let movie = movie::encode(&frames, ffmpeg.as_deref(), &stem)
-        .with_context(|| format!("cannot write the movie {}", stem.display()))?;
+    let movie = movie::encode(&frames, ffmpeg.as_deref(), &stem).map_err(|source| Error::Io {
+        path: stem.clone(),
+        source,
+    })?;
     Ok(SweepReport {
         movie,
         frames: lobes.len(),

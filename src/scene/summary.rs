@@ -2,6 +2,7 @@
 
 use super::{ExrPrecision, Light, LightKind, Object, PatchSource, Projection, Scene, Shape};
 use crate::brdf::{Material, PRESETS, Shininess};
+use crate::words::count;
 use glam::Vec3;
 use std::fmt::Write;
 
@@ -20,15 +21,14 @@ impl Scene {
     /// objects and each light's sweep (sampled at every frame).
     pub fn summary(&self) -> String {
         let mut text = format!(
-            "{}: {} frames at {} fps ({:.2} s), {}×{}, {} sample{} per pixel\n",
+            "{}: {} at {} fps ({:.2} s), {}×{}, {} per pixel\n",
             self.name,
-            self.frames,
+            count(u64::from(self.frames), "frame"),
             self.fps,
             self.duration(),
             self.width,
             self.height,
-            self.samples,
-            if self.samples == 1 { "" } else { "s" },
+            count(u64::from(self.samples), "sample"),
         );
         let labels: Vec<String> = self.models.iter().map(|m| m.label()).collect();
         let _ = writeln!(text, "camera: {}", camera_text(self));

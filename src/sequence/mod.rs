@@ -26,6 +26,7 @@ use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
 use crate::trace::Renderer;
 use crate::trace::build::build;
+use crate::words::significant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use metadata::{ExposureEntry, FrameDifferences, FrameLights, FrameRecord, Manifest, ManifestHead};
 use std::io::IsTerminal;
@@ -230,9 +231,19 @@ fn progress_bar(frames: u64, quiet: bool) -> ProgressBar {
         return ProgressBar::with_draw_target(Some(frames), ProgressDrawTarget::hidden());
     }
     let bar = ProgressBar::new(frames);
+    // The rate to 3 significant digits ("2.31 frames/s"), not indicatif's
+    // `{per_sec}` ("54.0787/s").
     let style = ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} frames  {per_sec}  {elapsed} elapsed, {eta} left",
-    );
+        "{bar:40} {pos}/{len} frames  {rate}  {elapsed} elapsed, {eta} left",
+    )
+    .map(|style| {
+        style.with_key(
+            "rate",
+            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{} frames/s", significant(state.per_sec(), 3));
+            },
+        )
+    });
     if let Ok(style) = style {
         bar.set_style(style);
     }

@@ -1,5 +1,6 @@
 //! What a render did, and how the binary says it.
 
+use crate::words::count;
 use std::fmt;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -63,14 +64,6 @@ impl RenderSummary {
     }
 }
 
-/// `count` and `noun`, in the plural unless 1.
-fn count(count: usize, noun: &str) -> String {
-    match count {
-        1 => format!("1 {noun}"),
-        n => format!("{n} {noun}s"),
-    }
-}
-
 /// "N frames were", "1 frame was".
 fn frames_were(frames: usize) -> String {
     match frames {
@@ -96,13 +89,13 @@ impl fmt::Display for RenderSummary {
         }
         let variants = match self.variants {
             0 => String::new(),
-            n => format!(" × {}", count(n, "variant")),
+            n => format!(" × {}", count(n as u64, "variant")),
         };
         writeln!(
             f,
             "{}{variants} × {} in {:.2} s ({:.1} Mpixel/s) → {}",
-            count(self.frames, "frame"),
-            count(self.models, "model"),
+            count(self.frames as u64, "frame"),
+            count(self.models as u64, "model"),
             self.wall.as_secs_f64(),
             self.mpixels_per_s,
             self.dir.display()
