@@ -53,9 +53,9 @@ fn library_files() -> Vec<PathBuf> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     walk(&src, &mut files);
-    // The binary's own files (main.rs, cli.rs) and the crate root.
-    let binary = ["main.rs", "cli.rs", "lib.rs"].map(|name| src.join(name));
-    files.retain(|path| !binary.contains(path));
+    // The binary's own files (main.rs, cli/) and the crate root.
+    let binary = ["main.rs", "lib.rs"].map(|name| src.join(name));
+    files.retain(|path| !binary.contains(path) && !path.starts_with(src.join("cli")));
     files.sort();
     files
 }

@@ -1,0 +1,54 @@
+//! The flags of the commands that measure: `bench` and `tradeoff`.
+
+use clap::Args;
+use clap::builder::TypedValueParser;
+use std::path::PathBuf;
+
+/// `hilight bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The timeline (JSON), e.g. sequences/bench-orbit.json.
+    pub timeline: PathBuf,
+    /// How many times to render all frames (the median is reported), at least 1.
+    #[arg(long, default_value_t = 5,
+          value_parser = clap::value_parser!(u64).range(1..).map(|runs| runs as usize))]
+    pub runs: usize,
+    /// Time only N frames, spread evenly over the timeline (first and last
+    /// included).
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// Square resolutions to time instead of the timeline's, e.g.
+    /// 256,512,1024,2048: one row of a cost-growth table each.
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    pub size: Vec<u32>,
+    /// Samples per pixel to time instead of the timeline's, e.g. 1,4,16,64.
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    pub samples: Vec<u32>,
+    /// Numbers of models to time, e.g. 1,2,4,6: the timeline's first ones,
+    /// extended by those of lambert, phong, blinn-phong, torrance-sparrow,
+    /// torrance-sparrow-d1, torrance-sparrow-d2 and the three with Schlick's
+    /// Fresnel that it lacks. With several lists, every combination.
+    #[arg(long, value_delimiter = ',', value_name = "N,..")]
+    pub models: Vec<usize>,
+    /// Trace the primary visibility every frame, even where the plan would
+    /// trace it once for the sequence (the uncached path, for comparison).
+    #[arg(long)]
+    pub per_frame: bool,
+}
+
+/// `hilight tradeoff`.
+#[derive(Debug, Args)]
+pub struct TradeoffArgs {
+    /// The timeline (JSON), e.g. sequences/bench-orbit.json.
+    pub timeline: PathBuf,
+    /// The frame to measure (1-based); the middle frame by default.
+    #[arg(long, value_name = "N")]
+    pub frame: Option<u32>,
+    /// Write tradeoff.md, tradeoff.csv and tradeoff.png into DIR instead of
+    /// out/tradeoff/NAME.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// How many times to render each configuration (the median is reported).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    pub runs: u32,
+}
