@@ -10,23 +10,6 @@ use common::*;
 use hilight::sequence::{RenderOptions, render_sequence};
 use std::path::{Path, PathBuf};
 
-/// A timeline of `frames` 16×16 frames, with `extra` top-level keys (a JSON
-/// fragment starting with a comma, or empty).
-fn write_timeline(dir: &Path, name: &str, frames: u32, extra: &str) -> PathBuf {
-    let last = match frames {
-        1 => String::new(),
-        _ => format!(r#", {{"frame": {frames}, "azimuth": 90}}"#),
-    };
-    let json = format!(
-        r#"{{"name": "{name}", "frames": {frames}, "resolution": [16, 16],
- "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "aluminum"}}],
- "lights": [{{"keys": [{{"frame": 1, "azimuth": 0}}{last}]}}]{extra}}}"#
-    );
-    let path = dir.join(format!("{name}.json"));
-    std::fs::write(&path, json).unwrap();
-    path
-}
-
 fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
 }

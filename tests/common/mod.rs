@@ -176,3 +176,21 @@ pub fn unavailable(reason: &str) {
     assert!(!in_ci, "CI=true and {reason}");
     eprintln!("skipped: {reason}");
 }
+
+/// A timeline `DIR/NAME.json` of `frames` 16×16 frames of the four models
+/// (an aluminum sphere, the light from azimuth 0 to 90), with `extra`
+/// top-level keys (a JSON fragment starting with a comma, or empty).
+pub fn write_timeline(dir: &Path, name: &str, frames: u32, extra: &str) -> PathBuf {
+    let last = match frames {
+        1 => String::new(),
+        _ => format!(r#", {{"frame": {frames}, "azimuth": 90}}"#),
+    };
+    let json = format!(
+        r#"{{"name": "{name}", "frames": {frames}, "resolution": [16, 16],
+ "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "aluminum"}}],
+ "lights": [{{"keys": [{{"frame": 1, "azimuth": 0}}{last}]}}]{extra}}}"#
+    );
+    let path = dir.join(format!("{name}.json"));
+    std::fs::write(&path, json).unwrap();
+    path
+}
