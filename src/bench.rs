@@ -126,7 +126,7 @@ pub fn core_speed_of(
             })
             .sum();
         runs_s.push(start.elapsed().as_secs_f64());
-        hits = coverage * f64::from(scene.samples);
+        hits = coverage * f64::from(scene.samples.per_pixel());
     }
     let mut sorted = runs_s.clone();
     sorted.sort_by(f64::total_cmp);

@@ -3,7 +3,7 @@
 //! the lights with the quantities that are constant over the frame hoisted.
 
 use crate::brdf::{Geometry, HalfVector, ModelSpec, ParameterError, Shader};
-use crate::scene::{Basis, LightKind, Projection, Scene, Shape};
+use crate::scene::{Basis, LightKind, Projection, Sampling, Scene, Shape};
 use glam::Vec3;
 
 /// What the whole sequence shares: built once, read by every frame.
@@ -25,7 +25,22 @@ pub struct SequencePlan {
     pub kernel: Kernel,
     /// Whether the frames share one trace of the primary visibility.
     pub visibility: Visibility,
+    /// How each pixel's samples are chosen (the scene's).
+    pub sampling: Sampling,
 }
+
+/// The stratified samples an adaptive render gives a pixel it refines (a
+/// 4×4 jittered grid): with the exact coverage of the orthographic sphere,
+/// the highlight's and the rim's variation over the pixel is what they
+/// resolve (docs/sampling.md has the errors it reaches).
+pub const REFINED_SAMPLES: u32 = 16;
+
+/// An adaptive render refines a pixel whose first sample's value, for some
+/// model, differs from a horizontal or vertical neighbour's on the same
+/// object by more than this fraction of max(1, either value): where the
+/// shading varies fast (narrow highlights, the grazing rim, shadow and
+/// texture edges).
+pub const REFINE_TOLERANCE: f32 = 0.05;
 
 /// The most memory the trace-once cache may take: 256 MiB, the size of a
 /// frame in flight's framebuffers at 2048² with 4 models (200 MB), so that
@@ -139,6 +154,7 @@ impl SequencePlan {
             eye_at_infinity,
             kernel,
             visibility,
+            sampling: scene.samples,
         })
     }
 
@@ -202,6 +218,7 @@ impl SequencePlan {
             "F: per pixel (a perspective eye makes E·H vary)".to_string()
         });
         lines.push(self.explain_visibility());
+        lines.push(self.explain_sampling());
         lines.push(format!(
             "shading: one hit per sample shaded with {} models ({})",
             self.labels.len(),
@@ -232,6 +249,30 @@ impl SequencePlan {
             ),
             Visibility::PerFrame(PerFrame::Asked) => {
                 "visibility: traced every frame (asked for)".to_string()
+            }
+        }
+    }
+
+    /// The `--explain` line of [`SequencePlan::sampling`].
+    fn explain_sampling(&self) -> String {
+        match self.sampling {
+            Sampling::Stratified(1) => "sampling: the pixel centre".to_string(),
+            Sampling::Stratified(n) => format!("sampling: {n} stratified samples in every pixel"),
+            Sampling::Adaptive => {
+                let coverage = match self.kernel {
+                    Kernel::OrthographicSphere { .. } => {
+                        "the silhouette's coverage is the disc's exact area in the pixel; "
+                    }
+                    _ => "",
+                };
+                format!(
+                    "sampling: adaptive: every pixel's centre, then {REFINED_SAMPLES} stratified \
+                     samples in a pixel whose centre hits another object than a neighbour's (or \
+                     the background), or whose value for some model differs from a neighbour's \
+                     by more than {:.0}% of max(1, value); {coverage}the pixels refined are \
+                     counted in the summary",
+                    100.0 * REFINE_TOLERANCE
+                )
             }
         }
     }
@@ -305,13 +346,13 @@ impl SequencePlan {
 /// primary visibility. The camera and the objects need no test: a timeline
 /// keys only its lights.
 fn visibility(scene: &Scene, kernel: Kernel) -> Visibility {
-    if scene.samples > 1 && scene.seed_per_frame {
+    if scene.samples.per_pixel() > 1 && scene.seed_per_frame {
         return Visibility::PerFrame(PerFrame::MovingSamples);
     }
     let (width, height, samples) = (
         u64::from(scene.width),
         u64::from(scene.height),
-        u64::from(scene.samples),
+        u64::from(scene.samples.per_pixel()),
     );
     let bytes = match kernel {
         // Every sample a hit, and one end offset (u32) a pixel.

@@ -8,7 +8,7 @@ use hilight::scene::Shape;
 use hilight::scene::track::{angles_to_vector, smoothstep};
 use hilight::scene::{
     Basis, Camera, DirectionKey, DirectionTrack, ExrPrecision, Interpolation, LightKind,
-    Projection, Scene, TimelineError, load, parse,
+    Projection, Sampling, Scene, TimelineError, load, parse,
 };
 use std::f32::consts::{FRAC_PI_2, PI};
 use std::path::{Path, PathBuf};
@@ -43,7 +43,7 @@ fn the_documented_example_parses_as_written() {
     let scene = load(&fixture("valid", "example.json")).unwrap();
     assert_eq!(scene.name, "orbit");
     assert_eq!((scene.frames, scene.fps), (48, 24.0));
-    assert_eq!((scene.width, scene.height, scene.samples), (512, 512, 1));
+    assert_eq!((scene.width, scene.height, scene.samples), (512, 512, Sampling::Stratified(1)));
     assert_eq!((scene.seed, scene.seed_per_frame), (0, false));
     let camera = Camera {
         projection: Projection::Orthographic { height: 2.5 },
@@ -100,7 +100,7 @@ fn defaults_are_as_documented() {
     let scene = load(&fixture("valid", "minimal.json")).unwrap();
     assert_eq!(
         (scene.fps, scene.width, scene.height, scene.samples),
-        (24.0, 512, 512, 1)
+        (24.0, 512, 512, Sampling::Adaptive)
     );
     assert_eq!((scene.seed, scene.seed_per_frame), (0, false));
     let camera = Camera {
@@ -159,7 +159,7 @@ fn every_key_is_read() {
     );
     assert_eq!(
         (scene.samples, scene.seed, scene.seed_per_frame),
-        (16, 42, true)
+        (Sampling::Stratified(16), 42, true)
     );
     assert_eq!(
         scene.camera.projection,

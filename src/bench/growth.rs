@@ -10,7 +10,7 @@
 use super::{CoreSpeed, Tracing, core_speed_of};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
-use crate::scene::Scene;
+use crate::scene::{Sampling, Scene};
 use crate::scene::validate::{MAX_SAMPLES, MAX_SIDE};
 use crate::words::significant;
 
@@ -133,7 +133,7 @@ pub fn apply(scene: &Scene, setting: &Setting) -> Result<Scene> {
                 "--samples {samples}: give 1 to {MAX_SAMPLES} samples per pixel"
             )));
         }
-        scene.samples = samples;
+        scene.samples = Sampling::Stratified(samples);
     }
     if let Some(count) = setting.models {
         scene.models = models(&scene.models, count)?;
@@ -191,7 +191,7 @@ pub fn growth(
             .map_or(speed.ms_per_frame(), |r| r.speed.ms_per_frame());
         rows.push(Row {
             size: (scene.width, scene.height),
-            samples: scene.samples,
+            samples: scene.samples.per_pixel(),
             models: scene.models.iter().map(ModelSpec::label).collect(),
             ratio: speed.ms_per_frame() / first,
             speed,

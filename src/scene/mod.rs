@@ -53,8 +53,8 @@ pub struct Scene {
     pub width: u32,
     /// Image height in pixels.
     pub height: u32,
-    /// Samples per pixel (stratified; 1 = the pixel centre).
-    pub samples: u32,
+    /// How many samples each pixel gets, and where.
+    pub samples: Sampling,
     /// Seed of the sample positions.
     pub seed: u64,
     /// Whether the seed changes every frame (moving noise) or not (static noise).
@@ -80,6 +80,29 @@ pub struct Scene {
     /// text. Not part of the resolved timeline, so it does not change the
     /// timeline's hash.
     pub base_dir: PathBuf,
+}
+
+/// How a pixel's samples are chosen (the timeline's `samples`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sampling {
+    /// `n` stratified samples in every pixel (1 = the pixel centre):
+    /// brute force, the same count everywhere.
+    Stratified(u32),
+    /// The pixel centre everywhere, then a fixed stratified set in the
+    /// pixels whose centre disagrees with a neighbour's about what it hit
+    /// or whose shading varies fast (docs/sampling.md).
+    Adaptive,
+}
+
+impl Sampling {
+    /// The samples every pixel gets in the first pass: the whole count
+    /// when stratified, the centre when adaptive.
+    pub fn per_pixel(self) -> u32 {
+        match self {
+            Sampling::Stratified(n) => n,
+            Sampling::Adaptive => 1,
+        }
+    }
 }
 
 /// The camera's projection.

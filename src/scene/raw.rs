@@ -36,7 +36,7 @@
 //! | `frames` | integer | number of frames, numbered 1..=frames | 1..=100000 | required |
 //! | `fps` | number | frames per second of the movies | 0.01..=1000 | 24 |
 //! | `resolution` | [w, h] | image size in pixels | each 1..=8192 | [512, 512] |
-//! | `samples` | integer | samples per pixel, stratified (1 = pixel centre) | 1..=1024 | 1 |
+//! | `samples` | integer or `"adaptive"` | samples per pixel: N stratified in every pixel (1 = pixel centre), or `"adaptive"`: the centre, then 16 stratified where a pixel's centre disagrees with a neighbour's about what it hit or its shading varies fast (docs/sampling.md) | 1..=1024 or `"adaptive"` | `"adaptive"` |
 //! | `seed` | integer | seed of the sample positions | 0..=2⁶⁴−1 | 0 |
 //! | `seed_per_frame` | bool | change the seed every frame (moving noise) | | false |
 //! | `ambient` | number | the `pa` of every material that does not set its own | 0..=1e6 | 0 |
@@ -246,7 +246,7 @@ pub struct RawTimeline {
     /// `resolution`: [width, height].
     pub resolution: Option<[u32; 2]>,
     /// `samples`.
-    pub samples: Option<u32>,
+    pub samples: Option<RawSamples>,
     /// `seed`.
     pub seed: Option<u64>,
     /// `seed_per_frame`.
@@ -492,6 +492,15 @@ pub enum RawExposure {
     Name(String),
 }
 
+/// `samples`: a count or a name (`"adaptive"`).
+#[derive(Debug, PartialEq)]
+pub enum RawSamples {
+    /// A number of samples (negative kept, so that validation names it).
+    Count(i64),
+    /// A string.
+    Name(String),
+}
+
 /// `exr`: a precision name or a boolean.
 #[derive(Debug, PartialEq)]
 pub enum RawExr {
@@ -591,5 +600,34 @@ impl Visitor<'_> for ExposureVisitor {
 impl<'de> Deserialize<'de> for RawExposure {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         deserializer.deserialize_any(ExposureVisitor)
+    }
+}
+
+/// Visits an integer or a string.
+struct SamplesVisitor;
+
+impl Visitor<'_> for SamplesVisitor {
+    type Value = RawSamples;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a number of samples or \"adaptive\"")
+    }
+
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<Self::Value, E> {
+        Ok(RawSamples::Name(name.to_owned()))
+    }
+
+    fn visit_i64<E: de::Error>(self, count: i64) -> Result<Self::Value, E> {
+        Ok(RawSamples::Count(count))
+    }
+
+    fn visit_u64<E: de::Error>(self, count: u64) -> Result<Self::Value, E> {
+        Ok(RawSamples::Count(i64::try_from(count).unwrap_or(i64::MAX)))
+    }
+}
+
+impl<'de> Deserialize<'de> for RawSamples {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(SamplesVisitor)
     }
 }

@@ -3,7 +3,7 @@
 
 use super::{
     Camera, Compare, DirectionKey, Interpolation, Light, LightKind, Object, Output, PatchSource,
-    Pattern, Projection, Scene, Shape, Texture, variants,
+    Pattern, Projection, Sampling, Scene, Shape, Texture, variants,
 };
 use crate::brdf::{Material, ModelKind, ModelSpec, Shininess};
 use crate::math::transform::{Rotation, Transform};
@@ -56,7 +56,10 @@ impl Scene {
             "frames": self.frames,
             "fps": number(self.fps),
             "resolution": [self.width, self.height],
-            "samples": self.samples,
+            "samples": match self.samples {
+                Sampling::Stratified(n) => json!(n),
+                Sampling::Adaptive => json!("adaptive"),
+            },
             "seed": self.seed,
             "seed_per_frame": self.seed_per_frame,
             "ambient": 0,

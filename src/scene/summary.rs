@@ -1,6 +1,8 @@
 //! A readable account of a validated scene, for `hilight check`.
 
-use super::{ExrPrecision, Light, LightKind, Object, PatchSource, Projection, Scene, Shape};
+use super::{
+    ExrPrecision, Light, LightKind, Object, PatchSource, Projection, Sampling, Scene, Shape,
+};
 use crate::brdf::{Material, PRESETS, Shininess};
 use crate::words::count;
 use glam::Vec3;
@@ -28,7 +30,10 @@ impl Scene {
             self.duration(),
             self.width,
             self.height,
-            count(u64::from(self.samples), "sample"),
+            match self.samples {
+                Sampling::Stratified(n) => count(u64::from(n), "sample"),
+                Sampling::Adaptive => "adaptive samples".to_string(),
+            },
         );
         let labels: Vec<String> = self.models.iter().map(|m| m.label()).collect();
         let _ = writeln!(text, "camera: {}", camera_text(self));

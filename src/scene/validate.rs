@@ -11,8 +11,10 @@ mod surfaces;
 
 use super::Curve;
 use super::error::TimelineError;
-use super::raw::{NameOr, RawCamera, RawExposure, RawExr, RawModel, RawOutput, RawTimeline};
-use super::{Camera, ExrPrecision, Output, Projection, Scene, variants};
+use super::raw::{
+    NameOr, RawCamera, RawExposure, RawExr, RawModel, RawOutput, RawSamples, RawTimeline,
+};
+use super::{Camera, ExrPrecision, Output, Projection, Sampling, Scene, variants};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use checker::Checker;
 use glam::Vec3;
@@ -65,7 +67,7 @@ pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError>
     let [width, height] = raw.resolution.unwrap_or([512, 512]);
     let width = count(&mut c, "resolution[0]", Some(width), 512, 1..=MAX_SIDE);
     let height = count(&mut c, "resolution[1]", Some(height), 512, 1..=MAX_SIDE);
-    let samples = count(&mut c, "samples", raw.samples, 1, 1..=MAX_SAMPLES);
+    let samples = sampling(&mut c, raw.samples.as_ref());
     let ambient = c.number("ambient", raw.ambient, 0.0, coefficient, COEFFICIENT_RANGE);
     let camera = camera(&mut c, raw.camera.as_ref());
     let models = models(&mut c, raw.models.as_deref());
@@ -105,6 +107,29 @@ pub(crate) fn coefficient(value: f32) -> bool {
 
 /// The range [`coefficient`] accepts, for messages.
 pub(crate) const COEFFICIENT_RANGE: &str = "in 0..=1e6 (sums of samples must stay finite)";
+
+/// `samples`: a stratified count in 1..=[`MAX_SAMPLES`] or `"adaptive"`,
+/// the default.
+fn sampling(c: &mut Checker, raw: Option<&RawSamples>) -> Sampling {
+    match raw {
+        None => Sampling::Adaptive,
+        Some(RawSamples::Count(n)) => match u32::try_from(*n) {
+            Ok(n) if (1..=MAX_SAMPLES).contains(&n) => Sampling::Stratified(n),
+            _ => {
+                c.fail(
+                    "samples",
+                    format!("{n} is out of range: it must be in 1..={MAX_SAMPLES} or \"adaptive\""),
+                );
+                Sampling::Stratified(1)
+            }
+        },
+        Some(RawSamples::Name(name)) => {
+            let adaptive = |n: &str| (n == "adaptive").then_some(Sampling::Adaptive);
+            (c.named("samples", name, "sampling", &["adaptive"], adaptive))
+                .unwrap_or(Sampling::Stratified(1))
+        }
+    }
+}
 
 /// An integer in `range` (`default` when absent or out of range).
 fn count(

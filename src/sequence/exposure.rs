@@ -15,7 +15,7 @@ use super::parts::Part;
 use crate::error::{Error, Result};
 use crate::film::Framebuffers;
 use crate::plan::SequencePlan;
-use crate::scene::Scene;
+use crate::scene::{Sampling, Scene};
 use crate::trace::Renderer;
 use crate::trace::build::build;
 use rayon::prelude::*;
@@ -41,7 +41,7 @@ pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>]) -> Result<f32> {
         let small = Scene {
             width: (part.scene.width / SHRINK).max(16),
             height: (part.scene.height / SHRINK).max(16),
-            samples: 1,
+            samples: Sampling::Stratified(1),
             ..part.scene.clone()
         };
         let plan = SequencePlan::new(&small).map_err(|source| Error::Parameter {

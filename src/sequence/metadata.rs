@@ -179,7 +179,7 @@ pub fn exr_attribute(
         timeline: scene.name.clone(),
         frame: frame.frame,
         time_s: time_s(scene, frame.frame),
-        samples: scene.samples,
+        samples: scene.samples.per_pixel(),
         seed: frame.seed,
         models: plan.labels.clone(),
         lights: lights(frame),

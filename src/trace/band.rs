@@ -26,6 +26,17 @@ pub struct Band<'a> {
 }
 
 impl Band<'_> {
+    /// The same rows, borrowed for a shorter while.
+    pub fn reborrow(&mut self) -> Band<'_> {
+        Band {
+            first_row: self.first_row,
+            width: self.width,
+            models: self.models,
+            color: &mut *self.color,
+            coverage: &mut *self.coverage,
+        }
+    }
+
     /// Each row of the band: its frame row, its models' RGB, its coverage.
     pub fn rows(&mut self) -> impl Iterator<Item = (u32, &mut [Vec3], &mut [f32])> {
         let width = self.width as usize;

@@ -22,7 +22,7 @@ use crate::error::{Error, Result};
 use crate::film::{Framebuffers, ToneMap};
 use crate::output::png::model_rgb8;
 use crate::plan::{Kernel, SequencePlan};
-use crate::scene::Scene;
+use crate::scene::{Sampling, Scene};
 use crate::trace::Renderer;
 use crate::trace::build::build;
 use metrics::ImageError;
@@ -179,7 +179,7 @@ fn render(
     runs: usize,
 ) -> Result<Rendered> {
     let scene = Scene {
-        samples: configuration.samples,
+        samples: Sampling::Stratified(configuration.samples),
         models: vec![configuration.spec],
         ..scene.clone()
     };

@@ -19,16 +19,16 @@ const SHADOW_OFFSET: f32 = 1e-4;
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Surface {
     /// The hit point.
-    point: Vec3,
+    pub(super) point: Vec3,
     /// The unit normal, turned towards the eye where the object is seen
     /// from either side.
-    n: Vec3,
+    pub(super) n: Vec3,
     /// The unit direction to the eye.
     e: Vec3,
     /// The texel of a roughness texture at the hit's (u, v), if any.
     texel: Option<f32>,
     /// The object hit.
-    object: u32,
+    pub(super) object: u32,
 }
 
 impl Renderer<'_> {
@@ -48,11 +48,11 @@ impl Renderer<'_> {
         out: &mut [Vec3],
     ) -> f32 {
         out.fill(Vec3::ZERO);
-        let samples = self.scene.samples;
+        let samples = self.samples();
         let hash = self.hash(frame.seed, x, y);
         let mut hits = 0u32;
         for k in 0..samples {
-            if let Some(surface) = self.trace(hash, x, y, k) {
+            if let Some(surface) = self.trace(hash, x, y, (k, samples)) {
                 self.shade::<R>(frame, &surface, out);
                 hits += 1;
             }
@@ -73,15 +73,15 @@ impl Renderer<'_> {
         for surface in surfaces {
             self.shade::<R>(frame, surface, out);
         }
-        average(out, surfaces.len() as u32, self.scene.samples)
+        average(out, surfaces.len() as u32, self.samples())
     }
 
-    /// The hit of sample `k` of pixel (x, y), whose [`pixel_hash`] is
-    /// `hash`, or None for a miss.
+    /// The hit of sample `k` of `n` of pixel (x, y), whose [`pixel_hash`]
+    /// is `hash`, or None for a miss.
     ///
     /// [`pixel_hash`]: crate::trace::sampling::pixel_hash
-    pub(super) fn trace(&self, hash: u64, x: u32, y: u32, k: u32) -> Option<Surface> {
-        let ray = self.sample_ray(hash, x, y, k);
+    pub(super) fn trace(&self, hash: u64, x: u32, y: u32, (k, n): (u32, u32)) -> Option<Surface> {
+        let ray = self.sample_ray(hash, x, y, k, n);
         let hit = self.world.nearest(&ray, 0.0)?;
         Some(self.surface(&hit, &ray))
     }
@@ -105,7 +105,7 @@ impl Renderer<'_> {
     }
 
     /// Add every model's radiance at `surface` into `out`, shading in `R`.
-    fn shade<R: Scalar>(&self, frame: &FramePlan, surface: &Surface, out: &mut [Vec3]) {
+    pub(super) fn shade<R: Scalar>(&self, frame: &FramePlan, surface: &Surface, out: &mut [Vec3]) {
         let object = surface.object as usize;
         let shaders = &self.plan.shaders[object];
         add_ambient(shaders, out);

@@ -7,6 +7,8 @@
 //! the frames share one trace of the primary visibility (`visibility.rs`,
 //! [`crate::plan::Visibility`]).
 
+mod adaptive;
+mod coverage;
 mod general;
 mod packet;
 mod visibility;
@@ -21,10 +23,11 @@ use super::world::World;
 use crate::brdf::{Geometry, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
 use crate::math::simd::Level;
 use crate::plan::{self, FramePlan, Kernel, SequencePlan};
-use crate::scene::Scene;
+use crate::scene::{Sampling, Scene};
 use glam::Vec3;
 use packet::{OrthographicSphere, PacketRow};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
 use visibility::Visibility;
 
 /// Everything needed to render any frame of a scene.
@@ -41,6 +44,8 @@ pub struct Renderer<'s> {
     level: Level,
     /// Every frame's primary visibility, traced once, where the plan says so.
     visibility: Option<Visibility>,
+    /// The pixels an adaptive render refined, over the frames.
+    refined: AtomicU64,
 }
 
 impl<'s> Renderer<'s> {
@@ -60,6 +65,7 @@ impl<'s> Renderer<'s> {
             plan,
             level: Level::current(),
             visibility: None,
+            refined: AtomicU64::new(0),
         };
         if cached {
             renderer.visibility = Some(Visibility::trace(&renderer));
@@ -86,8 +92,28 @@ impl<'s> Renderer<'s> {
         frame: &FramePlan,
         bands: impl ParallelIterator<Item = Band<'b>>,
     ) {
-        let samples = self.scene.samples;
-        let cached = (self.visibility.as_ref()).filter(|cached| cached.places(frame, samples));
+        let cached = (self.visibility.as_ref()).filter(|cached| cached.places(frame, self.samples()));
+        match self.plan.sampling {
+            Sampling::Stratified(_) => self.render_pass(frame, cached, bands),
+            Sampling::Adaptive => self.render_adaptive(frame, cached, bands),
+        }
+    }
+
+    /// The pixels an adaptive render refined (beyond their first sample), in
+    /// every frame rendered so far.
+    pub fn refined_pixels(&self) -> u64 {
+        self.refined.load(Ordering::Relaxed)
+    }
+
+    /// Every pixel of `bands` at [`Renderer::samples`] samples, with the
+    /// kernel the plan chose: a stratified render, or an adaptive one's
+    /// first pass.
+    fn render_pass<'b>(
+        &self,
+        frame: &FramePlan,
+        cached: Option<&Visibility>,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+    ) {
         match self.plan.kernel {
             Kernel::General => self.render_general::<f32>(frame, cached, bands),
             Kernel::GeneralF64 => self.render_general::<f64>(frame, cached, bands),
@@ -155,22 +181,30 @@ impl<'s> Renderer<'s> {
         });
     }
 
+    /// The samples every pixel gets (an adaptive render's first pass: the
+    /// centre).
+    #[inline]
+    fn samples(&self) -> u32 {
+        self.plan.sampling.per_pixel()
+    }
+
     /// The [`pixel_hash`] of pixel (x, y) under `seed`, which places its
-    /// samples; one sample is the pixel's centre and needs none.
+    /// [`Renderer::samples`] samples; one sample is the pixel's centre and
+    /// needs none.
     #[inline]
     fn hash(&self, seed: u64, x: u32, y: u32) -> u64 {
-        if self.scene.samples == 1 {
+        if self.samples() == 1 {
             0
         } else {
             pixel_hash(seed, x, y)
         }
     }
 
-    /// The ray of sample `k` of pixel (x, y), whose [`pixel_hash`] is `hash`.
+    /// The ray of sample `k` of `n` of pixel (x, y), whose [`pixel_hash`] is
+    /// `hash`.
     #[inline]
-    fn sample_ray(&self, hash: u64, x: u32, y: u32, k: u32) -> Ray {
-        let samples = self.scene.samples;
-        let (dx, dy) = sample_offset(hash, k, samples);
+    fn sample_ray(&self, hash: u64, x: u32, y: u32, k: u32, n: u32) -> Ray {
+        let (dx, dy) = sample_offset(hash, k, n);
         let (width, height) = (self.scene.width, self.scene.height);
         self.rays.ray(x as f32 + dx, y as f32 + dy, width, height)
     }

@@ -101,7 +101,7 @@ impl<'r> OrthographicSphere<'r> {
         let renderer = self.sphere.renderer;
         let shaders = &renderer.plan.shaders[0];
         let models = shaders.len();
-        let samples = renderer.scene.samples;
+        let samples = renderer.samples();
         let hashes = self.sphere.hashes(self.frame.seed, x0, y);
         let mut hits = [0u32; LANES];
         let Scratch { sums, lit } = scratch;
@@ -170,7 +170,7 @@ impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
     fn call(self) {
         let renderer = self.sphere.sphere.renderer;
         let models = renderer.plan.labels.len();
-        let samples = renderer.scene.samples as usize;
+        let samples = renderer.samples() as usize;
         let mut scratch = Scratch::default();
         let packets = (self.color.chunks_mut(LANES * models)).zip(self.coverage.chunks_mut(LANES));
         for (p, (out, coverage)) in packets.enumerate() {
@@ -208,8 +208,9 @@ impl<'r> Sphere<'r> {
         k: u32,
         lanes: usize,
     ) -> PacketSample {
+        let n = self.renderer.samples();
         let rays: [Ray; LANES] =
-            std::array::from_fn(|i| self.renderer.sample_ray(hashes[i], x0 + i as u32, y, k));
+            std::array::from_fn(|i| self.renderer.sample_ray(hashes[i], x0 + i as u32, y, k, n));
         let mut sample = PacketSample {
             normal: [[0.0; LANES]; 3],
             hit: 0,

@@ -60,7 +60,7 @@ impl Visibility {
     pub fn trace(renderer: &Renderer) -> Visibility {
         let scene = renderer.scene;
         let (width, height, seed) = (scene.width, scene.height, scene.seed);
-        let samples = scene.samples;
+        let samples = renderer.samples();
         let hits = match renderer.plan.kernel {
             Kernel::General | Kernel::GeneralF64 => Hits::General(
                 (0..height)
@@ -72,7 +72,7 @@ impl Visibility {
                         };
                         for x in 0..width {
                             let hash = renderer.hash(seed, x, y);
-                            let traced = (0..samples).filter_map(|k| renderer.trace(hash, x, y, k));
+                            let traced = (0..samples).filter_map(|k| renderer.trace(hash, x, y, (k, samples)));
                             row.surfaces.extend(traced);
                             row.ends.push(row.surfaces.len() as u32);
                         }

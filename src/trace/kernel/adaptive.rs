@@ -1,0 +1,272 @@
+//! Adaptive sampling (`samples: "adaptive"`, issue 15): every pixel's
+//! centre first, then [`REFINED_SAMPLES`] stratified samples in the pixels
+//! that need them, in three passes over the frame:
+//!
+//! 1. The first pass: each pixel's centre, traced (or taken from the
+//!    trace-once cache) and shaded with every model, as at 1 sample; what
+//!    the centre hit is kept (the object, or the background). On the
+//!    orthographic sphere the pixel's coverage is the silhouette disc's
+//!    exact area in it ([`Disc`]).
+//! 2. The decision, from the first pass only: a pixel is refined where its
+//!    centre hit another object than one of its 8 neighbours' or faces
+//!    another set of lights (N·L > 0 for the first 7: the terminator), a
+//!    silhouette, one object in front of another, a light's terminator;
+//!    on the sphere, where the disc covers it partly, and where the
+//!    terminator crosses a neighbour of a pixel of the disc (the normal of
+//!    a centre off the disc taken at the rim's nearest point, so that a
+//!    lit crescent thinner than a pixel is found); and where, for some
+//!    model, its value differs from a horizontal or vertical neighbour's
+//!    with the same hit by more than [`REFINE_TOLERANCE`] of max(1, either
+//!    value): narrow highlights, the grazing rim, shadow and texture edges.
+//! 3. The refinement: those pixels traced again at [`REFINED_SAMPLES`]
+//!    stratified samples (the general kernel's per-sample path). With the
+//!    exact coverage, the samples give only the shading: the mean over the
+//!    samples that hit, times the exact area.
+//!
+//! Every first-pass value is a function of its pixel alone, so the decision
+//! and the refined values are too: a frame has the same bits for any
+//! thread count and any split into bands (a pixel's neighbours are read
+//! from the whole frame's first pass, not from its band's).
+
+use super::coverage::Disc;
+use super::visibility::Visibility;
+use super::{Renderer, average};
+use crate::brdf::Scalar;
+use crate::plan::{FramePlan, Kernel, REFINE_TOLERANCE, REFINED_SAMPLES};
+use crate::scene::Projection;
+use crate::trace::band::Band;
+use crate::trace::sampling::pixel_hash;
+use glam::Vec3;
+use rayon::prelude::*;
+use std::sync::atomic::Ordering;
+
+/// What a pixel's centre hit: the background.
+const MISS: u32 = 0;
+
+/// The flag of a pixel the sphere's silhouette covers partly (or whose
+/// centre's hit disagrees with the exact coverage): always refined.
+const PARTIAL: u32 = 1 << 31;
+
+/// The lights whose N·L > 0 a hit records, one bit each above the object.
+const LIT_LIGHTS: usize = 7;
+
+/// The bit of the first light in a hit.
+const LIT_SHIFT: u32 = 24;
+
+/// What a centre hit: `object` + 1 (below 2²⁴) and which of the first
+/// [`LIT_LIGHTS`] lights face its normal `n` at `point`.
+fn hit_of(frame: &FramePlan, object: u32, point: Vec3, n: Vec3) -> u32 {
+    let lit = (frame.lights.iter().take(LIT_LIGHTS).enumerate())
+        .filter(|(_, light)| {
+            let l = light.position.map_or(light.direction, |p| p - point);
+            n.dot(l) > 0.0
+        })
+        .fold(0, |bits, (i, _)| bits | 1 << i);
+    (object + 1).min((1 << LIT_SHIFT) - 1) | lit << LIT_SHIFT
+}
+
+/// One row of the first pass: every model's value at each pixel's centre,
+/// and what each centre hit ([`hit_of`], [`MISS`], with [`PARTIAL`]).
+type FirstRow<'a> = (&'a [Vec3], &'a [u32]);
+
+impl Renderer<'_> {
+    /// [`Renderer::render_bands`] with adaptive sampling (the module's
+    /// three passes).
+    pub(super) fn render_adaptive<'b>(
+        &self,
+        frame: &FramePlan,
+        cached: Option<&Visibility>,
+        bands: impl ParallelIterator<Item = Band<'b>>,
+    ) {
+        let (width, height, models) = self.size();
+        let mut bands: Vec<Band<'b>> = bands.collect();
+        bands.sort_unstable_by_key(|band| band.first_row);
+        let mut hits: Vec<Vec<u32>> = (bands.iter())
+            .map(|band| vec![MISS; band.coverage.len()])
+            .collect();
+        let disc = self.silhouette();
+        (bands.par_iter_mut().zip(&mut hits))
+            .for_each(|(band, hits)| self.first_pass(frame, cached, disc.as_ref(), band, hits));
+
+        let mut rows: Vec<FirstRow> = Vec::with_capacity(height as usize);
+        for (band, hits) in bands.iter().zip(&hits) {
+            let band_rows = band.color.chunks(width as usize * models);
+            rows.extend(band_rows.zip(hits.chunks(width as usize)));
+        }
+        assert_eq!(rows.len(), height as usize, "bands that do not cover the frame");
+        let exact = disc.is_some();
+        let refine: Vec<Vec<u32>> = (0..height as usize)
+            .into_par_iter()
+            .map(|y| refined_in_row(&rows, y, models, exact))
+            .collect();
+
+        bands.par_iter_mut().for_each(|band| {
+            for (y, color, coverage) in band.rows() {
+                for &x in &refine[y as usize] {
+                    let out = &mut color[x as usize * models..][..models];
+                    let coverage = &mut coverage[x as usize];
+                    *coverage = match self.plan.kernel {
+                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), out, *coverage),
+                        _ => self.refined::<f32>(frame, (x, y), out, *coverage),
+                    };
+                }
+            }
+        });
+        let refined: usize = refine.iter().map(Vec::len).sum();
+        self.refined.fetch_add(refined as u64, Ordering::Relaxed);
+    }
+
+    /// The orthographic sphere's silhouette, where the plan chose its kernel.
+    fn silhouette(&self) -> Option<Disc> {
+        let Kernel::OrthographicSphere { center, radius } = self.plan.kernel else {
+            return None;
+        };
+        let Projection::Orthographic { height } = self.scene.camera.projection else {
+            return None;
+        };
+        let size = (self.scene.width, self.scene.height);
+        Some(Disc::new(&self.scene.camera, height, size, center, radius))
+    }
+
+    /// The first pass over `band`: each pixel's centre, what it hit written
+    /// into `hits`; on the sphere (`disc`), the exact coverage.
+    fn first_pass(
+        &self,
+        frame: &FramePlan,
+        cached: Option<&Visibility>,
+        disc: Option<&Disc>,
+        band: &mut Band,
+        hits: &mut [u32],
+    ) {
+        let width = band.width as usize;
+        let Some(disc) = disc else {
+            return match self.plan.kernel {
+                Kernel::GeneralF64 => self.first_pass_general::<f64>(frame, cached, band, hits),
+                _ => self.first_pass_general::<f32>(frame, cached, band, hits),
+            };
+        };
+        self.render_pass(frame, cached, rayon::iter::once(band.reborrow()));
+        let rows = band.coverage.chunks_mut(width).zip(hits.chunks_mut(width));
+        for (dy, (coverage, hits)) in rows.enumerate() {
+            let y = band.first_row + dy as u32;
+            for (x, (coverage, hit)) in coverage.iter_mut().zip(hits).enumerate() {
+                let exact = disc.coverage(x as u32, y);
+                let centre = *coverage > 0.0;
+                let partial = match (exact, centre) {
+                    (1.0, true) => 0,
+                    (0.0, false) => {
+                        *hit = MISS;
+                        continue;
+                    }
+                    _ => PARTIAL,
+                };
+                // The sphere's point does not matter: its lights are at infinity.
+                *hit = hit_of(frame, 0, Vec3::ZERO, disc.normal(x as u32, y)) | partial;
+                *coverage = exact;
+            }
+        }
+    }
+
+    /// The general kernel's first pass, shading in `R`: [`Renderer::pixel_in`]
+    /// at 1 sample, keeping what each centre hit.
+    fn first_pass_general<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        cached: Option<&Visibility>,
+        band: &mut Band,
+        hits: &mut [u32],
+    ) {
+        let (width, models) = (band.width as usize, band.models);
+        for ((y, color, coverage), hits) in band.rows().zip(hits.chunks_mut(width)) {
+            let row = cached.and_then(|cached| cached.general_row(y));
+            let pixels = color.chunks_mut(models).zip(coverage).zip(hits);
+            for (x, ((out, coverage), hit)) in pixels.enumerate() {
+                let surface = match row {
+                    Some(row) => row.pixel(x).first().copied(),
+                    None => self.trace(0, x as u32, y, (0, 1)),
+                };
+                out.fill(Vec3::ZERO);
+                if let Some(surface) = &surface {
+                    self.shade::<R>(frame, surface, out);
+                }
+                *coverage = if surface.is_some() { 1.0 } else { 0.0 };
+                *hit = surface.map_or(MISS, |s| hit_of(frame, s.object, s.point, s.n));
+            }
+        }
+    }
+
+    /// Pixel (x, y) at [`REFINED_SAMPLES`] stratified samples, shading in
+    /// `R`: its models' radiance written into `out`, its coverage returned.
+    /// On the sphere, `exact` is the pixel's exact coverage and the samples
+    /// give only the shading.
+    fn refined<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        (x, y): (u32, u32),
+        out: &mut [Vec3],
+        exact: f32,
+    ) -> f32 {
+        out.fill(Vec3::ZERO);
+        let hash = pixel_hash(frame.seed, x, y);
+        let mut hits = 0u32;
+        for k in 0..REFINED_SAMPLES {
+            if let Some(surface) = self.trace(hash, x, y, (k, REFINED_SAMPLES)) {
+                self.shade::<R>(frame, &surface, out);
+                hits += 1;
+            }
+        }
+        if !matches!(self.plan.kernel, Kernel::OrthographicSphere { .. }) {
+            return average(out, hits, REFINED_SAMPLES);
+        }
+        // The mean over the samples that hit, times the exact coverage (a
+        // sliver no sample hit is left black: it covers less than a
+        // sample's cell).
+        let weight = if hits > 0 { exact / hits as f32 } else { 0.0 };
+        out.iter_mut().for_each(|v| *v *= weight);
+        exact
+    }
+}
+
+/// The pixels of row `y` to refine, from the whole frame's first pass
+/// `rows`; `exact`: the coverage is exact, so that a neighbour off the
+/// object (on the disc, none) does not call for samples.
+fn refined_in_row(rows: &[FirstRow], y: usize, models: usize, exact: bool) -> Vec<u32> {
+    let (height, width) = (rows.len(), rows[y].1.len());
+    let (colors, hits) = rows[y];
+    let around = (y.saturating_sub(1)..=(y + 1).min(height - 1)).map(|ny| rows[ny].1);
+    let around: Vec<&[u32]> = around.collect();
+    // The same hit, ignoring the partial flag; on the disc, a miss agrees.
+    let agree = |own: u32, other: u32| {
+        let (own, other) = (own & !PARTIAL, other & !PARTIAL);
+        own == other || (exact && other == MISS)
+    };
+    // Mean brightness compared: |Σa − Σb| > τ·max(3, Σa, Σb) over r, g, b.
+    let varies = |a: &[Vec3], b: &[Vec3]| {
+        a.iter().zip(b).any(|(a, b)| {
+            let (a, b) = (a.element_sum(), b.element_sum());
+            (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0)
+        })
+    };
+    let mut refined = Vec::new();
+    for x in 0..width {
+        let own = hits[x];
+        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
+        let geometric = own & PARTIAL != 0
+            || (own != MISS || !exact)
+                && around.iter().any(|row| row[x0..=x1].iter().any(|&h| !agree(own, h)));
+        let shading = !geometric && own != MISS && {
+            let pixel = &colors[x * models..][..models];
+            let same = |(colors, hits): FirstRow, nx: usize| {
+                hits[nx] == own && varies(pixel, &colors[nx * models..][..models])
+            };
+            (x > 0 && same(rows[y], x - 1))
+                || (x + 1 < width && same(rows[y], x + 1))
+                || (y > 0 && same(rows[y - 1], x))
+                || (y + 1 < height && same(rows[y + 1], x))
+        };
+        if geometric || shading {
+            refined.push(x as u32);
+        }
+    }
+    refined
+}

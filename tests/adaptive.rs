@@ -1,0 +1,303 @@
+//! Adaptive sampling (issue 15): within a tenth of the supersampled f64
+//! reference on the orthographic sphere, edge-lit and front-lit; samples
+//! added only at silhouettes and highlights; the same bits for any thread
+//! count, band split or trace-once cache; finite at the extremes.
+
+use hilight::film::Framebuffers;
+use hilight::plan::{Kernel, SequencePlan};
+use hilight::scene::{self, Sampling, Scene};
+use hilight::trace::build::build;
+use hilight::trace::{Band, Renderer};
+use rayon::prelude::*;
+
+/// An orthographic sphere of `radius` at `center` in a `size`² frame of
+/// view height 2.5, lit from (`azimuth`, `elevation`), rendered with
+/// `models` and `samples` (absent: the default).
+fn sphere(material: &str, light: (f32, f32), size: u32, models: &str, samples: &str) -> Scene {
+    sphere_at(material, light, size, models, samples, ([0.0, 0.0, 0.0], 1.0))
+}
+
+fn sphere_at(
+    material: &str,
+    (azimuth, elevation): (f32, f32),
+    size: u32,
+    models: &str,
+    samples: &str,
+    (center, radius): ([f32; 3], f32),
+) -> Scene {
+    let json = format!(
+        r#"{{
+        "name": "adaptive", "frames": 1, "resolution": [{size}, {size}], {samples}
+        "ambient": 0.05,
+        "camera": {{"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2.5}},
+        "objects": [{{"type": "sphere", "center": {center:?}, "radius": {radius}, "material": "{material}"}}],
+        "lights": [{{"type": "directional", "keys": [{{"frame": 1, "azimuth": {azimuth}, "elevation": {elevation}}}]}}]
+        {models}
+    }}"#
+    );
+    scene::parse(&json, "adaptive.json").unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn render(scene: &Scene, plan: SequencePlan) -> Framebuffers {
+    let renderer = Renderer::new(scene, &build(scene).unwrap(), plan);
+    Framebuffers::rendered(&renderer, &renderer.plan().frame(scene, 1))
+}
+
+/// The reference: 16×16 stratified samples per pixel (a box filter),
+/// shaded in f64.
+fn reference(scene: &Scene) -> Framebuffers {
+    let scene = Scene {
+        samples: Sampling::Stratified(256),
+        ..scene.clone()
+    };
+    render(&scene, SequencePlan::general_f64(&scene).unwrap())
+}
+
+/// The worst error of each model against `reference`, as a fraction of
+/// max(1, reference value), over every pixel and channel.
+fn worst_errors(film: &Framebuffers, reference: &Framebuffers) -> Vec<f32> {
+    let models = film.models;
+    let mut worst = vec![0f32; models];
+    for (i, (a, b)) in film.color.iter().zip(&reference.color).enumerate() {
+        let error = (*a - *b).abs() / b.abs().max(glam::Vec3::ONE);
+        worst[i % models] = worst[i % models].max(error.max_element());
+    }
+    worst
+}
+
+/// Every value's bits.
+fn bits(film: &Framebuffers) -> Vec<u32> {
+    (film.color.iter().flat_map(|c| c.to_array()))
+        .chain(film.alpha.iter().copied())
+        .map(f32::to_bits)
+        .collect()
+}
+
+#[test]
+fn adaptive_frames_are_within_a_tenth_of_the_supersampled_reference() {
+    // The issue's targets: MgO edge-lit and aluminum front-lit at 160–192 px.
+    for (material, light, size) in [("mgo", (160.0, 0.0), 176), ("aluminum", (20.0, 10.0), 160)] {
+        let scene = sphere(material, light, size, "", "");
+        assert_eq!(scene.samples, Sampling::Adaptive, "the default");
+        let reference = reference(&scene);
+        let adaptive = worst_errors(&render(&scene, SequencePlan::new(&scene).unwrap()), &reference);
+        let one = Scene {
+            samples: Sampling::Stratified(1),
+            ..scene.clone()
+        };
+        let centre = worst_errors(&render(&one, SequencePlan::new(&one).unwrap()), &reference);
+        println!("{material} {light:?} {size}²: 1 spp {centre:.3?}, adaptive {adaptive:.3?}");
+        for (model, error) in adaptive.iter().enumerate() {
+            assert!(
+                *error <= 0.1,
+                "{material}: model {model}: worst error {error} (1 spp: {})",
+                centre[model]
+            );
+        }
+    }
+}
+
+/// The pixels an adaptive render changed from the 1-sample render: the
+/// refined ones (the rest are the 1-sample render's pixels to the bit).
+fn refined_pixels(scene: &Scene) -> Vec<(u32, u32)> {
+    let adaptive = render(scene, SequencePlan::new(scene).unwrap());
+    let one = Scene {
+        samples: Sampling::Stratified(1),
+        ..scene.clone()
+    };
+    let centre = render(&one, SequencePlan::new(&one).unwrap());
+    let models = adaptive.models;
+    (0..scene.height)
+        .flat_map(|y| (0..scene.width).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let i = (y * scene.width + x) as usize;
+            let color = |f: &Framebuffers| f.color[i * models..(i + 1) * models].to_vec();
+            adaptive.alpha[i] != centre.alpha[i] || color(&adaptive) != color(&centre)
+        })
+        .collect()
+}
+
+#[test]
+fn refinement_adds_samples_only_at_the_silhouette_and_the_highlight() {
+    // 160 px over a view of 2.5: the unit sphere's disc has a radius of 64
+    // pixels, centred on the frame's centre.
+    let distance = |(x, y): (u32, u32)| {
+        let (dx, dy) = (x as f32 + 0.5 - 80.0, y as f32 + 0.5 - 80.0);
+        (dx * dx + dy * dy).sqrt()
+    };
+    // Lambert lit from the front: flat inside, so only the rim (where N·L
+    // falls to 0 steeply) is refined, none of the background.
+    let lambert = sphere("mgo", (0.0, 0.0), 160, r#", "models": ["lambert"]"#, "");
+    let refined = refined_pixels(&lambert);
+    assert!(refined.iter().all(|&p| (60.0..65.5).contains(&distance(p))), "{refined:?}");
+    // The silhouette ring crosses about 2·(2π·64)/√2 pixels.
+    assert!(refined.len() > 500, "{} refined", refined.len());
+    assert!(refined.len() < 160 * 160 / 20, "{} refined", refined.len());
+
+    // Phong's highlight on aluminum, lit from 20° right: refined around the
+    // highlight's centre (where N is halfway to the light, 10° right: about
+    // 11 pixels right of the centre) as well as at the rim.
+    let phong = sphere("aluminum", (20.0, 0.0), 160, r#", "models": ["phong"]"#, "");
+    let refined = refined_pixels(&phong);
+    let highlight = |&(x, y): &(u32, u32)| (x as f32 - 91.0).hypot(y as f32 - 80.0) < 20.0;
+    assert!(refined.iter().any(highlight), "the highlight is refined");
+    assert!(
+        refined.iter().all(|p| highlight(p) || distance(*p) > 40.0),
+        "nothing between the highlight and the rim: {refined:?}"
+    );
+    let renderer = Renderer::new(&phong, &build(&phong).unwrap(), SequencePlan::new(&phong).unwrap());
+    Framebuffers::rendered(&renderer, &renderer.plan().frame(&phong, 1));
+    assert_eq!(renderer.refined_pixels(), refined.len() as u64, "the count reported");
+}
+
+/// `film` rendered by `renderer` in bands of `rows` rows.
+fn render_in_bands(renderer: &Renderer, scene: &Scene, rows: usize) -> Framebuffers {
+    let mut film = Framebuffers::for_renderer(renderer);
+    let (width, models) = (film.width, film.models);
+    let pixels = width as usize * rows;
+    let bands = (film.color.par_chunks_mut(pixels * models))
+        .zip(film.alpha.par_chunks_mut(pixels))
+        .enumerate()
+        .map(|(band, (color, coverage))| Band {
+            first_row: (band * rows) as u32,
+            width,
+            models,
+            color,
+            coverage,
+        });
+    renderer.render_bands(&renderer.plan().frame(scene, 1), bands);
+    film
+}
+
+/// Two spheres and a plane seen in perspective (the general kernel, with
+/// shadows and object edges).
+fn general_scene() -> Scene {
+    let json = r#"{
+        "name": "general", "frames": 1, "resolution": [61, 47],
+        "camera": {"type": "perspective", "eye": [0, 1, 5], "target": [0, 0, 0], "fov_deg": 40},
+        "objects": [
+            {"type": "sphere", "center": [-0.6, 0, 0], "radius": 0.6, "material": "aluminum"},
+            {"type": "sphere", "center": [0.7, 0.1, 0.5], "radius": 0.4, "material": "mgo"},
+            {"type": "plane", "point": [0, -0.6, 0], "normal": [0, 1, 0], "material": "mgo"}
+        ],
+        "lights": [{"type": "directional", "keys": [{"frame": 1, "azimuth": 40, "elevation": 30}]}]
+    }"#;
+    scene::parse(json, "general.json").unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_same_bits_for_any_thread_count_band_split_or_cache() {
+    let general = general_scene();
+    assert_eq!(SequencePlan::new(&general).unwrap().kernel, Kernel::General);
+    let edge_lit = sphere("mgo", (165.0, 0.0), 45, "", "");
+    for scene in [general, edge_lit] {
+        let plan = SequencePlan::new(&scene).unwrap();
+        let built = build(&scene).unwrap();
+        let cached = Renderer::new(&scene, &built, plan.clone());
+        let traced = Renderer::new(&scene, &built, plan.traced_per_frame());
+        let expected = bits(&render_in_bands(&cached, &scene, 8));
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            for rows in [1, 5, 8, 1000] {
+                for renderer in [&cached, &traced] {
+                    let film = pool.install(|| render_in_bands(renderer, &scene, rows));
+                    assert!(
+                        bits(&film) == expected,
+                        "{}: {threads} threads, bands of {rows} rows",
+                        scene.name
+                    );
+                }
+            }
+        }
+        assert!(cached.refined_pixels() > 0, "{}: nothing refined", scene.name);
+    }
+}
+
+#[test]
+fn the_general_kernel_refines_object_and_shadow_edges() {
+    let scene = general_scene();
+    let refined = refined_pixels(&scene);
+    let all = (scene.width * scene.height) as usize;
+    assert!(refined.len() > 40, "{} refined", refined.len());
+    assert!(refined.len() < all / 2, "{} of {all} refined", refined.len());
+}
+
+#[test]
+fn extremes_stay_finite_and_covered_exactly() {
+    let cases = [
+        // A sphere smaller than a pixel (a pixel is 2.5/40 = 0.0625 wide),
+        // one larger than the frame, a grazing light and one behind.
+        (("mgo", (90.0, 0.0)), ([0.013, 0.02, 0.0], 0.02)),
+        (("aluminum", (30.0, 10.0)), ([0.0, 0.0, -30.0], 20.0)),
+        (("mgo", (179.9, 0.0)), ([0.1, -0.05, 0.0], 1.0)),
+        (("aluminum", (89.99, 89.0)), ([0.0, 0.0, 0.0], 1.0)),
+    ];
+    for ((material, light), (center, radius)) in cases {
+        let scene = sphere_at(material, light, 40, "", "", (center, radius));
+        let film = render(&scene, SequencePlan::new(&scene).unwrap());
+        assert!(film.color.iter().all(|c| c.is_finite()), "{center:?} {radius}");
+        assert!(film.alpha.iter().all(|a| (0.0..=1.0).contains(a)));
+        // The coverage sums to the disc's area in pixels (clipped by the frame).
+        let pixel = 2.5 / 40.0;
+        let disc = std::f32::consts::PI * (radius / pixel).powi(2);
+        let total: f32 = film.alpha.iter().sum();
+        assert!(
+            (total - disc.min(1600.0)).abs() < 1e-3 * disc.min(1600.0) + 1e-4,
+            "{center:?} {radius}: coverage {total}, disc {disc}"
+        );
+    }
+}
+
+#[test]
+fn samples_takes_a_count_or_adaptive() {
+    let with = |samples: &str| {
+        let json = format!(
+            r#"{{"name": "s", "frames": 1, "samples": {samples},
+                "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}],
+                "lights": [{{"type": "directional", "keys": [{{"frame": 1, "azimuth": 0}}]}}]}}"#
+        );
+        scene::parse(&json, "s.json")
+    };
+    assert_eq!(with(r#""adaptive""#).unwrap().samples, Sampling::Adaptive);
+    assert_eq!(with("4").unwrap().samples, Sampling::Stratified(4));
+    for (bad, says) in [
+        (r#""adaptiv""#, "did you mean `adaptive`"),
+        ("0", "out of range"),
+        ("-3", "out of range"),
+        ("1025", "out of range"),
+        ("2.5", "samples"),
+    ] {
+        let message = with(bad).unwrap_err().to_string();
+        assert!(message.contains("samples") && message.contains(says), "{bad}: {message}");
+    }
+}
+
+#[test]
+fn debug_worst() {
+    let scene = sphere("mgo", (160.0, 0.0), 176, "", "");
+    let reference = reference(&scene);
+    let film = render(&scene, SequencePlan::new(&scene).unwrap());
+    let one = Scene { samples: Sampling::Stratified(1), ..scene.clone() };
+    let c1 = render(&one, SequencePlan::new(&one).unwrap());
+    let s64 = Scene { samples: Sampling::Stratified(64), ..scene.clone() };
+    let f64s = render(&s64, SequencePlan::new(&s64).unwrap());
+    let models = film.models;
+    let mut v: Vec<(f32, usize)> = film.color.iter().zip(&reference.color).enumerate().filter(|(i,_)| i % models == 1)
+        .map(|(i, (a, b))| (((*a - *b).abs() / b.abs().max(glam::Vec3::ONE)).max_element(), i)).collect();
+    v.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for &(e, i) in v.iter().take(12) {
+        let p = i / models;
+        println!("err {e:.3} at ({}, {}) alpha {} ref {:?} adaptive {:?} 1spp {:?} a1 {} 64spp {:?}", p % 176, p / 176, film.alpha[p], reference.color[i], film.color[i], c1.color[i], c1.alpha[p], f64s.color[i]);
+    }
+}
+
+#[test]
+fn debug_count() {
+    let scene = scene::load(std::path::Path::new("/tmp/aa-bench-adaptive.json")).unwrap();
+    let renderer = Renderer::new(&scene, &build(&scene).unwrap(), SequencePlan::new(&scene).unwrap());
+    for f in [1, 12, 24, 36] {
+        let t = std::time::Instant::now();
+        Framebuffers::rendered(&renderer, &renderer.plan().frame(&scene, f));
+        println!("frame {f}: total refined {} {:?}", renderer.refined_pixels(), t.elapsed());
+    }
+}
