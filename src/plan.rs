@@ -261,16 +261,16 @@ impl SequencePlan {
             Sampling::Adaptive => {
                 let coverage = match self.kernel {
                     Kernel::OrthographicSphere { .. } => {
-                        "the silhouette's coverage is the disc's exact area in the pixel; "
+                        "; the silhouette's coverage is the disc's exact area in the pixel"
                     }
                     _ => "",
                 };
                 format!(
                     "sampling: adaptive: every pixel's centre, then {REFINED_SAMPLES} stratified \
                      samples in a pixel whose centre hits another object than a neighbour's (or \
-                     the background), or whose value for some model differs from a neighbour's \
-                     by more than {:.0}% of max(1, value); {coverage}the pixels refined are \
-                     counted in the summary",
+                     the background) or faces other lights, or whose value for some model \
+                     differs from a neighbour's by more than {:.0}% of max(1, value){coverage} \
+                     (docs/sampling.md)",
                     100.0 * REFINE_TOLERANCE
                 )
             }

@@ -12,31 +12,34 @@ use rayon::prelude::*;
 
 /// An orthographic sphere of `radius` at `center` in a `size`² frame of
 /// view height 2.5, lit from (`azimuth`, `elevation`), rendered with
-/// `models` and `samples` (absent: the default).
-fn sphere(material: &str, light: (f32, f32), size: u32, models: &str, samples: &str) -> Scene {
-    sphere_at(material, light, size, models, samples, ([0.0, 0.0, 0.0], 1.0))
+/// `models` (a `"models"` key after a comma, or nothing: the four) and the
+/// default sampling.
+fn sphere(material: &str, light: (f32, f32), size: u32, models: &str) -> Scene {
+    sphere_at(material, light, size, models, ([0.0, 0.0, 0.0], 1.0))
 }
 
+/// [`sphere`] at `center` of `radius`, `material` given as JSON.
 fn sphere_at(
     material: &str,
     (azimuth, elevation): (f32, f32),
     size: u32,
     models: &str,
-    samples: &str,
     (center, radius): ([f32; 3], f32),
 ) -> Scene {
     let json = format!(
         r#"{{
-        "name": "adaptive", "frames": 1, "resolution": [{size}, {size}], {samples}
-        "ambient": 0.05,
+        "name": "adaptive", "frames": 1, "resolution": [{size}, {size}], "ambient": 0.05,
         "camera": {{"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2.5}},
-        "objects": [{{"type": "sphere", "center": {center:?}, "radius": {radius}, "material": "{material}"}}],
+        "objects": [{{"type": "sphere", "center": {center:?}, "radius": {radius}, "material": {material}}}],
         "lights": [{{"type": "directional", "keys": [{{"frame": 1, "azimuth": {azimuth}, "elevation": {elevation}}}]}}]
         {models}
     }}"#
     );
     scene::parse(&json, "adaptive.json").unwrap_or_else(|e| panic!("{e}"))
 }
+
+const MGO: &str = r#""mgo""#;
+const ALUMINUM: &str = r#""aluminum""#;
 
 fn render(scene: &Scene, plan: SequencePlan) -> Framebuffers {
     let renderer = Renderer::new(scene, &build(scene).unwrap(), plan);
@@ -76,11 +79,14 @@ fn bits(film: &Framebuffers) -> Vec<u32> {
 #[test]
 fn adaptive_frames_are_within_a_tenth_of_the_supersampled_reference() {
     // The issue's targets: MgO edge-lit and aluminum front-lit at 160–192 px.
-    for (material, light, size) in [("mgo", (160.0, 0.0), 176), ("aluminum", (20.0, 10.0), 160)] {
-        let scene = sphere(material, light, size, "", "");
+    for (material, light, size) in [(MGO, (160.0, 0.0), 176), (ALUMINUM, (20.0, 10.0), 160)] {
+        let scene = sphere(material, light, size, "");
         assert_eq!(scene.samples, Sampling::Adaptive, "the default");
         let reference = reference(&scene);
-        let adaptive = worst_errors(&render(&scene, SequencePlan::new(&scene).unwrap()), &reference);
+        let adaptive = worst_errors(
+            &render(&scene, SequencePlan::new(&scene).unwrap()),
+            &reference,
+        );
         let one = Scene {
             samples: Sampling::Stratified(1),
             ..scene.clone()
@@ -127,17 +133,27 @@ fn refinement_adds_samples_only_at_the_silhouette_and_the_highlight() {
     };
     // Lambert lit from the front: flat inside, so only the rim (where N·L
     // falls to 0 steeply) is refined, none of the background.
-    let lambert = sphere("mgo", (0.0, 0.0), 160, r#", "models": ["lambert"]"#, "");
+    let lambert = sphere(MGO, (0.0, 0.0), 160, r#", "models": ["lambert"]"#);
     let refined = refined_pixels(&lambert);
-    assert!(refined.iter().all(|&p| (60.0..65.5).contains(&distance(p))), "{refined:?}");
+    assert!(
+        refined.iter().all(|&p| (60.0..65.5).contains(&distance(p))),
+        "{refined:?}"
+    );
     // The silhouette ring crosses about 2·(2π·64)/√2 pixels.
     assert!(refined.len() > 500, "{} refined", refined.len());
     assert!(refined.len() < 160 * 160 / 20, "{} refined", refined.len());
 
-    // Phong's highlight on aluminum, lit from 20° right: refined around the
-    // highlight's centre (where N is halfway to the light, 10° right: about
-    // 11 pixels right of the centre) as well as at the rim.
-    let phong = sphere("aluminum", (20.0, 0.0), 160, r#", "models": ["phong"]"#, "");
+    // A narrow Torrance-Sparrow highlight four times as bright as the
+    // diffuse, lit from 20° right: refined around the highlight's centre
+    // (where N is halfway to the light, 10° right: 11 pixels right of the
+    // centre) as well as at the rim and the terminator.
+    let material = r#"{"preset": "mgo", "c3": 0.05, "ps": 4}"#;
+    let phong = sphere(
+        material,
+        (20.0, 0.0),
+        160,
+        r#", "models": ["torrance-sparrow"]"#,
+    );
     let refined = refined_pixels(&phong);
     let highlight = |&(x, y): &(u32, u32)| (x as f32 - 91.0).hypot(y as f32 - 80.0) < 20.0;
     assert!(refined.iter().any(highlight), "the highlight is refined");
@@ -145,9 +161,17 @@ fn refinement_adds_samples_only_at_the_silhouette_and_the_highlight() {
         refined.iter().all(|p| highlight(p) || distance(*p) > 40.0),
         "nothing between the highlight and the rim: {refined:?}"
     );
-    let renderer = Renderer::new(&phong, &build(&phong).unwrap(), SequencePlan::new(&phong).unwrap());
+    let renderer = Renderer::new(
+        &phong,
+        &build(&phong).unwrap(),
+        SequencePlan::new(&phong).unwrap(),
+    );
     Framebuffers::rendered(&renderer, &renderer.plan().frame(&phong, 1));
-    assert_eq!(renderer.refined_pixels(), refined.len() as u64, "the count reported");
+    assert_eq!(
+        renderer.refined_pixels(),
+        refined.len() as u64,
+        "the count reported"
+    );
 }
 
 /// `film` rendered by `renderer` in bands of `rows` rows.
@@ -189,7 +213,7 @@ fn general_scene() -> Scene {
 fn the_same_bits_for_any_thread_count_band_split_or_cache() {
     let general = general_scene();
     assert_eq!(SequencePlan::new(&general).unwrap().kernel, Kernel::General);
-    let edge_lit = sphere("mgo", (165.0, 0.0), 45, "", "");
+    let edge_lit = sphere(MGO, (165.0, 0.0), 45, "");
     for scene in [general, edge_lit] {
         let plan = SequencePlan::new(&scene).unwrap();
         let built = build(&scene).unwrap();
@@ -197,7 +221,10 @@ fn the_same_bits_for_any_thread_count_band_split_or_cache() {
         let traced = Renderer::new(&scene, &built, plan.traced_per_frame());
         let expected = bits(&render_in_bands(&cached, &scene, 8));
         for threads in [1, 2, 3] {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
             for rows in [1, 5, 8, 1000] {
                 for renderer in [&cached, &traced] {
                     let film = pool.install(|| render_in_bands(renderer, &scene, rows));
@@ -209,7 +236,11 @@ fn the_same_bits_for_any_thread_count_band_split_or_cache() {
                 }
             }
         }
-        assert!(cached.refined_pixels() > 0, "{}: nothing refined", scene.name);
+        assert!(
+            cached.refined_pixels() > 0,
+            "{}: nothing refined",
+            scene.name
+        );
     }
 }
 
@@ -219,7 +250,11 @@ fn the_general_kernel_refines_object_and_shadow_edges() {
     let refined = refined_pixels(&scene);
     let all = (scene.width * scene.height) as usize;
     assert!(refined.len() > 40, "{} refined", refined.len());
-    assert!(refined.len() < all / 2, "{} of {all} refined", refined.len());
+    assert!(
+        refined.len() < all / 2,
+        "{} of {all} refined",
+        refined.len()
+    );
 }
 
 #[test]
@@ -227,15 +262,18 @@ fn extremes_stay_finite_and_covered_exactly() {
     let cases = [
         // A sphere smaller than a pixel (a pixel is 2.5/40 = 0.0625 wide),
         // one larger than the frame, a grazing light and one behind.
-        (("mgo", (90.0, 0.0)), ([0.013, 0.02, 0.0], 0.02)),
-        (("aluminum", (30.0, 10.0)), ([0.0, 0.0, -30.0], 20.0)),
-        (("mgo", (179.9, 0.0)), ([0.1, -0.05, 0.0], 1.0)),
-        (("aluminum", (89.99, 89.0)), ([0.0, 0.0, 0.0], 1.0)),
+        ((MGO, (90.0, 0.0)), ([0.013, 0.02, 0.0], 0.02)),
+        ((ALUMINUM, (30.0, 10.0)), ([0.0, 0.0, -30.0], 20.0)),
+        ((MGO, (179.9, 0.0)), ([0.1, -0.05, 0.0], 1.0)),
+        ((ALUMINUM, (89.99, 89.0)), ([0.0, 0.0, 0.0], 1.0)),
     ];
     for ((material, light), (center, radius)) in cases {
-        let scene = sphere_at(material, light, 40, "", "", (center, radius));
+        let scene = sphere_at(material, light, 40, "", (center, radius));
         let film = render(&scene, SequencePlan::new(&scene).unwrap());
-        assert!(film.color.iter().all(|c| c.is_finite()), "{center:?} {radius}");
+        assert!(
+            film.color.iter().all(|c| c.is_finite()),
+            "{center:?} {radius}"
+        );
         assert!(film.alpha.iter().all(|a| (0.0..=1.0).contains(a)));
         // The coverage sums to the disc's area in pixels (clipped by the frame).
         let pixel = 2.5 / 40.0;
@@ -268,36 +306,9 @@ fn samples_takes_a_count_or_adaptive() {
         ("2.5", "samples"),
     ] {
         let message = with(bad).unwrap_err().to_string();
-        assert!(message.contains("samples") && message.contains(says), "{bad}: {message}");
-    }
-}
-
-#[test]
-fn debug_worst() {
-    let scene = sphere("mgo", (160.0, 0.0), 176, "", "");
-    let reference = reference(&scene);
-    let film = render(&scene, SequencePlan::new(&scene).unwrap());
-    let one = Scene { samples: Sampling::Stratified(1), ..scene.clone() };
-    let c1 = render(&one, SequencePlan::new(&one).unwrap());
-    let s64 = Scene { samples: Sampling::Stratified(64), ..scene.clone() };
-    let f64s = render(&s64, SequencePlan::new(&s64).unwrap());
-    let models = film.models;
-    let mut v: Vec<(f32, usize)> = film.color.iter().zip(&reference.color).enumerate().filter(|(i,_)| i % models == 1)
-        .map(|(i, (a, b))| (((*a - *b).abs() / b.abs().max(glam::Vec3::ONE)).max_element(), i)).collect();
-    v.sort_by(|a, b| b.0.total_cmp(&a.0));
-    for &(e, i) in v.iter().take(12) {
-        let p = i / models;
-        println!("err {e:.3} at ({}, {}) alpha {} ref {:?} adaptive {:?} 1spp {:?} a1 {} 64spp {:?}", p % 176, p / 176, film.alpha[p], reference.color[i], film.color[i], c1.color[i], c1.alpha[p], f64s.color[i]);
-    }
-}
-
-#[test]
-fn debug_count() {
-    let scene = scene::load(std::path::Path::new("/tmp/aa-bench-adaptive.json")).unwrap();
-    let renderer = Renderer::new(&scene, &build(&scene).unwrap(), SequencePlan::new(&scene).unwrap());
-    for f in [1, 12, 24, 36] {
-        let t = std::time::Instant::now();
-        Framebuffers::rendered(&renderer, &renderer.plan().frame(&scene, f));
-        println!("frame {f}: total refined {} {:?}", renderer.refined_pixels(), t.elapsed());
+        assert!(
+            message.contains("samples") && message.contains(says),
+            "{bad}: {message}"
+        );
     }
 }

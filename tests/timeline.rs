@@ -43,7 +43,10 @@ fn the_documented_example_parses_as_written() {
     let scene = load(&fixture("valid", "example.json")).unwrap();
     assert_eq!(scene.name, "orbit");
     assert_eq!((scene.frames, scene.fps), (48, 24.0));
-    assert_eq!((scene.width, scene.height, scene.samples), (512, 512, Sampling::Stratified(1)));
+    assert_eq!(
+        (scene.width, scene.height, scene.samples),
+        (512, 512, Sampling::Stratified(1))
+    );
     assert_eq!((scene.seed, scene.seed_per_frame), (0, false));
     let camera = Camera {
         projection: Projection::Orthographic { height: 2.5 },

@@ -5,7 +5,7 @@
 
 use hilight::film::Framebuffers;
 use hilight::plan::{PerFrame, SequencePlan, Visibility};
-use hilight::scene::{self, Scene};
+use hilight::scene::{self, Sampling, Scene};
 use hilight::trace::Renderer;
 use hilight::trace::build::build;
 
@@ -122,7 +122,7 @@ fn the_plan_traces_every_frame_where_samples_move_or_the_cache_is_too_large() {
         plan.explain()
     );
     let moving = Scene {
-        samples: 4,
+        samples: Sampling::Stratified(4),
         seed_per_frame: true,
         ..orbit.clone()
     };
@@ -136,7 +136,7 @@ fn the_plan_traces_every_frame_where_samples_move_or_the_cache_is_too_large() {
     let large = Scene {
         width: 2048,
         height: 2048,
-        samples: 16,
+        samples: Sampling::Stratified(16),
         ..orbit
     };
     for plan in [

@@ -10,8 +10,8 @@
 use super::{CoreSpeed, Tracing, core_speed_of};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use crate::error::{Error, Result};
-use crate::scene::{Sampling, Scene};
 use crate::scene::validate::{MAX_SAMPLES, MAX_SIDE};
+use crate::scene::{Sampling, Scene};
 use crate::words::significant;
 
 /// The models `--models` adds, in order: the paper's four, Torrance-Sparrow

@@ -65,9 +65,10 @@ fn hit_of(frame: &FramePlan, object: u32, point: Vec3, n: Vec3) -> u32 {
     (object + 1).min((1 << LIT_SHIFT) - 1) | lit << LIT_SHIFT
 }
 
-/// One row of the first pass: every model's value at each pixel's centre,
-/// and what each centre hit ([`hit_of`], [`MISS`], with [`PARTIAL`]).
-type FirstRow<'a> = (&'a [Vec3], &'a [u32]);
+/// One row of the first pass: every model's r + g + b at each pixel's
+/// centre, and what each centre hit ([`hit_of`], [`MISS`], with
+/// [`PARTIAL`]).
+type FirstRow<'a> = (&'a [f32], &'a [u32]);
 
 impl Renderer<'_> {
     /// [`Renderer::render_bands`] with adaptive sampling (the module's
@@ -84,16 +85,23 @@ impl Renderer<'_> {
         let mut hits: Vec<Vec<u32>> = (bands.iter())
             .map(|band| vec![MISS; band.coverage.len()])
             .collect();
+        let mut sums: Vec<Vec<f32>> = vec![Vec::new(); bands.len()];
         let disc = self.silhouette();
-        (bands.par_iter_mut().zip(&mut hits))
-            .for_each(|(band, hits)| self.first_pass(frame, cached, disc.as_ref(), band, hits));
+        (bands.par_iter_mut().zip(&mut hits).zip(&mut sums)).for_each(|((band, hits), sums)| {
+            self.first_pass(frame, cached, disc.as_ref(), band, hits);
+            *sums = band.color.iter().map(|v| v.element_sum()).collect();
+        });
 
         let mut rows: Vec<FirstRow> = Vec::with_capacity(height as usize);
-        for (band, hits) in bands.iter().zip(&hits) {
-            let band_rows = band.color.chunks(width as usize * models);
+        for (sums, hits) in sums.iter().zip(&hits) {
+            let band_rows = sums.chunks(width as usize * models);
             rows.extend(band_rows.zip(hits.chunks(width as usize)));
         }
-        assert_eq!(rows.len(), height as usize, "bands that do not cover the frame");
+        assert_eq!(
+            rows.len(),
+            height as usize,
+            "bands that do not cover the frame"
+        );
         let exact = disc.is_some();
         let refine: Vec<Vec<u32>> = (0..height as usize)
             .into_par_iter()
@@ -232,7 +240,7 @@ impl Renderer<'_> {
 /// object (on the disc, none) does not call for samples.
 fn refined_in_row(rows: &[FirstRow], y: usize, models: usize, exact: bool) -> Vec<u32> {
     let (height, width) = (rows.len(), rows[y].1.len());
-    let (colors, hits) = rows[y];
+    let (sums, hits) = rows[y];
     let around = (y.saturating_sub(1)..=(y + 1).min(height - 1)).map(|ny| rows[ny].1);
     let around: Vec<&[u32]> = around.collect();
     // The same hit, ignoring the partial flag; on the disc, a miss agrees.
@@ -241,11 +249,8 @@ fn refined_in_row(rows: &[FirstRow], y: usize, models: usize, exact: bool) -> Ve
         own == other || (exact && other == MISS)
     };
     // Mean brightness compared: |Σa − Σb| > τ·max(3, Σa, Σb) over r, g, b.
-    let varies = |a: &[Vec3], b: &[Vec3]| {
-        a.iter().zip(b).any(|(a, b)| {
-            let (a, b) = (a.element_sum(), b.element_sum());
-            (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0)
-        })
+    let varies = |a: &[f32], b: &[f32]| {
+        (a.iter().zip(b)).any(|(&a, &b)| (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0))
     };
     let mut refined = Vec::new();
     for x in 0..width {
@@ -253,11 +258,13 @@ fn refined_in_row(rows: &[FirstRow], y: usize, models: usize, exact: bool) -> Ve
         let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
         let geometric = own & PARTIAL != 0
             || (own != MISS || !exact)
-                && around.iter().any(|row| row[x0..=x1].iter().any(|&h| !agree(own, h)));
+                && around
+                    .iter()
+                    .any(|row| row[x0..=x1].iter().any(|&h| !agree(own, h)));
         let shading = !geometric && own != MISS && {
-            let pixel = &colors[x * models..][..models];
-            let same = |(colors, hits): FirstRow, nx: usize| {
-                hits[nx] == own && varies(pixel, &colors[nx * models..][..models])
+            let pixel = &sums[x * models..][..models];
+            let same = |(sums, hits): FirstRow, nx: usize| {
+                hits[nx] == own && varies(pixel, &sums[nx * models..][..models])
             };
             (x > 0 && same(rows[y], x - 1))
                 || (x + 1 < width && same(rows[y], x + 1))

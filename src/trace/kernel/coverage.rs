@@ -39,20 +39,20 @@ impl Disc {
         }
     }
 
-    /// The sphere's unit normal seen at pixel (x, y)'s centre, or, for a
-    /// centre off the disc, at the nearest point of its rim.
+    /// The sphere's normal seen at pixel (x, y)'s centre, or, for a centre
+    /// off the disc, at the nearest point of its rim (unit up to rounding).
     pub fn normal(&self, x: u32, y: u32) -> Vec3 {
         let u = (f64::from(x) + 0.5 - self.cx) / self.radius;
         let v = (self.cy - f64::from(y) - 0.5) / self.radius;
-        let length = u.hypot(v);
-        let (u, v) = if length > 1.0 {
-            (u / length, v / length)
+        let squared = u * u + v * v;
+        let (u, v, w) = if squared > 1.0 {
+            let scale = squared.sqrt().recip();
+            (u * scale, v * scale, 0.0)
         } else {
-            (u, v)
+            (u, v, (1.0 - squared).sqrt())
         };
-        let w = (1.0 - u * u - v * v).max(0.0).sqrt();
         let b = &self.basis;
-        (u as f32 * b.right + v as f32 * b.up - w as f32 * b.forward).normalize_or_zero()
+        u as f32 * b.right + v as f32 * b.up - w as f32 * b.forward
     }
 
     /// The fraction of pixel (x, y)'s square inside the disc, in [0, 1].

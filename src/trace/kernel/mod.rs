@@ -92,7 +92,8 @@ impl<'s> Renderer<'s> {
         frame: &FramePlan,
         bands: impl ParallelIterator<Item = Band<'b>>,
     ) {
-        let cached = (self.visibility.as_ref()).filter(|cached| cached.places(frame, self.samples()));
+        let cached =
+            (self.visibility.as_ref()).filter(|cached| cached.places(frame, self.samples()));
         match self.plan.sampling {
             Sampling::Stratified(_) => self.render_pass(frame, cached, bands),
             Sampling::Adaptive => self.render_adaptive(frame, cached, bands),

@@ -72,7 +72,8 @@ impl Visibility {
                         };
                         for x in 0..width {
                             let hash = renderer.hash(seed, x, y);
-                            let traced = (0..samples).filter_map(|k| renderer.trace(hash, x, y, (k, samples)));
+                            let traced = (0..samples)
+                                .filter_map(|k| renderer.trace(hash, x, y, (k, samples)));
                             row.surfaces.extend(traced);
                             row.ends.push(row.surfaces.len() as u32);
                         }
