@@ -18,10 +18,10 @@ use criterion::{
 };
 use glam::{Vec2, Vec3, Vec3A};
 use hilight::math::transform::Transform;
+use hilight::trace::Mesh;
+use hilight::trace::Ray;
+use hilight::trace::Triangles;
 use hilight::trace::bezier::{Grid, PatchSurface, TEAPOT_BPT, parse_bpt};
-use hilight::trace::mesh::Mesh;
-use hilight::trace::ray::Ray;
-use hilight::trace::triangle::Triangles;
 use obvhs::cwbvh::{CwBvh, builder::build_cwbvh_from_tris};
 use obvhs::ray::RayHit;
 use obvhs::triangle::Triangle;

@@ -21,7 +21,7 @@ use hilight::output::{exr as exr_out, png};
 use hilight::plan::SequencePlan;
 use hilight::scene::{ExrPrecision, Scene};
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
+use hilight::trace::build;
 use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use std::hint::black_box;

@@ -20,10 +20,10 @@ use hilight::brdf::{
 };
 use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
+use hilight::trace::Ray;
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
-use hilight::trace::ray::Ray;
-use hilight::trace::shapes::{Shape, sphere_candidate};
+use hilight::trace::build;
+use hilight::trace::{Shape, sphere_candidate};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;

@@ -13,7 +13,7 @@ use cli::{
 };
 use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
-use hilight::sequence::{interrupt, render_sequence, shard};
+use hilight::sequence::{install_interrupt_handlers, merge_manifests, render_sequence};
 use hilight::{Error, Result};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -170,7 +170,7 @@ fn run_render(args: &RenderArgs) -> Result<()> {
     }
     // Without the handler Ctrl-C still stops the render at once, and no file
     // is left half-written: only the manifest of the frames done is lost.
-    if let Err(error) = interrupt::install() {
+    if let Err(error) = install_interrupt_handlers() {
         eprintln!("warning: Ctrl-C will not write the manifest: {error}");
     }
     let summary = render_sequence(&scene, &args.options())?;
@@ -217,7 +217,7 @@ fn run_check(args: &CheckArgs) -> Result<()> {
     let mut triangles = 0;
     for scene in std::iter::once(&scene).chain(scene.variants.iter().map(|v| &v.scene)) {
         plan(scene)?;
-        let geometry = hilight::trace::build::build(scene).map_err(Error::from)?;
+        let geometry = hilight::trace::build(scene).map_err(Error::from)?;
         triangles = triangles.max(geometry.triangle_count());
     }
     outln!("{}", scene.summary().trim_end())?;
@@ -269,7 +269,7 @@ fn run_verify(args: &VerifyArgs) -> Result<()> {
     let (scene, hash) = match &args.timeline {
         Some(path) => {
             let scene = scene::load(path)?;
-            let hash = hilight::sequence::resume::timeline_hash(&scene);
+            let hash = hilight::sequence::timeline_hash(&scene);
             (scene, hash)
         }
         None => hilight::verify::recorded_timeline(&args.dir)?,
@@ -291,7 +291,7 @@ fn run_verify(args: &VerifyArgs) -> Result<()> {
 }
 
 fn run_merge(dir: &Path) -> Result<()> {
-    let report = shard::merge_manifests(dir)?;
+    let report = merge_manifests(dir)?;
     for merged in std::iter::once(&report).chain(&report.variants) {
         outln!(
             "{} manifests → {} ({} frames)",
@@ -314,7 +314,7 @@ fn run_view(args: &ViewArgs) -> Result<()> {
 
 fn run_movie(args: &MovieArgs) -> Result<()> {
     let (scene, _) = hilight::verify::recorded_timeline(&args.dir)?;
-    let (written, note) = hilight::sequence::finish::remake_movies(&scene, &args.dir)?;
+    let (written, note) = hilight::sequence::remake_movies(&scene, &args.dir)?;
     if let Some(note) = note {
         eprintln!("note: {note}");
     }

@@ -210,7 +210,7 @@ pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
 /// Verify the sequence of `scene` (frames carrying `hash`) in `dir`: for a
 /// comparison timeline (variants or a grid) every variant's sequence,
 /// each carrying its own hash, and the grid frames (see
-/// [`crate::sequence::parts`]).
+/// `sequence/parts.rs`).
 pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
     let layout = Layout::new(dir, &scene.name, scene.frames);
     let parts = parts(scene, dir);

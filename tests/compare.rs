@@ -3,8 +3,8 @@
 
 mod common;
 
-use hilight::compare::grid::{GAP, LABEL_HEIGHT, TITLE_HEIGHT};
 use hilight::compare::{ComparePlan, false_colour};
+use hilight::compare::{GAP, LABEL_HEIGHT, TITLE_HEIGHT};
 use hilight::output::movie::{self, FrameSequence};
 use hilight::scene::{self, CompareRows, Scene};
 use hilight::sequence::{RenderOptions, render_sequence};

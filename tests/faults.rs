@@ -303,7 +303,7 @@ fn a_second_render_into_a_locked_directory_stops() {
     let timeline = write_timeline(work.path(), "l", 2, "");
     let out = work.path().join("out");
     std::fs::create_dir_all(&out).unwrap();
-    let held = hilight::sequence::guard::lock(&out.join("manifest.json")).unwrap();
+    let held = hilight::sequence::lock(&out.join("manifest.json")).unwrap();
     let second = render(&timeline, &out, &[]);
     assert_fails(&second, 1, &["another hilight process"]);
     assert!(!out.join("exr").exists());
@@ -595,7 +595,7 @@ fn movie_stops_while_a_render_holds_the_directory() {
     let out = work.path().join("out");
     assert!(render(&timeline, &out, &[]).status.success());
     for manifest in ["manifest.json", "manifest.shard-1-of-2.json"] {
-        let held = hilight::sequence::guard::lock(&out.join(manifest)).unwrap();
+        let held = hilight::sequence::lock(&out.join(manifest)).unwrap();
         let movie = run(&["movie", path(&out)]);
         assert_fails(&movie, 1, &["another hilight process"]);
         drop(held);

@@ -5,7 +5,7 @@ use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene;
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
+use hilight::trace::build;
 
 #[test]
 fn specialised_kernels_match_the_general_one_on_every_sequence() {

@@ -6,7 +6,7 @@ use hilight::film::Framebuffers;
 use hilight::plan::SequencePlan;
 use hilight::scene::{self, Scene};
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
+use hilight::trace::build;
 use std::io::Write;
 
 fn timeline(objects: &str, resolution: u32) -> String {

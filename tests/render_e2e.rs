@@ -172,7 +172,7 @@ fn exr_files_are_readable_by_openexr_and_openimageio_tools() {
         &scene,
         &RenderOptions {
             quiet: true,
-            frames: Some(hilight::sequence::frames::FrameRanges::range(2, 2)),
+            frames: Some(hilight::sequence::FrameRanges::range(2, 2)),
             ..Default::default()
         },
     )

@@ -297,7 +297,7 @@ fn a_full_disk_is_one_message_naming_the_file_and_exit_1() {
     assert!(hidden.is_empty(), "temporary files left: {hidden:?}");
     // Every EXR under a final name is complete.
     let scene = hilight::scene::load(&work.path().join("probe.json")).unwrap();
-    let hash = hilight::sequence::resume::timeline_hash(&scene);
+    let hash = hilight::sequence::timeline_hash(&scene);
     let report = hilight::verify::verify(&saved, &scene, &hash);
     let exrs = (report.problems.iter()).filter(|(f, _)| f.extension().unwrap() == "exr");
     for (file, problem) in exrs {

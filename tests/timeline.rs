@@ -5,11 +5,11 @@
 use glam::Vec3;
 use hilight::brdf::{Distribution, FresnelKind, Material, ModelKind, ModelSpec, Shininess};
 use hilight::scene::Shape;
-use hilight::scene::track::{angles_to_vector, smoothstep};
 use hilight::scene::{
     Basis, Camera, DirectionKey, DirectionTrack, ExrPrecision, Interpolation, LightKind,
     Projection, Scene, TimelineError, load, parse,
 };
+use hilight::scene::{angles_to_vector, smoothstep};
 use std::f32::consts::{FRAC_PI_2, PI};
 use std::path::{Path, PathBuf};
 
@@ -413,7 +413,7 @@ fn slerp_keeps_unit_length_and_passes_through_the_keys() {
     ];
     let t = track(&keys, Interpolation::Slerp);
     for (frame, key) in keys {
-        let expected = hilight::scene::track::key_vector(key, &b);
+        let expected = hilight::scene::key_vector(key, &b);
         assert_vec_close(t.direction_at(frame, &b), expected, "at a key");
     }
     let mut previous = t.direction_at(1.0, &b);

@@ -5,7 +5,7 @@
 use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
+use hilight::trace::build;
 use hilight::tradeoff::configurations;
 use std::path::Path;
 use std::process::Command;

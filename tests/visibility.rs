@@ -7,7 +7,7 @@ use hilight::film::Framebuffers;
 use hilight::plan::{PerFrame, SequencePlan, Visibility};
 use hilight::scene::{self, Scene};
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
+use hilight::trace::build;
 
 /// Every value of a frame, as bits (so that -0 and 0 differ).
 fn bits(film: &Framebuffers) -> (Vec<[u32; 3]>, Vec<u32>) {

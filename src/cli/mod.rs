@@ -95,7 +95,7 @@ mod tests {
     use clap::CommandFactory;
     use glam::Vec3;
     use hilight::brdf::Shininess;
-    use hilight::sequence::shard::ShardMode;
+    use hilight::sequence::ShardMode;
 
     #[test]
     fn bench_growth_flags_are_lists() {

@@ -2,10 +2,10 @@
 //! `render`, `check`, `verify`, `manifest`, `movie` and `view`.
 
 use clap::{Args, Subcommand};
+use hilight::sequence::FrameRanges;
+use hilight::sequence::Progress;
 use hilight::sequence::RenderOptions;
-use hilight::sequence::frames::FrameRanges;
-use hilight::sequence::progress::Progress;
-use hilight::sequence::shard::{Shard, ShardMode};
+use hilight::sequence::{Shard, ShardMode};
 use std::path::PathBuf;
 
 /// `hilight render`.

@@ -2,10 +2,11 @@
 //! [`Real`] trait the reflection models are generic over (`f32`, `f64` and
 //! the SIMD packets [`F32x8`], [`F64x4`]), 3-vectors of it, the elementary
 //! functions the packets share bit for bit with the scalars, the SIMD level
-//! chosen at run time ([`simd`]), the polynomial root finder, and the
-//! affine transforms of objects ([`transform`]).
+//! chosen at run time ([`simd`]), the polynomial root finder, the affine
+//! transforms of objects ([`transform`]) and the repeatable hash [`mix`].
 
 mod elementary;
+mod hash;
 mod lanes;
 mod real;
 pub(crate) mod roots;
@@ -13,6 +14,7 @@ pub mod simd;
 pub mod transform;
 mod vector;
 
+pub use hash::mix;
 pub use lanes::{F32x8, F64x4, M32x8, M64x4};
 pub use real::{Real, Scalar};
 pub use vector::Vector3;

@@ -265,7 +265,7 @@ pub fn read_whole(path: &Path, name: &str) -> exr::error::Result<ExrContents> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trace::sampling::mix;
+    use crate::math::mix;
     use glam::Vec3;
 
     /// 37×21 (a last block of 5 lines under ZIP's 16) with smooth values,

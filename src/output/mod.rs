@@ -4,16 +4,16 @@
 //! renamed into place when complete, so an interrupted render never leaves a
 //! truncated file under a final name.
 
-pub mod chart;
-pub mod differences_plot;
+pub(crate) mod chart;
+pub(crate) mod differences_plot;
 pub mod exr;
-pub mod layout;
-pub mod lobe_plot;
-pub mod metrics;
+pub(crate) mod layout;
+pub(crate) mod lobe_plot;
+pub(crate) mod metrics;
 pub mod movie;
 pub mod png;
-pub mod text;
-pub mod viewer;
+pub(crate) mod text;
+pub(crate) mod viewer;
 
 use std::fs;
 use std::io;

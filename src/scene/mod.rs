@@ -1,7 +1,7 @@
 //! The validated, immutable scene: what a timeline describes, with every
 //! default filled in and every value checked.
 //!
-//! The timeline format itself (the JSON keys) is documented in [`raw`] and
+//! The timeline format itself (the JSON keys) is documented in `raw.rs` and
 //! in docs/timeline.md, generated from it; `validate.rs` turns the raw form into these types, with
 //! errors that name the JSON path of the offending value ([`TimelineError`]).
 //!
@@ -13,16 +13,16 @@
 
 mod error;
 mod load;
-pub mod raw;
+pub(crate) mod raw;
 mod recover;
-pub mod resolved;
+pub(crate) mod resolved;
 mod shape;
 mod summary;
 mod texture;
 mod tone_curve;
-pub mod track;
-pub mod validate;
-pub mod variants;
+pub(crate) mod track;
+pub(crate) mod validate;
+pub(crate) mod variants;
 
 pub use error::TimelineError;
 pub use load::{load, parse, parse_raw};
@@ -30,6 +30,7 @@ pub use shape::{PatchSource, Shape};
 pub use summary::{EDGE_LIT_DEG, FRONT_LIT_DEG};
 pub use texture::{Pattern, Texture};
 pub use tone_curve::Curve;
+pub use track::{angles_to_vector, key_vector, smoothstep, vector_to_angles};
 pub use variants::{Compare, CompareRows, Difference, Variant};
 
 /// The default sequence, built into the binary: `hilight` with no arguments

@@ -41,7 +41,7 @@ pub struct Variant {
 }
 
 impl Variant {
-    /// The variant's folder name: [`slug`] of its name.
+    /// The variant's folder name: its name made safe for a path (`slug`).
     pub fn slug(&self) -> String {
         slug(&self.name)
     }

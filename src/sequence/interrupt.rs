@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicI32, Ordering};
 static RECEIVED: AtomicI32 = AtomicI32::new(0);
 
 /// Route SIGINT and SIGTERM (Ctrl-C and `kill`; Ctrl-C and Ctrl-Break on
-/// Windows) to [`requested`]. The binary calls it once; the library never
+/// Windows) to a flag the render loop polls (`requested`). The binary calls it once; the library never
 /// does, so that programs embedding it keep their own handlers.
 #[cfg(unix)]
 pub fn install() -> std::io::Result<()> {

@@ -1,21 +1,28 @@
 //! Rendering a whole sequence: frames traced and written in parallel, a
 //! progress bar, the manifest.
 
-pub mod compare;
+mod compare;
 mod exposure;
-pub mod finish;
-pub mod frames;
-pub mod guard;
-pub mod interrupt;
+pub(crate) mod finish;
+pub(crate) mod frames;
+mod guard;
+mod interrupt;
 mod metadata;
-pub mod parts;
-pub mod progress;
-pub mod resume;
+pub(crate) mod parts;
+mod progress;
+pub(crate) mod resume;
 mod run;
-pub mod shard;
+pub(crate) mod shard;
 mod summary;
 mod watch;
 
+pub use finish::remake_movies;
+pub use frames::FrameRanges;
+pub use guard::{Claim, lock};
+pub use interrupt::install as install_interrupt_handlers;
+pub use progress::Progress;
+pub use resume::timeline_hash;
+pub use shard::{MergeReport, Shard, ShardMode, merge_manifests};
 pub use summary::RenderSummary;
 
 use crate::compare::ComparePlan;
@@ -42,13 +49,13 @@ pub struct RenderOptions {
     pub frames: Option<frames::FrameRanges>,
     /// No progress bar and no summary.
     pub quiet: bool,
-    /// How to report each finished frame (see [`progress`]).
+    /// How to report each finished frame ([`Progress`]).
     pub progress: progress::Progress,
-    /// Only this shard's part of the frames (see [`shard`]).
+    /// Only this shard's part of the frames ([`Shard`]).
     pub shard: Option<shard::Shard>,
     /// Skip the frames already complete on disk, and render again those
     /// another timeline (an earlier version of this one) made (see
-    /// [`resume`]).
+    /// `resume.rs`).
     pub resume: bool,
     /// Render over another timeline's frames instead of refusing to.
     pub force: bool,
@@ -56,11 +63,11 @@ pub struct RenderOptions {
 
 /// Render every frame (or `options.frames`, or a shard of them) of `scene`
 /// and write its files. Frames already written stay on disk if a later one
-/// fails or the render is interrupted ([`interrupt`]); after the first
+/// fails or the render is interrupted ([`install_interrupt_handlers`]); after the first
 /// failure no new frame is started. The manifest lists every frame of this
 /// timeline complete on disk (of the shard's frames, for a shard). A
 /// comparison timeline (variants or a grid) is rendered by
-/// [`compare`], with the same options.
+/// `compare.rs`, with the same options.
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
     if let Some(grid) = ComparePlan::new(scene) {
         return compare::render_compare(scene, &grid, options);

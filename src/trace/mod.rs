@@ -3,17 +3,22 @@
 
 mod band;
 pub mod bezier;
-pub mod build;
-pub mod bvh;
-pub mod camera;
-pub mod kernel;
-pub mod mesh;
-pub mod ray;
-pub mod sampling;
-pub mod shapes;
-pub mod texture;
-pub mod triangle;
-pub mod world;
+pub(crate) mod build;
+mod bvh;
+mod camera;
+mod kernel;
+mod mesh;
+mod ray;
+pub(crate) mod sampling;
+mod shapes;
+mod texture;
+mod triangle;
+mod world;
 
 pub use band::{BAND_ROWS, Band};
+pub use build::{BuildError, Geometry, build};
 pub use kernel::Renderer;
+pub use mesh::{Mesh, MeshError};
+pub use ray::{Hit, Ray};
+pub use shapes::{Shape, sphere_candidate};
+pub use triangle::Triangles;

@@ -4,15 +4,7 @@
 //! frame's bytes do not depend on the thread count or on the order in which
 //! tiles are traced.
 
-/// SplitMix64's finaliser: a fast, well-mixed 64-bit hash. Applied to a
-/// counter stepped by 0x9E37_79B9_7F4A_7C15 it is the SplitMix64 generator
-/// (the tests' deterministic random numbers).
-#[inline]
-pub fn mix(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
+use crate::math::mix;
 
 /// A uniform number in [0, 1) from the top 24 bits of a hash.
 #[inline]

@@ -19,7 +19,7 @@ const fn px(pixels: u32) -> u32 {
     pixels * SUPERSAMPLING
 }
 
-/// The plot of `tradeoff`, drawn at [`SUPERSAMPLING`] times [`SIZE`] and
+/// The plot of `tradeoff`, drawn at `SUPERSAMPLING` times [`SIZE`] and
 /// filtered down (plotters' bitmap lines are not anti-aliased).
 pub fn render(tradeoff: &Tradeoff) -> Result<RgbImage, DrawError> {
     register_font()?;

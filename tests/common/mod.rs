@@ -133,7 +133,7 @@ pub fn signal(child: &Child, signal: &str) {
 /// complete (decodes in full); some frames are not there.
 pub fn assert_only_complete_files(timeline: &Path, dir: &Path) {
     let scene = scene::load(timeline).unwrap();
-    let hash = hilight::sequence::resume::timeline_hash(&scene);
+    let hash = hilight::sequence::timeline_hash(&scene);
     let report = verify(dir, &scene, &hash);
     for (file, problem) in &report.problems {
         // A grid frame written after the last manifest carries no hash.

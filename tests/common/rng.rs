@@ -11,7 +11,7 @@ impl Rng {
     /// The next 64 random bits.
     pub fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        hilight::trace::sampling::mix(self.0)
+        hilight::math::mix(self.0)
     }
 
     /// A number in 0..n.

@@ -263,9 +263,7 @@ mod tests {
     #[test]
     fn zip_gives_up_on_what_it_cannot_shrink() {
         let mut scratch = Scratch::default();
-        let noise: Vec<u16> = (0..4096)
-            .map(|i| crate::trace::sampling::mix(i) as u16)
-            .collect();
+        let noise: Vec<u16> = (0..4096).map(|i| crate::math::mix(i) as u16).collect();
         assert_eq!(zip(&noise, &mut scratch), None);
         let smooth: Vec<u16> = (0..4096).map(|i| (i / 16) as u16).collect();
         let packed = zip(&smooth, &mut scratch).unwrap();

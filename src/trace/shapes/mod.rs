@@ -81,7 +81,7 @@ pub enum Shape {
         /// Radius of the tube (> 0).
         minor_radius: f32,
     },
-    /// A triangle mesh read from an OBJ file ([`super::mesh`]), shaded from
+    /// A triangle mesh read from an OBJ file ([`super::Mesh`]), shaded from
     /// both sides. uv: the file's texture coordinates.
     Mesh {
         /// The transformed geometry and its BVH.

@@ -12,7 +12,7 @@ pub(crate) struct Rng(pub(crate) u64);
 impl Rng {
     pub(crate) fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        crate::trace::sampling::mix(self.0)
+        crate::math::mix(self.0)
     }
 
     pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
