@@ -15,10 +15,9 @@ pub struct SequencePlan {
     pub shaders: Vec<Vec<Shader>>,
     /// The model labels, in the scene's order (EXR layer and folder names).
     pub labels: Vec<String>,
-    /// Whether any object can shadow any point (more than one object, or a
-    /// torus, mesh or patch set, which shadow themselves). Spheres and planes
-    /// alone cast no shadow rays.
-    pub casts_shadows: bool,
+    /// Why shadow rays are cast, if they are: spheres and planes alone cast
+    /// none.
+    pub shadows: Option<ShadowCause>,
     /// The eye is at infinity (orthographic): E is the same for every pixel.
     pub eye_at_infinity: bool,
     /// The tracing kernel the scene gets.
@@ -44,6 +43,31 @@ pub const GENERAL_SAMPLE_BYTES: u64 = 48;
 /// orthographic-sphere kernel: 8 normals and the lanes hit (checked as
 /// above).
 pub const PACKET_SAMPLE_BYTES: u64 = 100;
+
+/// Why a scene needs shadow rays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShadowCause {
+    /// More than one object: any may shadow another.
+    Objects(usize),
+    /// The only object (`objects[0]`) can shadow itself.
+    SelfShadowing(&'static str),
+}
+
+impl ShadowCause {
+    /// The cause of `scene`'s shadows, or None if it has none.
+    pub fn of(scene: &Scene) -> Option<ShadowCause> {
+        match scene.objects.as_slice() {
+            [] => None,
+            [only] => match only.shape {
+                Shape::Torus { .. } => Some(ShadowCause::SelfShadowing("a torus")),
+                Shape::Mesh { .. } => Some(ShadowCause::SelfShadowing("a mesh")),
+                Shape::Bezier { .. } => Some(ShadowCause::SelfShadowing("Bézier patches")),
+                Shape::Sphere { .. } | Shape::Plane { .. } => None,
+            },
+            several => Some(ShadowCause::Objects(several.len())),
+        }
+    }
+}
 
 /// Whether a sequence traces its primary visibility once or every frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -134,8 +158,7 @@ impl SequencePlan {
             basis: scene.camera.basis(),
             shaders,
             labels: scene.models.iter().map(ModelSpec::label).collect(),
-            casts_shadows: scene.objects.len() > 1
-                || scene.objects.iter().any(|o| o.shape.self_shadowing()),
+            shadows: ShadowCause::of(scene),
             eye_at_infinity,
             kernel,
             visibility,
@@ -188,12 +211,16 @@ impl SequencePlan {
                                                   8 pixels per SIMD packet"
                 .to_string(),
         }];
-        lines.push(if self.casts_shadows {
-            "shadow rays: yes (more than one object, or a torus, a mesh or Bézier patches, \
-             which can shadow themselves)"
-                .to_string()
-        } else {
-            "shadow rays: none (nothing in the scene can shadow)".to_string()
+        lines.push(match self.shadows {
+            Some(ShadowCause::Objects(n)) => {
+                format!("shadow rays: yes ({n} objects, which can shadow each other)")
+            }
+            Some(ShadowCause::SelfShadowing(shape)) => {
+                format!("shadow rays: yes (objects[0] is {shape}, which can shadow itself)")
+            }
+            None => {
+                "shadow rays: none (one sphere or plane, which cannot shadow itself)".to_string()
+            }
         });
         lines.push(if self.eye_at_infinity {
             "F: once per frame and light where the light is at infinity (E·H is constant)"

@@ -139,7 +139,8 @@ fn shadow_reason(objects: &str) -> String {
 fn explain_gives_the_reason_for_shadow_rays() {
     let teapot = r#"{"type": "bezier", "builtin": "teapot", "material": "mgo"}"#;
     let reason = shadow_reason(teapot);
-    assert!(reason.contains("patches"), "{reason}");
+    let expected = "shadow rays: yes (objects[0] is Bézier patches, which can shadow itself)";
+    assert_eq!(reason, expected);
     let dir = tempfile::tempdir().unwrap();
     let obj = dir.path().join("tri.obj");
     std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
@@ -148,9 +149,16 @@ fn explain_gives_the_reason_for_shadow_rays() {
         path(&obj)
     );
     let reason = shadow_reason(&mesh);
-    assert!(reason.contains("mesh"), "{reason}");
+    let expected = "shadow rays: yes (objects[0] is a mesh, which can shadow itself)";
+    assert_eq!(reason, expected);
     let sphere = r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}"#;
     assert!(shadow_reason(sphere).starts_with("shadow rays: none"));
+    let two = format!("{sphere}, {sphere}");
+    let reason = shadow_reason(&two);
+    assert_eq!(
+        reason,
+        "shadow rays: yes (2 objects, which can shadow each other)"
+    );
 }
 
 #[test]

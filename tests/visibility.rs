@@ -101,7 +101,7 @@ fn cached_frames_are_the_traced_frames_with_shadows_textures_and_samples() {
         "output": {"dir": "out/cache", "exr": "half", "png": false}
     }"#;
     let scene = scene::parse(json, "cache.json").unwrap_or_else(|e| panic!("{e}"));
-    assert!(SequencePlan::new(&scene).unwrap().casts_shadows);
+    assert!(SequencePlan::new(&scene).unwrap().shadows.is_some());
     assert_cached_equals_traced(&scene, "cache.json");
 }
 

@@ -64,14 +64,6 @@ impl Shape {
             Shape::Plane { .. } | Shape::Mesh { .. } | Shape::Bezier { .. }
         )
     }
-
-    /// Whether the shape can shadow itself (a sphere or a plane cannot).
-    pub fn self_shadowing(&self) -> bool {
-        matches!(
-            self,
-            Shape::Torus { .. } | Shape::Mesh { .. } | Shape::Bezier { .. }
-        )
-    }
 }
 
 /// Where a patch set comes from.

@@ -370,7 +370,7 @@ impl Manifest {
             timeline: scene.resolved_json(),
             models: plan.labels.clone(),
             parameters: parameters(plan),
-            shadow_rays: plan.casts_shadows,
+            shadow_rays: plan.shadows.is_some(),
             exposure: head.exposure,
             shard: head.shard,
             frames,

@@ -141,7 +141,7 @@ impl Renderer<'_> {
         if n.dot(l) <= 0.0 {
             return None;
         }
-        if self.plan.casts_shadows {
+        if self.plan.shadows.is_some() {
             let offset = SHADOW_OFFSET * point.length().max(1.0);
             let shadow = Ray {
                 origin: point + offset * n,
