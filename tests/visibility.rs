@@ -7,7 +7,7 @@ use hilight::film::Framebuffers;
 use hilight::plan::{PerFrame, SequencePlan, Visibility};
 use hilight::scene::{self, Sampling, Scene};
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
+use hilight::trace::build;
 
 /// Every value of a frame, as bits (so that -0 and 0 differ).
 fn bits(film: &Framebuffers) -> (Vec<[u32; 3]>, Vec<u32>) {
@@ -101,7 +101,7 @@ fn cached_frames_are_the_traced_frames_with_shadows_textures_and_samples() {
         "output": {"dir": "out/cache", "exr": "half", "png": false}
     }"#;
     let scene = scene::parse(json, "cache.json").unwrap_or_else(|e| panic!("{e}"));
-    assert!(SequencePlan::new(&scene).unwrap().casts_shadows);
+    assert!(SequencePlan::new(&scene).unwrap().shadows.is_some());
     assert_cached_equals_traced(&scene, "cache.json");
 }
 
