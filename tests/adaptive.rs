@@ -6,7 +6,7 @@
 use hilight::film::Framebuffers;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene::{self, Sampling, Scene};
-use hilight::trace::build::build;
+use hilight::trace::build;
 use hilight::trace::{Band, Renderer};
 use rayon::prelude::*;
 

@@ -19,8 +19,9 @@
 //!    with the same hit by more than [`REFINE_TOLERANCE`] of max(1, either
 //!    value): narrow highlights, the grazing rim, shadow and texture edges.
 //! 3. The refinement: those pixels traced again at [`REFINED_SAMPLES`]
-//!    stratified samples (the general kernel's per-sample path). With the
-//!    exact coverage, the samples give only the shading: the mean over the
+//!    stratified samples (the general kernel's per-sample path; on the
+//!    sphere, 8 samples of a pixel per SIMD packet). With the exact
+//!    coverage, the samples give only the shading: the mean over the
 //!    samples that hit, times the exact area.
 //!
 //! Every first-pass value is a function of its pixel alone, so the decision
@@ -29,6 +30,7 @@
 //! from the whole frame's first pass, not from its band's).
 
 use super::coverage::Disc;
+use super::packet::{OrthographicSphere, RefinedRow};
 use super::visibility::Visibility;
 use super::{Renderer, average};
 use crate::brdf::Scalar;
@@ -108,14 +110,26 @@ impl Renderer<'_> {
             .map(|y| refined_in_row(&rows, y, models, exact))
             .collect();
 
+        let sphere = match self.plan.kernel {
+            Kernel::OrthographicSphere { center, radius } => {
+                Some(OrthographicSphere::new(self, frame, center, radius))
+            }
+            _ => None,
+        };
         bands.par_iter_mut().for_each(|band| {
             for (y, color, coverage) in band.rows() {
-                for &x in &refine[y as usize] {
+                let pixels = &refine[y as usize];
+                if let Some(sphere) = &sphere {
+                    let samples = REFINED_SAMPLES;
+                    let row = RefinedRow { sphere, y, pixels, samples, color, coverage };
+                    self.level.run(row);
+                    continue;
+                }
+                for &x in pixels {
                     let out = &mut color[x as usize * models..][..models];
-                    let coverage = &mut coverage[x as usize];
-                    *coverage = match self.plan.kernel {
-                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), out, *coverage),
-                        _ => self.refined::<f32>(frame, (x, y), out, *coverage),
+                    coverage[x as usize] = match self.plan.kernel {
+                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), out),
+                        _ => self.refined::<f32>(frame, (x, y), out),
                     };
                 }
             }
@@ -203,17 +217,10 @@ impl Renderer<'_> {
         }
     }
 
-    /// Pixel (x, y) at [`REFINED_SAMPLES`] stratified samples, shading in
-    /// `R`: its models' radiance written into `out`, its coverage returned.
-    /// On the sphere, `exact` is the pixel's exact coverage and the samples
-    /// give only the shading.
-    fn refined<R: Scalar>(
-        &self,
-        frame: &FramePlan,
-        (x, y): (u32, u32),
-        out: &mut [Vec3],
-        exact: f32,
-    ) -> f32 {
+    /// Pixel (x, y) at [`REFINED_SAMPLES`] stratified samples in the
+    /// general kernel, shading in `R`: its models' radiance written into
+    /// `out`, its coverage returned.
+    fn refined<R: Scalar>(&self, frame: &FramePlan, (x, y): (u32, u32), out: &mut [Vec3]) -> f32 {
         out.fill(Vec3::ZERO);
         let hash = pixel_hash(frame.seed, x, y);
         let mut hits = 0u32;
@@ -223,15 +230,7 @@ impl Renderer<'_> {
                 hits += 1;
             }
         }
-        if !matches!(self.plan.kernel, Kernel::OrthographicSphere { .. }) {
-            return average(out, hits, REFINED_SAMPLES);
-        }
-        // The mean over the samples that hit, times the exact coverage (a
-        // sliver no sample hit is left black: it covers less than a
-        // sample's cell).
-        let weight = if hits > 0 { exact / hits as f32 } else { 0.0 };
-        out.iter_mut().for_each(|v| *v *= weight);
-        exact
+        average(out, hits, REFINED_SAMPLES)
     }
 }
 

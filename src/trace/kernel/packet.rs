@@ -7,6 +7,7 @@ use super::{Renderer, average, reflected};
 use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Vector3};
 use crate::plan::FramePlan;
 use crate::trace::ray::Ray;
+use crate::trace::sampling::pixel_hash;
 use crate::trace::shapes::{sphere_candidate, sphere_roots};
 use glam::Vec3;
 
@@ -115,28 +116,7 @@ impl<'r> OrthographicSphere<'r> {
             for (i, hits) in hits.iter_mut().enumerate() {
                 *hits += u32::from(sample.hit >> i & 1);
             }
-            let hit = F32x8::new(std::array::from_fn(|i| f32::from(sample.hit >> i & 1)));
-            let hit = hit.eq(F32x8::ONE);
-            if !hit.any() {
-                continue;
-            }
-            let [nx, ny, nz] = sample.normal.map(F32x8::new);
-            let n = Vector3::new(nx, ny, nz);
-            lit.clear();
-            lit.extend(self.lights.iter().map(|light| {
-                let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
-                (geometry, hit & geometry.n_dot_l.gt(F32x8::ZERO))
-            }));
-            for (m, (shader, sum)) in shaders.iter().zip(sums.iter_mut()).enumerate() {
-                // The scalar kernel's sums in its order: ambient, then each
-                // lit light (adding 0 where a lane has none changes nothing).
-                *sum = *sum + masked(hit, Vector3::splat(shader.ambient()));
-                for (light, (geometry, lit)) in self.lights.iter().zip(lit.iter()) {
-                    let f = F32x8::splat(light.fresnel[m]);
-                    let contribution = reflected(geometry, shader, shader.lobe, f);
-                    *sum = *sum + masked(*lit, times(light.radiance, contribution));
-                }
-            }
+            self.shade(&sample, sums, lit);
         }
         for (m, sum) in sums.iter().enumerate() {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(F32x8::to_array);
@@ -146,6 +126,99 @@ impl<'r> OrthographicSphere<'r> {
         }
         for ((pixel, coverage), hits) in out.chunks_mut(models).zip(coverage).zip(hits) {
             *coverage = average(pixel, hits, samples);
+        }
+    }
+}
+
+impl OrthographicSphere<'_> {
+    /// Add every model's radiance at each lane of `sample` that hit into
+    /// `sums` (`lit`: working space).
+    #[inline(always)]
+    fn shade(
+        &self,
+        sample: &PacketSample,
+        sums: &mut [Vector3<F32x8>],
+        lit: &mut Vec<(Geometry<F32x8>, M32x8)>,
+    ) {
+        let hit = F32x8::new(std::array::from_fn(|i| f32::from(sample.hit >> i & 1)));
+        let hit = hit.eq(F32x8::ONE);
+        if !hit.any() {
+            return;
+        }
+        let shaders = &self.sphere.renderer.plan.shaders[0];
+        let [nx, ny, nz] = sample.normal.map(F32x8::new);
+        let n = Vector3::new(nx, ny, nz);
+        lit.clear();
+        lit.extend(self.lights.iter().map(|light| {
+            let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
+            (geometry, hit & geometry.n_dot_l.gt(F32x8::ZERO))
+        }));
+        for (m, (shader, sum)) in shaders.iter().zip(sums.iter_mut()).enumerate() {
+            // The scalar kernel's sums in its order: ambient, then each
+            // lit light (adding 0 where a lane has none changes nothing).
+            *sum = *sum + masked(hit, Vector3::splat(shader.ambient()));
+            for (light, (geometry, lit)) in self.lights.iter().zip(lit.iter()) {
+                let f = F32x8::splat(light.fresnel[m]);
+                let contribution = reflected(geometry, shader, shader.lobe, f);
+                *sum = *sum + masked(*lit, times(light.radiance, contribution));
+            }
+        }
+    }
+
+    /// Pixel (x, y) at `n` stratified samples placed by `hash`, 8 a packet
+    /// (an adaptive render's refinement): each model's radiance summed over
+    /// the samples that hit written into `out`, the number that hit
+    /// returned.
+    #[inline(always)]
+    fn supersampled(&self, (x, y): (u32, u32), (hash, n): (u64, u32), out: &mut [Vec3]) -> u32 {
+        let models = out.len();
+        let mut scratch = Scratch::default();
+        let Scratch { sums, lit } = &mut scratch;
+        sums.resize(models, Vector3::splat(Vec3::ZERO));
+        let mut hits = 0;
+        for k0 in (0..n).step_by(LANES) {
+            let sample = self.sphere.trace_samples((x, y), (hash, k0, n));
+            hits += sample.hit.count_ones();
+            self.shade(&sample, sums, lit);
+        }
+        for (out, sum) in out.iter_mut().zip(sums.iter()) {
+            let [x, y, z] = [sum.x, sum.y, sum.z].map(|lanes| lanes.to_array().iter().sum());
+            *out = Vec3::new(x, y, z);
+        }
+        hits
+    }
+}
+
+/// The refined pixels of one row of an adaptive render in the
+/// orthographic-sphere kernel, compiled for the CPU's SIMD level like
+/// [`PacketRow`]: each pixel of `pixels` at `samples` samples, its exact
+/// coverage (in `coverage`) kept, its radiance the mean over the samples
+/// that hit times that coverage.
+pub(super) struct RefinedRow<'a, 'r> {
+    pub sphere: &'a OrthographicSphere<'r>,
+    pub y: u32,
+    pub pixels: &'a [u32],
+    pub samples: u32,
+    pub color: &'a mut [Vec3],
+    pub coverage: &'a [f32],
+}
+
+impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn call(self) {
+        let models = self.color.len() / self.coverage.len();
+        let seed = self.sphere.frame.seed;
+        for &x in self.pixels {
+            let out = &mut self.color[x as usize * models..][..models];
+            let hash = pixel_hash(seed, x, self.y);
+            let hits = (self.sphere).supersampled((x, self.y), (hash, self.samples), out);
+            // A sliver no sample hit is left black: it covers less than a
+            // sample's cell.
+            let exact = self.coverage[x as usize];
+            let weight = if hits > 0 { exact / hits as f32 } else { 0.0 };
+            out.iter_mut().for_each(|v| *v *= weight);
         }
     }
 }
@@ -211,11 +284,17 @@ impl<'r> Sphere<'r> {
         let n = self.renderer.samples();
         let rays: [Ray; LANES] =
             std::array::from_fn(|i| self.renderer.sample_ray(hashes[i], x0 + i as u32, y, k, n));
+        self.sample(&rays, lanes)
+    }
+
+    /// The hits of `rays` in their first `lanes` lanes.
+    #[inline(always)]
+    fn sample(&self, rays: &[Ray; LANES], lanes: usize) -> PacketSample {
         let mut sample = PacketSample {
             normal: [[0.0; LANES]; 3],
             hit: 0,
         };
-        for (i, n) in self.normals(&rays).into_iter().enumerate().take(lanes) {
+        for (i, n) in self.normals(rays).into_iter().enumerate().take(lanes) {
             let Some(n) = n else { continue };
             (
                 sample.normal[0][i],
@@ -225,6 +304,17 @@ impl<'r> Sphere<'r> {
             sample.hit |= 1 << i;
         }
         sample
+    }
+
+    /// Samples `k0..k0 + 8` of `n` of pixel (x, y), placed by `hash`, as
+    /// the lanes of one packet (those past `n` left out).
+    #[inline(always)]
+    fn trace_samples(&self, (x, y): (u32, u32), (hash, k0, n): (u64, u32, u32)) -> PacketSample {
+        let rays: [Ray; LANES] = std::array::from_fn(|i| {
+            let k = (k0 + i as u32).min(n - 1);
+            self.renderer.sample_ray(hash, x, y, k, n)
+        });
+        self.sample(&rays, LANES.min((n - k0) as usize))
     }
 
     /// Every ray of the packet passes the sphere by at least 0.1% of its
