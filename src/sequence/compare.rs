@@ -172,6 +172,7 @@ pub(super) fn render_compare(
         models: scene.models.len(),
         wall,
         mpixels_per_s: traced / wall.as_secs_f64() / 1e6,
+        refined: None,
         saturated: records.iter().map(|r| r.saturated).sum(),
         clamped: records.iter().map(|r| r.clamped).sum(),
         exposure,

@@ -30,7 +30,7 @@ use crate::error::{Error, Result};
 use crate::film::{self, Framebuffers, ToneMap};
 use crate::output::{self, layout::Layout};
 use crate::plan::{FramePlan, SequencePlan};
-use crate::scene::{ExrPrecision, Scene};
+use crate::scene::{ExrPrecision, Sampling, Scene};
 use crate::trace::Renderer;
 use crate::trace::build::build;
 use crate::words::significant;
@@ -143,6 +143,8 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         models: scene.models.len(),
         wall,
         mpixels_per_s: traced / wall.as_secs_f64() / 1e6,
+        refined: (scene.samples == Sampling::Adaptive && traced > 0.0)
+            .then(|| renderer.refined_pixels() as f64 / traced),
         saturated: records.iter().map(|r| r.saturated).sum(),
         clamped: records.iter().map(|r| r.clamped).sum(),
         exposure,

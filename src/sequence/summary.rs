@@ -26,6 +26,9 @@ pub struct RenderSummary {
     /// Frame pixels per second, in millions: each frame's pixels once per
     /// variant traced, whatever the number of models shaded from them.
     pub mpixels_per_s: f64,
+    /// The fraction of the frames' pixels that adaptive sampling refined
+    /// (None without adaptive sampling, or for a comparison grid).
+    pub refined: Option<f64>,
     /// Half-float samples clamped at 65504.
     pub saturated: usize,
     /// Non-finite or huge values clamped in the framebuffers
@@ -99,7 +102,15 @@ impl fmt::Display for RenderSummary {
             self.wall.as_secs_f64(),
             self.mpixels_per_s,
             self.dir.display()
-        )
+        )?;
+        match self.refined {
+            Some(fraction) => writeln!(
+                f,
+                "adaptive sampling refined {:.2}% of the pixels",
+                100.0 * fraction
+            ),
+            None => Ok(()),
+        }
     }
 }
 
@@ -118,6 +129,7 @@ mod tests {
             models: 1,
             wall: Duration::from_millis(1500),
             mpixels_per_s: 2.3,
+            refined: None,
             saturated: 0,
             clamped: 0,
             exposure: 0.0,
@@ -138,5 +150,7 @@ mod tests {
             "2 frames were made from another version of the timeline and are rendered again\n\
              3 frames × 2 variants × 4 models in 1.50 s (2.3 Mpixel/s) → out/x\n"
         );
+        summary.refined = Some(0.0123);
+        assert!((summary.to_string()).ends_with("adaptive sampling refined 1.23% of the pixels\n"));
     }
 }

@@ -121,7 +121,14 @@ impl Renderer<'_> {
                 let pixels = &refine[y as usize];
                 if let Some(sphere) = &sphere {
                     let samples = REFINED_SAMPLES;
-                    let row = RefinedRow { sphere, y, pixels, samples, color, coverage };
+                    let row = RefinedRow {
+                        sphere,
+                        y,
+                        pixels,
+                        samples,
+                        color,
+                        coverage,
+                    };
                     self.level.run(row);
                     continue;
                 }
