@@ -206,7 +206,9 @@ fn a_timeline_takes_the_model_labels_lobe_takes() {
 /// said "1 frames").
 #[test]
 fn the_summary_counts_in_words_that_agree() {
-    let out = with_stdin(&["check", "-"], SPHERE.as_bytes());
+    // One stratified sample (the default is adaptive sampling).
+    let one = SPHERE.replacen('{', r#"{"samples": 1, "#, 1);
+    let out = with_stdin(&["check", "-"], one.as_bytes());
     assert!(out.status.success(), "{}", stderr(&out));
     let first = stdout(&out).lines().next().unwrap_or_default().to_owned();
     assert!(
