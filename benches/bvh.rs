@@ -1,8 +1,7 @@
 //! Criterion benches of the triangle BVH, one thread: hilight's binned-SAH
 //! BVH against `obvhs`'s compressed wide BVH (CWBVH, 8 children a node,
 //! traversed 4 boxes at a time in SIMD) on the same triangles and rays,
-//! nearest hits and any-hit shadow queries, the shadow queries also as
-//! packets of 8 rays sharing one traversal; and the Utah teapot's whole
+//! nearest hits and any-hit shadow queries; and the Utah teapot's whole
 //! intersection (BVH, then Newton's iteration on the patch), whose
 //! difference from its triangles alone is what the refinement costs.
 //! Run with `cargo bench --bench bvh`; the figures are quoted in
@@ -20,7 +19,6 @@ use criterion::{
 use glam::{Vec2, Vec3, Vec3A};
 use hilight::math::transform::Transform;
 use hilight::trace::bezier::{Grid, PatchSurface, TEAPOT_BPT, parse_bpt};
-use hilight::trace::bvh::PACKET;
 use hilight::trace::mesh::Mesh;
 use hilight::trace::ray::Ray;
 use hilight::trace::triangle::Triangles;
@@ -137,12 +135,6 @@ impl Both {
         (self.ours).walk(ray, 0.0, f32::INFINITY, true, |hit, _| Some(hit.t))
     }
 
-    /// The lanes of a packet of rays occluded (all 8 on).
-    fn ours_occluded_packet(&self, rays: &[Ray; PACKET]) -> u8 {
-        let t_max = [f32::INFINITY; PACKET];
-        (self.ours).any_hit_packet(rays, 0xff, 0.0, &t_max, |_, _| true)
-    }
-
     fn theirs_occluded(&self, ray: &Ray) -> bool {
         let ray = obvhs_ray(ray);
         !(self.theirs).ray_traverse_miss(ray, |ray, id| self.triangles[id].intersect(ray))
@@ -151,14 +143,6 @@ impl Both {
 
 fn obvhs_ray(ray: &Ray) -> obvhs::ray::Ray {
     obvhs::ray::Ray::new_inf(Vec3A::from(ray.origin), Vec3A::from(ray.dir))
-}
-
-/// `rays` in packets of [`PACKET`], in order (the last one padded with
-/// its first ray).
-fn packets(rays: &[Ray]) -> Vec<[Ray; PACKET]> {
-    (rays.chunks(PACKET))
-        .map(|chunk| std::array::from_fn(|lane| chunk[lane.min(chunk.len() - 1)]))
-        .collect()
 }
 
 fn bench_group<'c>(c: &'c mut Criterion, name: &str) -> BenchmarkGroup<'c, WallTime> {
@@ -250,14 +234,6 @@ fn bvh(c: &mut Criterion) {
         group.bench_function("obvhs CWBVH", |b| {
             b.iter(pass(shadows, |r| both.theirs_occluded(r)))
         });
-        let shadow_packets = packets(shadows);
-        group.bench_function("hilight BVH, packets of 8", |b| {
-            b.iter(|| {
-                for rays in &shadow_packets {
-                    black_box(both.ours_occluded_packet(black_box(rays)));
-                }
-            })
-        });
         group.finish();
     }
     let mut group = bench_group(c, &format!("teapot patches, {} rays", teapot_rays.len()));
@@ -273,15 +249,6 @@ fn bvh(c: &mut Criterion) {
         b.iter(pass(&teapot_shadows, |r| {
             teapot.occludes(r, 0.0, f32::INFINITY)
         }))
-    });
-    let shadow_packets = packets(&teapot_shadows);
-    let t_max = [f32::INFINITY; PACKET];
-    group.bench_function("shadow rays in packets of 8, Newton on the patch", |b| {
-        b.iter(|| {
-            for rays in &shadow_packets {
-                black_box(teapot.occludes_packet(black_box(rays), 0xff, 0.0, &t_max));
-            }
-        })
     });
     group.finish();
 }

@@ -28,7 +28,7 @@
 //! u, the column v). Whitespace and line breaks are free; `#` starts a
 //! comment that runs to the end of the line. `assets/teapot.bpt` is one.
 
-use super::bvh::{Aabb, PACKET};
+use super::bvh::Aabb;
 use super::ray::{Hit, Ray};
 use super::triangle::{TriangleHit, Triangles};
 use crate::math::transform::Transform;
@@ -319,21 +319,6 @@ impl PatchSurface {
         self.triangles.walk(ray, t_min, t_max, true, |hit, t_max| {
             self.refine(ray, &hit, t_min, t_max)
                 .map(|found| found.t as f32)
-        })
-    }
-
-    /// [`PatchSurface::occludes`] for the lanes `lanes` of `rays` at once,
-    /// ray `lane` within (t_min, t_max[lane]): the lanes occluded, each
-    /// ray's answer the same as alone.
-    pub fn occludes_packet(
-        &self,
-        rays: &[Ray; PACKET],
-        lanes: u8,
-        t_min: f32,
-        t_max: &[f32; PACKET],
-    ) -> u8 {
-        (self.triangles).any_hit_packet(rays, lanes, t_min, t_max, |lane, hit| {
-            (self.refine(&rays[lane], &hit, t_min, t_max[lane])).is_some()
         })
     }
 

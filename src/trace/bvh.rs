@@ -8,14 +8,6 @@
 //! depth first: a node's left child follows it, the right child's index is
 //! stored. Traversal visits the nearer child first and stops descending
 //! into boxes beyond the nearest hit so far.
-//!
-//! Shadow rays can also go down together, [`PACKET`] at a time
-//! ([`Bvh::any_hit_packet`]): coherent rays (the shadow rays of a
-//! directional light from neighbouring samples) share one node stack, each
-//! node's box is tested against all of them in lanes, and a node is entered
-//! for the rays whose own traversal would enter it. Since an any-hit query's
-//! answer does not depend on the order the leaves are visited in, each ray's
-//! answer is its single-ray traversal's.
 
 use super::ray::Ray;
 use glam::Vec3;
@@ -24,35 +16,6 @@ use glam::Vec3;
 pub const BINS: usize = 16;
 /// A node with more primitives than this is always split (if its centroids differ).
 pub const MAX_LEAF: usize = 8;
-/// Rays in a packet ([`RayPacket`]); a lane mask is a `u8`.
-pub const PACKET: usize = 8;
-
-/// Up to [`PACKET`] rays in lanes, by axis: what the packet traversal's
-/// slab tests read.
-#[derive(Clone, Copy, Debug)]
-pub struct RayPacket {
-    origin: [[f32; PACKET]; 3],
-    inv_dir: [[f32; PACKET]; 3],
-}
-
-impl RayPacket {
-    /// The packet of `rays`, lane by lane.
-    pub fn new(rays: &[Ray; PACKET]) -> RayPacket {
-        let mut packet = RayPacket {
-            origin: [[0.0; PACKET]; 3],
-            inv_dir: [[0.0; PACKET]; 3],
-        };
-        for (lane, ray) in rays.iter().enumerate() {
-            // The same reciprocal as the single-ray traversal's.
-            let inv_dir = ray.dir.recip();
-            for axis in 0..3 {
-                packet.origin[axis][lane] = ray.origin[axis];
-                packet.inv_dir[axis][lane] = inv_dir[axis];
-            }
-        }
-        packet
-    }
-}
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -111,48 +74,6 @@ impl Aabb {
         let near = near.max_element().max(t_min);
         let far = far.min_element().min(t_max);
         (near <= far).then_some(near)
-    }
-
-    /// Which lanes of `lanes` enter the box within (t_min, t_max[lane]),
-    /// each decided as [`Aabb::entry`] decides it for that ray alone (the
-    /// same slabs, and an axis whose slab a ray starts on and runs along
-    /// does not bound it), and the least entry distance among them.
-    #[inline(always)]
-    fn entered_by(
-        &self,
-        packet: &RayPacket,
-        lanes: u8,
-        t_min: f32,
-        t_max: &[f32; PACKET],
-    ) -> (u8, f32) {
-        let mut near = [t_min; PACKET];
-        let mut far = *t_max;
-        for axis in 0..3 {
-            let (lo, hi) = (self.min[axis], self.max[axis]);
-            let (origin, inv_dir) = (&packet.origin[axis], &packet.inv_dir[axis]);
-            for lane in 0..PACKET {
-                let t0 = (lo - origin[lane]) * inv_dir[lane];
-                let t1 = (hi - origin[lane]) * inv_dir[lane];
-                let on_plane = t0.is_nan() | t1.is_nan();
-                let (enter, leave) = if t0 < t1 { (t0, t1) } else { (t1, t0) };
-                let enter = if on_plane { f32::NEG_INFINITY } else { enter };
-                let leave = if on_plane { f32::INFINITY } else { leave };
-                near[lane] = if enter > near[lane] {
-                    enter
-                } else {
-                    near[lane]
-                };
-                far[lane] = if leave < far[lane] { leave } else { far[lane] };
-            }
-        }
-        let (mut entered, mut nearest) = (0u8, f32::INFINITY);
-        for lane in 0..PACKET {
-            if lanes & (1 << lane) != 0 && near[lane] <= far[lane] {
-                entered |= 1 << lane;
-                nearest = nearest.min(near[lane]);
-            }
-        }
-        (entered, nearest)
     }
 }
 
@@ -275,84 +196,6 @@ impl Bvh {
                     top += 1;
                 }
                 (None, None) => {}
-            }
-        }
-        hit
-    }
-
-    /// [`Bvh::traverse`] with `any`, for the rays of `packet` in the lanes
-    /// `lanes`, ray `lane` bounded by (t_min, t_max[lane]): `visit(lane,
-    /// position)` says whether that ray hits the primitive at `position` of
-    /// [`Bvh::order`] within its bounds. A ray stops at its first hit; the
-    /// lanes that hit are returned. Each lane visits the leaves that its
-    /// single-ray traversal could (those whose boxes and ancestors' boxes
-    /// it enters), so it hits exactly when that traversal does.
-    pub fn any_hit_packet(
-        &self,
-        packet: &RayPacket,
-        lanes: u8,
-        t_min: f32,
-        t_max: &[f32; PACKET],
-        mut visit: impl FnMut(usize, u32) -> bool,
-    ) -> u8 {
-        let Some(root) = self.nodes.first() else {
-            return 0;
-        };
-        let (entered, _) = root.bounds.entered_by(packet, lanes, t_min, t_max);
-        if entered == 0 {
-            return 0;
-        }
-        let mut hit = 0u8;
-        // (node, the lanes that entered it), as deep as the single-ray stack.
-        let mut stack = [(0u32, 0u8); 64];
-        stack[0] = (0, entered);
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let (index, entered) = stack[top];
-            let open = entered & !hit;
-            if open == 0 {
-                continue;
-            }
-            let node = &self.nodes[index as usize];
-            if node.count > 0 {
-                let first = node.first_or_right as usize;
-                for position in first..first + node.count as usize {
-                    let mut todo = open & !hit;
-                    if todo == 0 {
-                        break;
-                    }
-                    while todo != 0 {
-                        let lane = todo.trailing_zeros() as usize;
-                        todo &= todo - 1;
-                        if visit(lane, position as u32) {
-                            hit |= 1 << lane;
-                        }
-                    }
-                }
-                if hit == lanes {
-                    return hit;
-                }
-                continue;
-            }
-            let left = index + 1;
-            let right = node.first_or_right;
-            let enter = |i: u32| {
-                let bounds = &self.nodes[i as usize].bounds;
-                bounds.entered_by(packet, open, t_min, t_max)
-            };
-            let ((l, l_near), (r, r_near)) = (enter(left), enter(right));
-            // The child nearer to the packet's nearest ray is visited first.
-            let (near, far) = if l_near <= r_near {
-                ((left, l), (right, r))
-            } else {
-                ((right, r), (left, l))
-            };
-            for (child, entered) in [far, near] {
-                if entered != 0 {
-                    stack[top] = (child, entered);
-                    top += 1;
-                }
             }
         }
         hit

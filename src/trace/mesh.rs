@@ -10,7 +10,6 @@
 //! - Orientation: as the file winds its faces; the renderer shades meshes
 //!   from both sides, so open meshes and inconsistent windings are fine.
 
-use super::bvh::PACKET;
 use super::ray::{Hit, Ray};
 use super::triangle::{TriangleHit, Triangles};
 use crate::math::transform::{NormalMap, Transform};
@@ -108,18 +107,6 @@ impl Mesh {
     pub fn occludes(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
         self.triangles
             .walk(ray, t_min, t_max, true, |hit, _| Some(hit.t))
-    }
-
-    /// [`Mesh::occludes`] for the lanes `lanes` of `rays` at once, ray
-    /// `lane` within (t_min, t_max[lane]): the lanes occluded.
-    pub fn occludes_packet(
-        &self,
-        rays: &[Ray; PACKET],
-        lanes: u8,
-        t_min: f32,
-        t_max: &[f32; PACKET],
-    ) -> u8 {
-        (self.triangles).any_hit_packet(rays, lanes, t_min, t_max, |_, _| true)
     }
 
     /// Point, normal and uv of a triangle hit, interpolated from its corners.

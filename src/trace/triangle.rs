@@ -1,7 +1,7 @@
 //! Triangles in a BVH: the nearest ray hit with its barycentric coordinates,
 //! for meshes and for the tessellation of patches.
 
-use super::bvh::{Aabb, Bvh, PACKET, RayPacket};
+use super::bvh::{Aabb, Bvh};
 use super::ray::Ray;
 use glam::Vec3;
 
@@ -93,30 +93,6 @@ impl Triangles {
                 let id = self.bvh.order[position as usize];
                 accept(TriangleHit { id, ..hit }, t_max)
             })
-    }
-
-    /// [`Triangles::walk`] with `any` for up to [`PACKET`] rays at once (the
-    /// lanes `lanes` of `rays`, ray `lane` within (t_min, t_max[lane])),
-    /// through [`Bvh::any_hit_packet`]: `accept(lane, hit)` says whether
-    /// that ray's triangle hit counts. Returns the lanes that found one;
-    /// each is the single-ray walk's answer for that ray.
-    #[inline]
-    pub fn any_hit_packet(
-        &self,
-        rays: &[Ray; PACKET],
-        lanes: u8,
-        t_min: f32,
-        t_max: &[f32; PACKET],
-        mut accept: impl FnMut(usize, TriangleHit) -> bool,
-    ) -> u8 {
-        let packet = RayPacket::new(rays);
-        (self.bvh).any_hit_packet(&packet, lanes, t_min, t_max, |lane, position| {
-            let stored = &self.stored[position as usize];
-            intersect(stored, &rays[lane], t_min, t_max[lane]).is_some_and(|hit| {
-                let id = self.bvh.order[position as usize];
-                accept(lane, TriangleHit { id, ..hit })
-            })
-        })
     }
 
     /// The nearest triangle hit within (t_min, t_max).
@@ -220,46 +196,6 @@ mod tests {
             hits > 500,
             "only {hits} rays hit: the test would prove little"
         );
-    }
-
-    /// Random rays with random bounds, 8 at a time, lanes on at random:
-    /// each lane's any-hit answer is the single-ray walk's.
-    #[test]
-    fn any_hit_packets_answer_as_single_rays() {
-        let mut rng = Lcg(11);
-        let corners: Vec<[Vec3; 3]> = (0..3000)
-            .map(|i| {
-                let a = rng.vec();
-                let size = if i % 10 == 0 { 0.8 } else { 0.08 };
-                [a, a + size * rng.vec(), a + size * rng.vec()]
-            })
-            .collect();
-        let triangles = Triangles::new(&corners);
-        let (mut hits, mut misses) = (0, 0);
-        for _ in 0..400 {
-            // A bundle around one direction, as coherent rays are, or not.
-            let origin = 3.0 * rng.vec();
-            let spread = if rng.next() < 0.5 { 0.05 } else { 1.0 };
-            let rays: [Ray; PACKET] = std::array::from_fn(|_| Ray {
-                origin: origin + spread * rng.vec(),
-                dir: (0.5 * rng.vec() - origin).normalize(),
-            });
-            let t_max: [f32; PACKET] = std::array::from_fn(|_| 6.0 * rng.next());
-            let lanes = (rng.next() * 256.0) as u8 | 1;
-            let found = triangles.any_hit_packet(&rays, lanes, 0.0, &t_max, |_, _| true);
-            for lane in 0..PACKET {
-                let bit = 1 << lane;
-                let alone = lanes & bit != 0
-                    && triangles.walk(&rays[lane], 0.0, t_max[lane], true, |h, _| Some(h.t));
-                assert_eq!(
-                    found & bit != 0,
-                    alone,
-                    "lane {lane} of {rays:?}, {t_max:?}"
-                );
-                if alone { hits += 1 } else { misses += 1 }
-            }
-        }
-        assert!(hits > 300 && misses > 300, "{hits} hits, {misses} misses");
     }
 
     #[test]

@@ -186,65 +186,6 @@ fn shadow_rays_leaving_the_surface_are_not_blocked_by_it() {
     assert_eq!(blocked, 0);
 }
 
-/// Shadow rays of a directional light from every hit of an orthographic
-/// grid, in the renderer's order (row by row) and with its offset off the
-/// surface, grouped 8 at a time: each lane of the packet query answers as
-/// the ray alone does, for full packets and for packets with lanes off.
-#[test]
-fn shadow_packets_answer_as_single_rays() {
-    let surface = teapot();
-    let (mut occluded, mut lit, mut off) = (0, 0, 0);
-    for light in [Vec3::new(0.5, 0.3, 1.0), Vec3::new(-0.8, 0.6, 0.2)] {
-        let light = light.normalize();
-        let view = Vec3::new(0.2, -0.3, -1.0).normalize();
-        let side = 96;
-        let shadows: Vec<Ray> = (0..side * side)
-            .filter_map(|k| {
-                let s = |c: usize| (2.0 * (c as f32 + 0.5) / side as f32 - 1.0) * 3.6;
-                let ray = Ray {
-                    origin: Vec3::new(0.25 + s(k % side), s(k / side), 1.5) - 10.0 * view,
-                    dir: view,
-                };
-                let hit = surface.intersect(&ray, 0.0, f32::INFINITY)?;
-                let n = if hit.normal.dot(light) < 0.0 {
-                    -hit.normal
-                } else {
-                    hit.normal
-                };
-                Some(Ray {
-                    origin: hit.point + 1e-4 * hit.point.length().max(1.0) * n,
-                    dir: light,
-                })
-            })
-            .collect();
-        for (k, chunk) in shadows.chunks(PACKET).enumerate() {
-            let mut rays = [chunk[0]; PACKET];
-            rays[..chunk.len()].copy_from_slice(chunk);
-            // Every third packet has lanes off (one in three, the rest on).
-            let lanes =
-                if k % 3 == 0 { 0b1011_0110 } else { 0xff } & (0xff >> (PACKET - chunk.len()));
-            let t_max = [f32::INFINITY; PACKET];
-            let found = surface.occludes_packet(&rays, lanes, 0.0, &t_max);
-            for (lane, ray) in rays.iter().enumerate() {
-                let bit = 1 << lane;
-                if lanes & bit == 0 {
-                    assert_eq!(found & bit, 0, "a lane that was off hit");
-                    off += 1;
-                    continue;
-                }
-                let alone = surface.occludes(ray, 0.0, f32::INFINITY);
-                assert_eq!(found & bit != 0, alone, "packet {k}, lane {lane}: {ray:?}");
-                if alone { occluded += 1 } else { lit += 1 }
-            }
-        }
-    }
-    // Both answers must be common for the comparison to prove anything.
-    assert!(
-        occluded > 500 && lit > 2000 && off > 500,
-        "{occluded} occluded, {lit} lit, {off} off"
-    );
-}
-
 #[test]
 fn bpt_errors_name_the_problem() {
     let err = |text: &str| parse_bpt(text).unwrap_err().0;
