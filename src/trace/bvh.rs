@@ -10,7 +10,7 @@
 //! into boxes beyond the nearest hit so far.
 
 use super::ray::Ray;
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// Centroid bins per split search.
 pub const BINS: usize = 16;
@@ -59,18 +59,37 @@ impl Aabb {
     pub fn centroid(self) -> Vec3 {
         0.5 * (self.min + self.max)
     }
+}
 
+/// A node's box in 16-byte lanes, so that its slab test is a few SIMD
+/// operations: the same IEEE operations, lane by lane, as on [`Vec3`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Slabs {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl From<Aabb> for Slabs {
+    fn from(b: Aabb) -> Slabs {
+        Slabs {
+            min: b.min.into(),
+            max: b.max.into(),
+        }
+    }
+}
+
+impl Slabs {
     /// Entry distance of the ray into the box within (t_min, t_max), if it
     /// enters (slabs; `inv_dir` = 1/dir, infinite components are fine).
     #[inline]
-    fn entry(&self, origin: Vec3, inv_dir: Vec3, t_min: f32, t_max: f32) -> Option<f32> {
+    fn entry(&self, origin: Vec3A, inv_dir: Vec3A, t_min: f32, t_max: f32) -> Option<f32> {
         let t0 = (self.min - origin) * inv_dir;
         let t1 = (self.max - origin) * inv_dir;
         // 0·∞ = NaN: the ray is parallel to that slab and starts on one of
         // its planes, so it is inside the slab all along.
         let on_plane = t0.is_nan_mask() | t1.is_nan_mask();
-        let near = Vec3::select(on_plane, Vec3::NEG_INFINITY, t0.min(t1));
-        let far = Vec3::select(on_plane, Vec3::INFINITY, t0.max(t1));
+        let near = Vec3A::select(on_plane, Vec3A::NEG_INFINITY, t0.min(t1));
+        let far = Vec3A::select(on_plane, Vec3A::INFINITY, t0.max(t1));
         let near = near.max_element().max(t_min);
         let far = far.min_element().min(t_max);
         (near <= far).then_some(near)
@@ -82,7 +101,7 @@ impl Aabb {
 /// the left child is the next node).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Node {
-    bounds: Aabb,
+    bounds: Slabs,
     first_or_right: u32,
     count: u32,
 }
@@ -125,7 +144,10 @@ impl Bvh {
 
     /// The box of everything (empty for no primitives).
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, |n| n.bounds)
+        (self.nodes.first()).map_or(Aabb::EMPTY, |n| Aabb {
+            min: n.bounds.min.into(),
+            max: n.bounds.max.into(),
+        })
     }
 
     /// Visit the primitives whose boxes the ray enters before the nearest
@@ -146,12 +168,8 @@ impl Bvh {
         let Some(root) = self.nodes.first() else {
             return false;
         };
-        let inv_dir = ray.dir.recip();
-        if root
-            .bounds
-            .entry(ray.origin, inv_dir, t_min, t_max)
-            .is_none()
-        {
+        let (origin, inv_dir) = (Vec3A::from(ray.origin), Vec3A::from(ray.dir.recip()));
+        if root.bounds.entry(origin, inv_dir, t_min, t_max).is_none() {
             return false;
         }
         let mut hit = false;
@@ -177,7 +195,7 @@ impl Bvh {
             let right = node.first_or_right;
             let enter = |i: u32| {
                 let bounds = self.nodes[i as usize].bounds;
-                bounds.entry(ray.origin, inv_dir, t_min, t_max)
+                bounds.entry(origin, inv_dir, t_min, t_max)
             };
             match (enter(left), enter(right)) {
                 (Some(l), Some(r)) => {
@@ -208,7 +226,7 @@ fn build_node(nodes: &mut Vec<Node>, items: &mut [Item], offset: usize, depth: u
     let index = nodes.len() as u32;
     let bounds = items.iter().fold(Aabb::EMPTY, |b, i| b.union(i.bounds));
     nodes.push(Node {
-        bounds,
+        bounds: bounds.into(),
         first_or_right: offset as u32,
         count: items.len() as u32,
     });
@@ -353,14 +371,14 @@ mod tests {
 
     #[test]
     fn a_ray_parallel_to_a_slab_is_handled() {
-        let b = unit_box(Vec3::ZERO);
-        let inv = Vec3::new(1.0, 0.0, 0.0).recip();
+        let b = Slabs::from(unit_box(Vec3::ZERO));
+        let inv = Vec3A::new(1.0, 0.0, 0.0).recip();
         assert!(
-            b.entry(Vec3::new(-5.0, 0.0, 0.0), inv, 0.0, f32::INFINITY)
+            b.entry(Vec3A::new(-5.0, 0.0, 0.0), inv, 0.0, f32::INFINITY)
                 .is_some()
         );
         assert!(
-            b.entry(Vec3::new(-5.0, 1.0, 0.0), inv, 0.0, f32::INFINITY)
+            b.entry(Vec3A::new(-5.0, 1.0, 0.0), inv, 0.0, f32::INFINITY)
                 .is_none()
         );
     }
