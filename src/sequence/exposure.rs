@@ -11,13 +11,13 @@
 //! rounded to 1/100 stop, and the same on every run, thread count and
 //! shard (each shard makes the same pass).
 
+use super::geometry::Geometries;
 use super::parts::Part;
 use crate::error::{Error, Result};
 use crate::film::Framebuffers;
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
 use crate::trace::Renderer;
-use crate::trace::build::build;
 use rayon::prelude::*;
 
 /// Bins per stop of the histogram.
@@ -29,9 +29,10 @@ const PERCENTILE: f64 = 0.99;
 /// The pass's size, as a fraction of the frame's.
 const SHRINK: u32 = 8;
 
-/// The exposure of `scene`'s render (its parts `parts`): the timeline's own,
-/// or with `exposure: "auto"` the one chosen as the module says.
-pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>]) -> Result<f32> {
+/// The exposure of `scene`'s render (its parts `parts`, their geometry from
+/// `geometries`): the timeline's own, or with `exposure: "auto"` the one
+/// chosen as the module says.
+pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>], geometries: &Geometries) -> Result<f32> {
     if !scene.output.auto_exposure {
         return Ok(scene.output.exposure);
     }
@@ -48,7 +49,7 @@ pub(super) fn resolve(scene: &Scene, parts: &[Part<'_>]) -> Result<f32> {
             context: scene.name.clone(),
             source,
         })?;
-        let renderer = Renderer::new(&small, &build(&small)?, plan);
+        let renderer = Renderer::new(&small, &geometries.of(&small)?, plan);
         let counts = (1..=small.frames)
             .into_par_iter()
             .map(|frame| {

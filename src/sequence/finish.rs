@@ -5,10 +5,10 @@
 //! afterwards by `hilight movie DIR`. Made from the files, they are the
 //! same bytes however the frames were spread over runs and shards.
 
-use super::compare::write_png;
+use super::grid::write_png;
 use super::frames::FrameRanges;
-use super::parts::{CompareSurvey, Part, parts};
-use super::resume::{self, timeline_hash};
+use super::parts::{Part, PartsSurvey, parts};
+use super::resume::timeline_hash;
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
 use crate::output::layout::{COMPARE_FOLDER, Layout};
@@ -27,27 +27,8 @@ fn missing(
     force: bool,
 ) -> Result<Vec<u32>> {
     let all: Vec<u32> = (1..=parts.first().map_or(0, |p| p.scene.frames)).collect();
-    let done: Vec<bool> = match grid {
-        Some(_) => {
-            let survey = CompareSurvey::new(parts, top, hash, &all, force)?;
-            all.iter().map(|&f| survey.done(f)).collect()
-        }
-        None => {
-            let part = &parts[0];
-            let survey = resume::survey(
-                part.scene,
-                &part.labels,
-                &part.layout,
-                &part.hash,
-                &all,
-                force,
-            )?;
-            all.iter().map(|f| survey.done.contains_key(f)).collect()
-        }
-    };
-    Ok((all.iter().zip(done))
-        .filter_map(|(&f, done)| (!done).then_some(f))
-        .collect())
+    let survey = PartsSurvey::new(parts, grid.is_some(), top, hash, &all, force)?;
+    Ok(all.into_iter().filter(|&f| !survey.done(f)).collect())
 }
 
 /// After a render: the movies, the contact sheet, the viewer page and the
@@ -96,7 +77,8 @@ pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<(Vec<PathBuf>, Option<
             FrameRanges::covering(&missing)
         )));
     }
-    let exposure = super::exposure::resolve(scene, &parts)?;
+    let geometries = super::geometry::Geometries::default();
+    let exposure = super::exposure::resolve(scene, &parts, &geometries)?;
     write_all(scene, grid.as_ref(), &parts, &top, exposure)
 }
 

@@ -1,37 +1,59 @@
 //! Rendering a whole sequence: frames traced and written in parallel, a
 //! progress bar, the manifest.
+//!
+//! There is one render path. A timeline's output has parts
+//! ([`parts`]): a plain timeline is one part, a comparison timeline one
+//! part per variant (or the timeline's own, without variants) plus the
+//! grid. [`render_sequence`] sets them up once (geometry, plans, exposure,
+//! the directory's survey for `--resume` and `--force`, the shard's frames,
+//! the lock, the leftovers of a killed run), renders each frame of every
+//! part with the one part render ([`track`]), adds the grid step for a
+//! comparison ([`grid`]), then writes the manifests and, once every frame
+//! is on disk, the movies ([`finish`]).
+//!
+//! `--resume`, `--frames`, `--shard` and `--force` work the same for every
+//! timeline, a frame being every part's files and the grid frame: a frame
+//! is rendered whole or skipped whole, so that its grid is made from its
+//! parts' framebuffers as in one run. Each variant's directory gets its own
+//! manifest (a shard's own, for a shard), and so does the render's
+//! directory.
 
-pub mod compare;
 mod exposure;
 pub mod finish;
 pub mod frames;
+mod geometry;
+mod grid;
 pub mod guard;
 pub mod interrupt;
+mod manifests;
 mod metadata;
 pub mod parts;
 pub mod progress;
+mod render;
 pub mod resume;
 mod run;
 pub mod shard;
 mod summary;
+mod track;
 mod watch;
 
 pub use summary::RenderSummary;
 
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
-use crate::film::{self, Framebuffers, ToneMap};
-use crate::output::{self, layout::Layout};
-use crate::plan::{FramePlan, SequencePlan};
-use crate::scene::{ExrPrecision, Scene};
-use crate::trace::Renderer;
-use crate::trace::build::build;
+use crate::film::{Framebuffers, ToneMap};
+use crate::output::layout::Layout;
+use crate::scene::Scene;
 use crate::words::significant;
+use geometry::Geometries;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use metadata::{ExposureEntry, FrameDifferences, FrameLights, FrameRecord, Manifest, ManifestHead};
+use manifests::Manifests;
+use metadata::FrameRecord;
+use parts::{Part, PartsSurvey};
+use render::Render;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// How to render a sequence (what the command line can change).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -58,81 +80,65 @@ pub struct RenderOptions {
 /// and write its files. Frames already written stay on disk if a later one
 /// fails or the render is interrupted ([`interrupt`]); after the first
 /// failure no new frame is started. The manifest lists every frame of this
-/// timeline complete on disk (of the shard's frames, for a shard). A
-/// comparison timeline (variants or a grid) is rendered by
-/// [`compare`], with the same options.
+/// timeline complete on disk (of the shard's frames, for a shard).
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
-    if let Some(grid) = ComparePlan::new(scene) {
-        return compare::render_compare(scene, &grid, options);
-    }
     let start = Instant::now();
-    let plan = SequencePlan::new(scene).map_err(|source| Error::Parameter {
-        context: scene.name.clone(),
-        source,
-    })?;
-    let renderer = Renderer::new(scene, &build(scene)?, plan);
     let dir = output_dir(scene, options);
-    let layout = Layout::new(&dir, &scene.name, scene.frames);
-    let own = parts::parts(scene, &dir);
-    let exposure = exposure::resolve(scene, &own)?;
+    let top = Layout::new(&dir, &scene.name, scene.frames);
+    let parts = parts::parts(scene, &dir);
+    let geometries = Geometries::default();
+    let exposure = exposure::resolve(scene, &parts, &geometries)?;
+    let tone = ToneMap {
+        exposure,
+        ..ToneMap::of(&scene.output)
+    };
+    let grid = ComparePlan::new(scene).map(|grid| ComparePlan { tone, ..grid });
+    let tracks = track::tracks(scene, &parts, tone, &geometries)?;
     let (selected, scope) = frame_list(scene, options)?;
     create_dir(&dir)?;
-    let manifest = manifest_path(&layout, options.shard);
-    let _claim = guard::lock(&manifest)?;
+    let _claim = guard::lock(&manifest_path(&top, options.shard))?;
     let hash = resume::timeline_hash(scene);
-    let labels = &renderer.plan().labels;
     let replace = options.force || options.resume;
-    let survey = resume::survey(scene, labels, &layout, &hash, &scope, replace)?;
+    let survey = PartsSurvey::new(&parts, grid.is_some(), &top, &hash, &scope, replace)?;
     let todo: Vec<u32> = (selected.iter().copied())
-        .filter(|f| !(options.resume && survey.done.contains_key(f)))
+        .filter(|&f| !(options.resume && survey.done(f)))
         .collect();
-    // Every frame of the scope is this process's (a shard's scope is its own
-    // part), so a temporary file beside any of them is a killed run's.
-    let mut leftovers: Vec<PathBuf> = (scope.iter())
-        .flat_map(|&f| resume::frame_files(scene, labels, &layout, f))
-        .collect();
-    leftovers.push(manifest.clone());
-    leftovers.extend(finish::finished_files(scene, false, &own, &layout));
-    guard::check_folders(&dir, &leftovers)?;
-    resume::remove_leftovers(&leftovers);
-    let context = FrameContext {
+    remove_leftovers(scene, grid.is_some(), &parts, &top, &scope, options)?;
+    let render = Render {
         scene,
-        renderer: &renderer,
-        layout: &layout,
-        hash: &hash,
-        part: 0,
-        reference: scene.reference_model(),
-        tone: ToneMap {
-            exposure,
-            ..ToneMap::of(&scene.output)
-        },
+        grid: grid.as_ref(),
+        tracks: &tracks,
+        top: &top,
     };
     let mut ran = run::run_frames(
         &todo,
         (options.progress, options.quiet),
-        || Framebuffers::for_renderer(&renderer),
-        |film, frame| render_frame(&context, frame, film),
+        || {
+            (tracks.iter())
+                .map(|t| Framebuffers::for_renderer(&t.renderer))
+                .collect()
+        },
+        |films: &mut Vec<Framebuffers>, frame| render.frame(frame, films),
     );
     let wall = start.elapsed();
-    let kept = kept_records(&context, &survey, &ran.done);
-    let all: Vec<FrameRecord> = ran.done.iter().chain(&kept).cloned().collect();
-    let info = ManifestInfo {
+    let manifests = Manifests {
         hash: &hash,
         shard: options.shard,
-        path: &manifest,
+        wall,
         exposure,
     };
-    let written = write_manifest(scene, renderer.plan(), &info, &all, wall);
+    let written = render.write_manifests(&manifests, &survey, &ran.done);
     ran.outcome(&dir, written)?;
-    let (movies, note) = finish::if_complete(scene, None, &own, &layout, replace, exposure)?;
-    let records = ran.done;
-    let traced = records.len() as f64 * f64::from(scene.width * scene.height);
+    let (movies, note) = finish::if_complete(scene, grid.as_ref(), &parts, &top, replace, exposure)?;
+    let records: Vec<&FrameRecord> = ran.done.iter().map(|f| &f.top).collect();
+    // Each part is traced once per sample, whatever its models.
+    let traced = records.len() as f64 * f64::from(scene.width * scene.height) * tracks.len() as f64;
     let mut summary = RenderSummary {
         dir,
         frames: records.len(),
         skipped: selected.len() - todo.len(),
-        replaced: todo.iter().filter(|f| survey.stale.contains(f)).count(),
-        variants: 0,
+        replaced: todo.iter().filter(|&&f| survey.stale(f)).count(),
+        variants: scene.variants.len(),
         models: scene.models.len(),
         wall,
         mpixels_per_s: traced / wall.as_secs_f64() / 1e6,
@@ -141,10 +147,41 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         exposure,
         movies,
         note,
-        warnings: survey.warnings,
+        warnings: survey.warnings(),
     };
     summary.warn_of_clamping();
     Ok(summary)
+}
+
+/// Remove the temporary files a killed render left beside this render's
+/// frames (every part's and, with a grid, the grid's), manifests, movies,
+/// contact sheet and viewer page, once their folders are known to be real
+/// ones. Every frame of the scope is this process's (a shard's scope is its
+/// own part), so a temporary file beside any of them is a killed run's.
+fn remove_leftovers(
+    scene: &Scene,
+    has_grid: bool,
+    parts: &[Part<'_>],
+    top: &Layout,
+    scope: &[u32],
+    options: &RenderOptions,
+) -> Result<()> {
+    let mut files: Vec<PathBuf> = match has_grid {
+        true => scope.iter().map(|&f| top.compare_png(f)).collect(),
+        false => Vec::new(),
+    };
+    files.push(manifest_path(top, options.shard));
+    files.extend(finish::finished_files(scene, has_grid, parts, top));
+    for part in parts {
+        files.extend(
+            (scope.iter())
+                .flat_map(|&f| resume::frame_files(part.scene, &part.labels, &part.layout, f)),
+        );
+        files.push(manifest_path(&part.layout, options.shard));
+    }
+    guard::check_folders(top.dir(), &files)?;
+    resume::remove_leftovers(&files);
+    Ok(())
 }
 
 /// The frames to render (those of `--frames`, or all, then the shard's part
@@ -192,38 +229,6 @@ fn manifest_path(layout: &Layout, shard: Option<shard::Shard>) -> PathBuf {
     }
 }
 
-/// The records of the frames done earlier and not rendered now.
-fn kept_records(
-    context: &FrameContext,
-    survey: &resume::Survey,
-    rendered: &[FrameRecord],
-) -> Vec<FrameRecord> {
-    let labels = &context.renderer.plan().labels;
-    (survey.done.keys())
-        .filter(|frame| !rendered.iter().any(|r| r.frame == **frame))
-        .map(|&frame| {
-            let plan = context.renderer.plan().frame(context.scene, frame);
-            let listed = survey.done.get(&frame).cloned().flatten();
-            let differences = FrameDifferences::from_entry(listed.as_ref(), labels);
-            let files = resume::frame_files(context.scene, labels, context.layout, frame);
-            FrameRecord {
-                frame,
-                lights: FrameLights::One(metadata::lights(&plan)),
-                files: files
-                    .iter()
-                    .map(|f| relative(f, context.layout.dir()))
-                    .collect(),
-                render_ms: 0.0,
-                write_ms: 0.0,
-                saturated: 0,
-                clamped: 0,
-                differences,
-                resumed: true,
-            }
-        })
-        .collect()
-}
-
 fn progress_bar(frames: u64, quiet: bool) -> ProgressBar {
     // Quiet when asked, or when either stream goes to a file or a pipe (a log
     // must not fill with bar redraws).
@@ -250,140 +255,6 @@ fn progress_bar(frames: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// What every frame of one render shares.
-struct FrameContext<'a> {
-    scene: &'a Scene,
-    renderer: &'a Renderer<'a>,
-    layout: &'a Layout,
-    hash: &'a str,
-    /// This part's index on the viewer page.
-    part: usize,
-    /// The model the others are measured against ([`Scene::reference_model`]
-    /// of the timeline, whose variants share its models).
-    reference: usize,
-    /// The display images' tone map (the timeline's, or its chosen
-    /// exposure with `exposure: "auto"`).
-    tone: ToneMap,
-}
-
-/// Render `frame` over `film` and write its files.
-fn render_frame(
-    context: &FrameContext,
-    frame: u32,
-    film: &mut Framebuffers,
-) -> Result<FrameRecord> {
-    let started = Instant::now();
-    let plan = context.renderer.plan().frame(context.scene, frame);
-    film.render(context.renderer, &plan);
-    let clamped = film::clamp_to_finite(film);
-    let rendered = Instant::now();
-    let written = write_frame(context, &plan, film)?;
-    let record = FrameRecord {
-        frame,
-        lights: FrameLights::One(metadata::lights(&plan)),
-        files: (written.files.iter())
-            .map(|f| relative(f, context.layout.dir()))
-            .collect(),
-        render_ms: (rendered - started).as_secs_f64() * 1e3,
-        write_ms: rendered.elapsed().as_secs_f64() * 1e3,
-        saturated: written.saturated,
-        clamped,
-        differences: written.differences,
-        resumed: false,
-    };
-    Ok(record)
-}
-
-/// What writing a frame left.
-struct Written {
-    files: Vec<PathBuf>,
-    /// Half-float samples clamped.
-    saturated: usize,
-    /// Each model against the reference.
-    differences: Option<FrameDifferences>,
-}
-
-/// Write `film`, frame `frame` of `context`'s part: its EXR, its PNGs and
-/// its viewer script; measure its models' differences.
-fn write_frame(context: &FrameContext, frame: &FramePlan, film: &Framebuffers) -> Result<Written> {
-    let FrameContext {
-        scene,
-        renderer,
-        layout,
-        hash,
-        ..
-    } = *context;
-    let plan = renderer.plan();
-    let mut files = Vec::new();
-    let mut saturated = 0;
-    if let Some(precision) = scene.output.exr {
-        let path = layout.exr(frame.frame);
-        let attributes = [metadata::exr_attribute(scene, plan, frame, hash)];
-        output::write_atomically(&path, |temporary| {
-            let report = output::exr::write(
-                temporary,
-                film,
-                &plan.labels,
-                precision,
-                output::exr::DEFAULT_COMPRESSION,
-                &attributes,
-            )
-            .map_err(|source| Error::Exr {
-                path: path.clone(),
-                source,
-            })?;
-            saturated = report.saturated;
-            Ok::<(), Error>(())
-        })
-        .map_err(|e| with_path(e, &path))?;
-        files.push(path);
-    }
-    let measured = plan.labels.len() > 1 && scene.output.viewer;
-    let images = match scene.output.png || (measured && scene.output.flip) {
-        true => output::png::models_rgb8(film, &context.tone.encoder()),
-        false => Vec::new(),
-    };
-    let differences = measured.then(|| FrameDifferences {
-        reference: context.reference,
-        models: match scene.output.flip {
-            true => film::differences(film, context.reference, &images),
-            false => film::differences(film, context.reference, &[]),
-        },
-    });
-    if scene.output.png {
-        for (label, rgb) in plan.labels.iter().zip(&images) {
-            let path = layout.png(label, frame.frame);
-            output::write_atomically(&path, |temporary| {
-                output::png::write_rgb8(temporary, film.width, film.height, rgb).map_err(|source| {
-                    Error::Image {
-                        path: path.clone(),
-                        source,
-                    }
-                })
-            })
-            .map_err(|e| with_path(e, &path))?;
-            files.push(path);
-        }
-    }
-    if scene.output.viewer {
-        let path = layout.viewer(frame.frame);
-        let precision = scene.output.exr.unwrap_or(ExrPrecision::Half);
-        let script = output::viewer::frame::script(film, context.part, frame.frame, precision);
-        output::write_atomically(&path, |temporary| std::fs::write(temporary, &script)).map_err(
-            |source| Error::Io {
-                path: path.clone(),
-                source,
-            },
-        )?;
-        files.push(path);
-    }
-    Ok(Written {
-        files,
-        saturated,
-        differences,
-    })
-}
-
 /// An I/O error from creating a directory or renaming names the final file.
 fn with_path(error: Error, path: &Path) -> Error {
     match error {
@@ -400,41 +271,4 @@ fn relative(path: &Path, dir: &Path) -> String {
         .unwrap_or(path)
         .to_string_lossy()
         .into_owned()
-}
-
-/// Where the manifest goes and what identifies the render.
-struct ManifestInfo<'a> {
-    hash: &'a str,
-    shard: Option<shard::Shard>,
-    path: &'a Path,
-    /// The display images' exposure, stops (chosen, with `exposure: "auto"`).
-    exposure: f32,
-}
-
-fn write_manifest(
-    scene: &Scene,
-    plan: &SequencePlan,
-    info: &ManifestInfo,
-    records: &[FrameRecord],
-    wall: Duration,
-) -> Result<()> {
-    let head = ManifestHead {
-        hash: info.hash.to_owned(),
-        exposure: ExposureEntry {
-            stops: info.exposure,
-            auto: scene.output.auto_exposure,
-        },
-        shard: info.shard.map(shard::Shard::entry),
-        wall_s: wall.as_secs_f64(),
-    };
-    let manifest = Manifest::new(scene, plan, head, records);
-    let path = info.path.to_path_buf();
-    // A struct of strings, numbers and JSON values always serializes.
-    let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
-    output::write_atomically(&path, |temporary| std::fs::write(temporary, &text)).map_err(
-        |source| Error::Io {
-            path: path.clone(),
-            source,
-        },
-    )
 }

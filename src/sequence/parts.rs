@@ -1,13 +1,14 @@
-//! The files of a comparison timeline (one with `variants` or `compare`)
-//! and which of its frames are complete on disk.
+//! The parts of a render's output, and which of its frames are complete
+//! on disk.
 //!
-//! Such a timeline's output has *parts*: each variant's own sequence in
+//! A timeline's output has *parts*: each variant's own sequence in
 //! `DIR/variants/SLUG/` (EXR, PNGs, manifest; made from the variant's own
 //! timeline hash) or, without variants, the timeline's own sequence in
-//! `DIR`; and the grid frames `DIR/png/compare/NAME.####.png`. A frame is
-//! complete when every part has it complete (see [`resume`]) and its grid
-//! frame is on disk and listed by a manifest of the comparison timeline in
-//! `DIR` (a PNG carries no hash: the manifest says which timeline made it).
+//! `DIR`. A comparison timeline (one with `variants` or `compare`) adds the
+//! grid frames `DIR/png/compare/NAME.####.png`. A frame is complete when
+//! every part has it complete (see [`resume`]) and, with a grid, its grid
+//! frame is on disk and listed by a manifest of the timeline in `DIR` (a
+//! PNG carries no hash: the manifest says which timeline made it).
 
 use super::resume::{self, Survey};
 use crate::error::Result;
@@ -73,45 +74,53 @@ pub fn variant_folders(dir: &Path) -> Vec<PathBuf> {
     folders
 }
 
-/// What a comparison's directory holds of one comparison timeline.
+/// What a render's directory holds of one timeline: every part's survey
+/// and, with a grid, the grid frames.
 #[derive(Debug, Default)]
-pub struct CompareSurvey {
+pub struct PartsSurvey {
     /// Each part's survey, in the order of the parts.
     pub parts: Vec<Survey>,
     /// The frames whose grid frame is on disk and listed by a manifest of
-    /// the comparison timeline.
-    pub grids: BTreeSet<u32>,
-    /// The frames that manifests of another comparison timeline (an earlier
-    /// version of this one) list in `DIR`.
+    /// the timeline; None without a grid.
+    pub grids: Option<BTreeSet<u32>>,
+    /// With a grid, the frames that manifests of another timeline (an
+    /// earlier version of this one) list in `DIR`: their grid frames are
+    /// that timeline's. (A part's own stale frames are in its survey.)
     pub other_grids: BTreeSet<u32>,
     /// The damaged manifests of `DIR` passed over.
     pub warnings: Vec<String>,
 }
 
-impl CompareSurvey {
-    /// Survey the frames `scope` of a comparison timeline (hash `hash`,
-    /// parts `parts`, top-level files `top`). Another timeline's files or
-    /// manifests are an error unless `replace`, as in [`resume::survey`].
+impl PartsSurvey {
+    /// Survey the frames `scope` of a timeline (hash `hash`, parts `parts`,
+    /// its own files `top`, a grid if `has_grid`). Another timeline's files
+    /// or manifests are an error unless `replace`, as in [`resume::survey`].
     pub fn new(
         parts: &[Part<'_>],
+        has_grid: bool,
         top: &Layout,
         hash: &str,
         scope: &[u32],
         replace: bool,
-    ) -> Result<CompareSurvey> {
+    ) -> Result<PartsSurvey> {
         let surveys = (parts.iter())
             .map(|p| resume::survey(p.scene, &p.labels, &p.layout, &p.hash, scope, replace))
             .collect::<Result<Vec<_>>>()?;
         let listed = resume::listed_frames(top.dir(), hash, replace)?;
-        let grids = (scope.iter().copied())
-            .filter(|f| {
-                listed.entries.contains_key(f) && resume::complete_png(&top.compare_png(*f))
-            })
-            .collect();
-        Ok(CompareSurvey {
+        let grids = has_grid.then(|| {
+            (scope.iter().copied())
+                .filter(|f| {
+                    listed.entries.contains_key(f) && resume::complete_png(&top.compare_png(*f))
+                })
+                .collect()
+        });
+        Ok(PartsSurvey {
             parts: surveys,
             grids,
-            other_grids: listed.other,
+            other_grids: match has_grid {
+                true => listed.other,
+                false => BTreeSet::new(),
+            },
             warnings: listed.warnings,
         })
     }
@@ -121,7 +130,7 @@ impl CompareSurvey {
         self.other_grids.contains(&frame) || self.parts.iter().any(|s| s.stale.contains(&frame))
     }
 
-    /// Every damaged manifest passed over, the comparison's and the parts'.
+    /// Every damaged manifest passed over, the render's own and the parts'.
     pub fn warnings(&self) -> Vec<String> {
         // Without variants the one part's directory is the comparison's.
         let mut all: Vec<String> = Vec::new();
@@ -139,6 +148,7 @@ impl CompareSurvey {
 
     /// Whether frame `frame` is complete: every part's files and the grid.
     pub fn done(&self, frame: u32) -> bool {
-        self.grids.contains(&frame) && self.parts.iter().all(|s| s.done.contains_key(&frame))
+        (self.grids.as_ref()).is_none_or(|grids| grids.contains(&frame))
+            && self.parts.iter().all(|s| s.done.contains_key(&frame))
     }
 }

@@ -98,7 +98,7 @@ fn write_differences(scene: &Scene, top: &Layout, page: &Page) -> Result<Vec<Pat
         &page.metrics.series,
     )
     .map_err(|e| Error::Input(format!("{}: {e:#}", plot.display())))?;
-    super::compare::write_png(&plot, &image)?;
+    super::grid::write_png(&plot, &image)?;
     Ok(vec![csv, plot])
 }
 
