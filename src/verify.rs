@@ -17,16 +17,17 @@
 //! folder under `variants/` are extra.
 
 use crate::compare::ComparePlan;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::output::{self, layout::Layout};
 use crate::scene::{self, Scene};
 use crate::sequence::finish;
 use crate::sequence::frames::FrameRanges;
+use crate::sequence::inputs::{Inputs, named_files};
 use crate::sequence::parts::{Part, parts, variant_folders};
 use crate::sequence::resume::{
     ExpectedExr, ExrCheck, check_exr, complete_png, frame_files, listed_frames,
 };
-use crate::sequence::shard::{read_manifest, shard_manifests};
+use crate::sequence::shard::recorded_manifest;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::fmt;
@@ -44,6 +45,19 @@ pub enum Problem {
     /// A PNG of a frame that no EXR or manifest of the timeline vouches for
     /// (a PNG carries no hash): made by a render killed before it wrote its
     /// manifest, or by another timeline.
+    Unrecorded,
+}
+
+/// What is wrong with an input file the frames were made from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InputProblem {
+    /// Its content is not the one the manifest records: the frames made
+    /// from it are another version of the timeline's.
+    Changed,
+    /// It cannot be read now (not on this machine, say): not checked.
+    Unreadable,
+    /// The manifest is of schema 1, which records no input files: not
+    /// checked.
     Unrecorded,
 }
 
@@ -71,12 +85,17 @@ pub struct Report {
     /// The movies and the contact sheet that are damaged, or missing though
     /// every frame is there (`hilight movie DIR` makes them again).
     pub finished: Vec<(PathBuf, Problem)>,
+    /// The input files changed since the render, or not checked, sorted.
+    pub inputs: Vec<(PathBuf, InputProblem)>,
 }
 
 impl Report {
     /// Whether the sequence is complete and nothing else is there.
     pub fn is_complete(&self) -> bool {
-        self.problems.is_empty() && self.extra.is_empty() && self.finished.is_empty()
+        self.problems.is_empty()
+            && self.extra.is_empty()
+            && self.finished.is_empty()
+            && !(self.inputs.iter()).any(|(_, problem)| *problem == InputProblem::Changed)
     }
 
     /// What to do about an incomplete sequence of the timeline at
@@ -105,6 +124,24 @@ impl Report {
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let short = &self.hash[..self.hash.len().min(12)];
+        for (path, problem) in &self.inputs {
+            let path = path.display();
+            match problem {
+                InputProblem::Changed => writeln!(
+                    f,
+                    "changed: {path}: not the content the frames were made from (the manifest \
+                     records its SHA-256)"
+                )?,
+                InputProblem::Unreadable => {
+                    writeln!(f, "unchecked: {path}: cannot be read here")?;
+                }
+                InputProblem::Unrecorded => writeln!(
+                    f,
+                    "unchecked: {path}: the manifest is of schema 1 (an older hilight), which \
+                     records no input files"
+                )?,
+            }
+        }
         if self.is_complete() {
             return writeln!(
                 f,
@@ -168,43 +205,46 @@ fn more(f: &mut fmt::Formatter<'_>, count: usize) -> fmt::Result {
 }
 
 /// The timeline recorded in `dir`'s manifest (`manifest.json`, else a shard
-/// manifest), with the hash the manifest gives it.
-///
-/// A directory that is not there is bad input ([`Error::Input`], exit 2);
-/// one without a manifest, or with a damaged one, holds the output of a
-/// render cut short (killed, or on a full disk): [`Error::Incomplete`]
-/// (exit 3), to be finished with `render --resume`.
+/// manifest), with the hash the manifest gives it; its relative files are
+/// in the directory the manifest records (schema 2), wherever verify runs.
+/// The errors are [`recorded_manifest`]'s.
 pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
-    if !dir.is_dir() {
-        return Err(Error::Input(format!(
-            "{} is not a directory: give the output directory of a render",
-            dir.display()
-        )));
-    }
-    let merged = dir.join("manifest.json");
-    let path = match merged.exists() {
-        true => merged,
-        false => shard_manifests(dir)?.into_iter().next().ok_or_else(|| {
-            Error::Incomplete(format!(
-                "{} holds no manifest: the render was cut short before writing it (finish it \
-                 with `hilight render TIMELINE --out {} --resume`), or pass the timeline with \
-                 --timeline FILE",
-                dir.display(),
-                dir.display()
-            ))
-        })?,
-    };
-    let manifest = read_manifest(&path).map_err(|error| match error {
-        Error::Incomplete(why) => Error::Incomplete(format!(
-            "{why}: pass the timeline with --timeline FILE, or rebuild the manifest with \
-             `hilight render TIMELINE --out {} --resume`",
-            dir.display()
-        )),
-        other => other,
-    })?;
+    let (path, manifest) = recorded_manifest(dir)?;
     let origin = path.display().to_string();
-    let scene = scene::parse(&manifest.timeline.to_string(), &origin)?;
+    let mut scene = scene::parse(&manifest.timeline.to_string(), &origin)?;
+    if let Some(base_dir) = &manifest.base_dir {
+        scene = scene.with_base_dir(base_dir);
+    }
     Ok((scene, manifest.timeline_hash))
+}
+
+/// The input files of `scene` to hash its parts with, and what is wrong
+/// with them, against what `dir`'s manifest records: the files as they are
+/// now (one that cannot be read now as recorded, unchecked); with no
+/// manifest, as they are now; with a manifest of schema 1, which records
+/// none, not at all (its hashes do not cover them).
+fn checked_inputs(dir: &Path, scene: &Scene) -> (Option<Inputs>, Vec<(PathBuf, InputProblem)>) {
+    let now = Inputs::read(scene);
+    let recorded = recorded_manifest(dir).ok().map(|(_, m)| m.inputs);
+    match recorded {
+        None => (Some(now), Vec::new()),
+        Some(None) => {
+            let unrecorded = (named_files(scene).into_iter())
+                .map(|file| (file, InputProblem::Unrecorded))
+                .collect();
+            (None, unrecorded)
+        }
+        Some(Some(entries)) => {
+            let then = Inputs::recorded(&entries);
+            let problems = (now.changed_since(&then).into_iter())
+                .map(|entry| match entry.sha256 {
+                    Some(_) => (entry.path.clone(), InputProblem::Changed),
+                    None => (entry.path.clone(), InputProblem::Unreadable),
+                })
+                .collect();
+            (Some(Inputs::read_or(scene, &then)), problems)
+        }
+    }
 }
 
 /// Verify the sequence of `scene` (frames carrying `hash`) in `dir`: for a
@@ -213,7 +253,8 @@ pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
 /// [`crate::sequence::parts`]).
 pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
     let layout = Layout::new(dir, &scene.name, scene.frames);
-    let parts = parts(scene, dir);
+    let (hashed, inputs) = checked_inputs(dir, scene);
+    let parts = parts(scene, dir, hashed.as_ref());
     // Without variants, the one part is the timeline's own sequence in `dir`.
     let mut expected: Vec<Expected> = parts.iter().flat_map(sequence_files).collect();
     let mut folders = vec![dir.to_path_buf()];
@@ -249,6 +290,7 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
         rerender: FrameRanges::covering(&rerender),
         other_timeline,
         finished,
+        inputs,
     }
 }
 

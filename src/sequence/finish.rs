@@ -5,10 +5,11 @@
 //! afterwards by `hilight movie DIR`. Made from the files, they are the
 //! same bytes however the frames were spread over runs and shards.
 
-use super::grid::write_png;
 use super::frames::FrameRanges;
+use super::grid::write_png;
+use super::inputs::Inputs;
 use super::parts::{Part, PartsSurvey, parts};
-use super::resume::timeline_hash;
+use super::resume::timeline_hash_with;
 use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
 use crate::output::layout::{COMPARE_FOLDER, Layout};
@@ -31,18 +32,19 @@ fn missing(
     Ok(all.into_iter().filter(|&f| !survey.done(f)).collect())
 }
 
-/// After a render: the movies, the contact sheet, the viewer page and the
-/// differences if every frame is complete on disk, else a note saying how
-/// they will be made.
+/// After a render of timeline hash `hash`: the movies, the contact sheet,
+/// the viewer page and the differences if every frame is complete on disk,
+/// else a note saying how they will be made.
 pub(super) fn if_complete(
     scene: &Scene,
     grid: Option<&ComparePlan>,
     parts: &[Part<'_>],
     top: &Layout,
+    hash: &str,
     force: bool,
     exposure: f32,
 ) -> Result<(Vec<PathBuf>, Option<String>)> {
-    let missing = missing(grid, parts, top, &timeline_hash(scene), force)?;
+    let missing = missing(grid, parts, top, hash, force)?;
     if missing.is_empty() {
         return write_all(scene, grid, parts, top, exposure);
     }
@@ -58,17 +60,23 @@ pub(super) fn if_complete(
 /// Make the movies, the contact sheet and the viewer page of `scene` again
 /// from the files on disk in `dir` alone (after frames were re-rendered
 /// with `--frames`, or after shards): every frame must be complete there,
-/// else the error lists the frames to render. Returns the files written
-/// and a note (a GIF made for want of ffmpeg).
+/// else the error lists the frames to render. The frames are taken as made
+/// from the input files and at the exposure `dir`'s manifest records, so
+/// that neither is read again (from any working directory, on a machine
+/// without them). Returns the files written and a note (a GIF made for
+/// want of ffmpeg).
 pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<(Vec<PathBuf>, Option<String>)> {
     // Not while a render (or a shard) writes into `dir`: its frames could
     // change under the encoder, its finishing step race this one.
     let _claims = super::guard::lock_all(dir)?;
     let grid = ComparePlan::new(scene);
     let top = Layout::new(dir, &scene.name, scene.frames);
-    let parts = parts(scene, dir);
+    let (_, manifest) = super::shard::recorded_manifest(dir)?;
+    let inputs = manifest.inputs.as_deref().map(Inputs::recorded);
+    let parts = parts(scene, dir, inputs.as_ref());
+    let hash = timeline_hash_with(scene, inputs.as_ref());
     // Another timeline's files count as missing frames, not as an error.
-    let missing = missing(grid.as_ref(), &parts, &top, &timeline_hash(scene), true)?;
+    let missing = missing(grid.as_ref(), &parts, &top, &hash, true)?;
     if !missing.is_empty() {
         return Err(Error::Input(format!(
             "{}: {} frames are missing; render them with --frames {} --resume",
@@ -77,9 +85,7 @@ pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<(Vec<PathBuf>, Option<
             FrameRanges::covering(&missing)
         )));
     }
-    let geometries = super::geometry::Geometries::default();
-    let exposure = super::exposure::resolve(scene, &parts, &geometries)?;
-    write_all(scene, grid.as_ref(), &parts, &top, exposure)
+    write_all(scene, grid.as_ref(), &parts, &top, manifest.exposure.stops)
 }
 
 /// The movies, the contact sheet, the viewer page and the differences,

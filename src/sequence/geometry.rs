@@ -27,9 +27,13 @@ impl Key {
         Key {
             base_dir: scene.base_dir.clone(),
             objects: (scene.objects.iter())
-                .map(|Object { shape, roughness_texture, .. }| {
-                    (shape.clone(), roughness_texture.clone())
-                })
+                .map(
+                    |Object {
+                         shape,
+                         roughness_texture,
+                         ..
+                     }| { (shape.clone(), roughness_texture.clone()) },
+                )
                 .collect(),
         }
     }
@@ -86,7 +90,9 @@ mod tests {
         };
         geometries.of(&first).unwrap();
         geometries.of(&small).unwrap();
-        geometries.of(&scene(teapot, r#""lambert", "phong""#)).unwrap();
+        geometries
+            .of(&scene(teapot, r#""lambert", "phong""#))
+            .unwrap();
         // The material is not geometry.
         geometries.of(&scene(aluminum, r#""phong""#)).unwrap();
         assert_eq!(geometries.count(), 1);

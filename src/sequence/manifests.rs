@@ -4,6 +4,7 @@
 //! Each lists the frames rendered now and the frames of its scope complete
 //! on disk before.
 
+use super::inputs::Inputs;
 use super::manifest_path;
 use super::metadata::{ExposureEntry, FrameRecord, Manifest, ManifestHead};
 use super::parts::PartsSurvey;
@@ -13,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::output;
 use crate::plan::SequencePlan;
 use crate::scene::Scene;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// What the manifests of one render record besides their frames.
@@ -24,6 +25,10 @@ pub(super) struct Manifests<'a> {
     pub wall: Duration,
     /// The display images' exposure, stops (chosen, with `exposure: "auto"`).
     pub exposure: f32,
+    /// The timeline's input files, hashed.
+    pub inputs: &'a Inputs,
+    /// The directory the timeline's relative files are read from, absolute.
+    pub base_dir: PathBuf,
 }
 
 impl Render<'_, '_> {
@@ -80,6 +85,8 @@ fn write_manifest(
 ) -> Result<()> {
     let head = ManifestHead {
         hash: hash.to_owned(),
+        base_dir: manifests.base_dir.clone(),
+        inputs: manifests.inputs.of(scene),
         exposure: ExposureEntry {
             stops: manifests.exposure,
             auto: scene.output.auto_exposure,
@@ -90,10 +97,10 @@ fn write_manifest(
     let manifest = Manifest::new(scene, plan, head, records);
     // A struct of strings, numbers and JSON values always serializes.
     let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
-    output::write_atomically(path, |temporary| std::fs::write(temporary, &text)).map_err(
-        |source| Error::Io {
+    output::write_atomically(path, |temporary| std::fs::write(temporary, &text)).map_err(|source| {
+        Error::Io {
             path: path.to_path_buf(),
             source,
-        },
-    )
+        }
+    })
 }

@@ -14,10 +14,26 @@ use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
 /// The version of the manifest's and the EXR header's layout. A reader
-/// refuses a higher one (a newer hilight wrote it).
-pub const SCHEMA: u32 = 1;
+/// refuses a higher one (a newer hilight wrote it), and reads schema 1,
+/// whose manifests record no input files (and whose timeline hashes do not
+/// cover their contents).
+pub const SCHEMA: u32 = 2;
+
+/// One input file the timeline names, as the manifest records it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InputEntry {
+    /// The file as the timeline names it.
+    pub file: PathBuf,
+    /// As resolved: in the timeline's directory, absolute.
+    pub path: PathBuf,
+    /// SHA-256 of its content, lower-case hex (None only while a file
+    /// cannot be read; a manifest always has it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sha256: Option<String>,
+}
 
 /// One light of a frame: its angles relative to the camera, and the
 /// direction towards it.
@@ -313,6 +329,14 @@ pub struct Manifest {
     pub timeline_hash: String,
     /// The resolved timeline, every default filled in (docs/timeline.md).
     pub timeline: serde_json::Value,
+    /// The directory the timeline's relative files are read from, absolute
+    /// (schema 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_dir: Option<PathBuf>,
+    /// Each input file the timeline names, sorted (schema 2; None in a
+    /// manifest of schema 1, which records none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Vec<InputEntry>>,
     /// The model labels.
     pub models: Vec<String>,
     /// `parameters[object][model]`.
@@ -334,6 +358,10 @@ pub struct Manifest {
 pub struct ManifestHead {
     /// The timeline hash.
     pub hash: String,
+    /// The directory the timeline's relative files are read from, absolute.
+    pub base_dir: PathBuf,
+    /// The input files the timeline names.
+    pub inputs: Vec<InputEntry>,
     /// The display images' exposure.
     pub exposure: ExposureEntry,
     /// The shard, for a shard's manifest.
@@ -368,6 +396,8 @@ impl Manifest {
             hilight_version: env!("CARGO_PKG_VERSION").to_owned(),
             timeline_hash: head.hash,
             timeline: scene.resolved_json(),
+            base_dir: Some(head.base_dir),
+            inputs: Some(head.inputs),
             models: plan.labels.clone(),
             parameters: parameters(plan),
             shadow_rays: plan.casts_shadows,

@@ -24,6 +24,7 @@ pub mod frames;
 mod geometry;
 mod grid;
 pub mod guard;
+pub mod inputs;
 pub mod interrupt;
 mod manifests;
 mod metadata;
@@ -47,6 +48,7 @@ use crate::scene::Scene;
 use crate::words::significant;
 use geometry::Geometries;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use inputs::Inputs;
 use manifests::Manifests;
 use metadata::FrameRecord;
 use parts::{Part, PartsSurvey};
@@ -85,7 +87,8 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     let start = Instant::now();
     let dir = output_dir(scene, options);
     let top = Layout::new(&dir, &scene.name, scene.frames);
-    let parts = parts::parts(scene, &dir);
+    let inputs = Inputs::read(scene);
+    let parts = parts::parts(scene, &dir, Some(&inputs));
     let geometries = Geometries::default();
     let exposure = exposure::resolve(scene, &parts, &geometries)?;
     let tone = ToneMap {
@@ -94,12 +97,21 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
     };
     let grid = ComparePlan::new(scene).map(|grid| ComparePlan { tone, ..grid });
     let tracks = track::tracks(scene, &parts, tone, &geometries)?;
+    // The build read every file; one gone since cannot be vouched for.
+    if let Some(entry) = inputs.unreadable() {
+        return Err(Error::Input(format!(
+            "{} could not be read again to hash it: render once it is in place",
+            entry.path.display()
+        )));
+    }
     let (selected, scope) = frame_list(scene, options)?;
     create_dir(&dir)?;
     let _claim = guard::lock(&manifest_path(&top, options.shard))?;
-    let hash = resume::timeline_hash(scene);
+    let hash = resume::timeline_hash_with(scene, Some(&inputs));
     let replace = options.force || options.resume;
-    let survey = PartsSurvey::new(&parts, grid.is_some(), &top, &hash, &scope, replace)?;
+    let changed = inputs::changed_in(&manifest_path(&top, options.shard), &inputs);
+    let survey = PartsSurvey::new(&parts, grid.is_some(), &top, &hash, &scope, replace)
+        .map_err(|error| inputs::naming_changed(error, &changed))?;
     let todo: Vec<u32> = (selected.iter().copied())
         .filter(|&f| !(options.resume && survey.done(f)))
         .collect();
@@ -126,10 +138,13 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         shard: options.shard,
         wall,
         exposure,
+        inputs: &inputs,
+        base_dir: inputs::absolute(&scene.base_dir),
     };
     let written = render.write_manifests(&manifests, &survey, &ran.done);
     ran.outcome(&dir, written)?;
-    let (movies, note) = finish::if_complete(scene, grid.as_ref(), &parts, &top, replace, exposure)?;
+    let (movies, note) =
+        finish::if_complete(scene, grid.as_ref(), &parts, &top, &hash, replace, exposure)?;
     let records: Vec<&FrameRecord> = ran.done.iter().map(|f| &f.top).collect();
     // Each part is traced once per sample, whatever its models.
     let traced = records.len() as f64 * f64::from(scene.width * scene.height) * tracks.len() as f64;
@@ -147,7 +162,15 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         exposure,
         movies,
         note,
-        warnings: survey.warnings(),
+        warnings: (survey.warnings().into_iter())
+            .chain(changed.iter().map(|path| {
+                format!(
+                    "{} changed since the earlier render: the frames made from it are \
+                     rendered again",
+                    path.display()
+                )
+            }))
+            .collect(),
     };
     summary.warn_of_clamping();
     Ok(summary)

@@ -10,6 +10,7 @@
 //! frame is on disk and listed by a manifest of the timeline in `DIR` (a
 //! PNG carries no hash: the manifest says which timeline made it).
 
+use super::inputs::Inputs;
 use super::resume::{self, Survey};
 use crate::error::Result;
 use crate::output::layout::Layout;
@@ -38,8 +39,9 @@ pub struct Part<'s> {
 }
 
 /// The parts of `scene`'s output in `dir`: one per variant, in order, or
-/// the scene itself when it has none.
-pub fn parts<'s>(scene: &'s Scene, dir: &Path) -> Vec<Part<'s>> {
+/// the scene itself when it has none; their hashes cover the input files'
+/// hashes `inputs` (None: schema 1's hashes, without them).
+pub fn parts<'s>(scene: &'s Scene, dir: &Path, inputs: Option<&Inputs>) -> Vec<Part<'s>> {
     let mut list: Vec<(String, String, &Scene, PathBuf)> = (scene.variants.iter())
         .map(|v| {
             let slug = v.slug();
@@ -53,7 +55,7 @@ pub fn parts<'s>(scene: &'s Scene, dir: &Path) -> Vec<Part<'s>> {
     list.into_iter()
         .map(|(name, slug, scene, folder)| Part {
             layout: Layout::new(&folder, &scene.name, scene.frames),
-            hash: resume::timeline_hash(scene),
+            hash: resume::timeline_hash_with(scene, inputs),
             labels: scene.models.iter().map(|m| m.label()).collect(),
             name,
             slug,

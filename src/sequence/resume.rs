@@ -5,8 +5,10 @@
 //! them), and the temporary files an earlier, killed render left behind.
 //!
 //! A timeline is identified by its *timeline hash*: SHA-256 of the hilight
-//! version and the resolved timeline ([`Scene::resolved_json`]) without
-//! `output.dir`. The version is included because another version of the
+//! version, the resolved timeline ([`Scene::resolved_json`]) without
+//! `output.dir`, and each input file's name and content hash
+//! ([`super::inputs`]; a timeline naming no file hashes as in schema 1).
+//! The version is included because another version of the
 //! renderer may shade the same timeline differently, and a sequence must not
 //! mix the two; `output.dir` is left out because where the frames go does
 //! not change them (`--out` overrides it anyway). The hash is written in the
@@ -16,6 +18,7 @@
 //! made from this timeline: its EXR's header says so, or (when the timeline
 //! writes no EXR) a manifest of this timeline in the directory lists it.
 
+use super::inputs::Inputs;
 use super::metadata::{ExrHeader, FrameEntry, SCHEMA};
 use crate::error::{Error, Result};
 use crate::output::{self, layout::Layout};
@@ -26,13 +29,20 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
 /// The timeline hash of `scene` (lower-case hex), as described in the
-/// module documentation.
+/// module documentation, with its input files as they are now.
 pub fn timeline_hash(scene: &Scene) -> String {
+    timeline_hash_with(scene, Some(&Inputs::read(scene)))
+}
+
+/// The timeline hash of `scene` with its input files' hashes `inputs`;
+/// None hashes as schema 1 did, without them.
+pub fn timeline_hash_with(scene: &Scene, inputs: Option<&Inputs>) -> String {
     let mut resolved = scene.resolved_json();
     if let Some(output) = resolved.get_mut("output").and_then(Value::as_object_mut) {
         output.remove("dir");
     }
-    let text = format!("hilight {}\n{resolved}", env!("CARGO_PKG_VERSION"));
+    let files = inputs.map(|i| i.hash_lines(scene)).unwrap_or_default();
+    let text = format!("hilight {}\n{resolved}{files}", env!("CARGO_PKG_VERSION"));
     Sha256::digest(text.as_bytes())
         .iter()
         .map(|byte| format!("{byte:02x}"))
@@ -246,8 +256,8 @@ pub fn listed_frames(dir: &Path, hash: &str, replace: bool) -> Result<Listed> {
 
 fn conflict(dir: &Path, file: &Path) -> Error {
     Error::Input(format!(
-        "{} holds another timeline's render ({} was not made from this timeline, or by this \
-         version of hilight): render into another directory with --out DIR, pass --resume to \
+        "{} holds another timeline's render ({} was not made from this timeline and its input \
+         files, or by this version of hilight): render into another directory with --out DIR, pass --resume to \
          finish it as this timeline's (rendering its other frames again), or --force to \
          render over it",
         dir.display(),

@@ -160,6 +160,44 @@ pub fn read_manifest(path: &Path) -> Result<Manifest> {
     })
 }
 
+/// The manifest recorded in `dir` and its path: `manifest.json`, else its
+/// first shard manifest.
+///
+/// A directory that is not there is bad input ([`Error::Input`], exit 2);
+/// one without a manifest, or with a damaged one, holds the output of a
+/// render cut short (killed, or on a full disk): [`Error::Incomplete`]
+/// (exit 3), to be finished with `render --resume`.
+pub fn recorded_manifest(dir: &Path) -> Result<(PathBuf, Manifest)> {
+    if !dir.is_dir() {
+        return Err(Error::Input(format!(
+            "{} is not a directory: give the output directory of a render",
+            dir.display()
+        )));
+    }
+    let merged = dir.join("manifest.json");
+    let path = match merged.exists() {
+        true => merged,
+        false => shard_manifests(dir)?.into_iter().next().ok_or_else(|| {
+            Error::Incomplete(format!(
+                "{} holds no manifest: the render was cut short before writing it (finish it \
+                 with `hilight render TIMELINE --out {} --resume`), or pass the timeline with \
+                 --timeline FILE",
+                dir.display(),
+                dir.display()
+            ))
+        })?,
+    };
+    let manifest = read_manifest(&path).map_err(|error| match error {
+        Error::Incomplete(why) => Error::Incomplete(format!(
+            "{why}: pass the timeline with --timeline FILE, or rebuild the manifest with \
+             `hilight render TIMELINE --out {} --resume`",
+            dir.display()
+        )),
+        other => other,
+    })?;
+    Ok((path, manifest))
+}
+
 /// The shard manifests `paths` must be every shard of one shard count:
 /// manifests of two counts (a stray one of an earlier render), or a shard
 /// missing, make a merged manifest that lies ([`Error::Incomplete`]).
