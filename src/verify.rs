@@ -207,7 +207,7 @@ fn more(f: &mut fmt::Formatter<'_>, count: usize) -> fmt::Result {
 /// The timeline recorded in `dir`'s manifest (`manifest.json`, else a shard
 /// manifest), with the hash the manifest gives it; its relative files are
 /// in the directory the manifest records (schema 2), wherever verify runs.
-/// The errors are [`recorded_manifest`]'s.
+/// The errors are those of `sequence::shard::recorded_manifest`.
 pub fn recorded_timeline(dir: &Path) -> Result<(Scene, String)> {
     let (path, manifest) = recorded_manifest(dir)?;
     let origin = path.display().to_string();
@@ -250,7 +250,7 @@ fn checked_inputs(dir: &Path, scene: &Scene) -> (Option<Inputs>, Vec<(PathBuf, I
 /// Verify the sequence of `scene` (frames carrying `hash`) in `dir`: for a
 /// comparison timeline (variants or a grid) every variant's sequence,
 /// each carrying its own hash, and the grid frames (see
-/// [`crate::sequence::parts`]).
+/// `sequence/parts.rs`).
 pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
     let layout = Layout::new(dir, &scene.name, scene.frames);
     let (hashed, inputs) = checked_inputs(dir, scene);

@@ -400,7 +400,7 @@ impl Manifest {
             inputs: Some(head.inputs),
             models: plan.labels.clone(),
             parameters: parameters(plan),
-            shadow_rays: plan.casts_shadows,
+            shadow_rays: plan.shadows.is_some(),
             exposure: head.exposure,
             shard: head.shard,
             frames,

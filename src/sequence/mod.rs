@@ -2,14 +2,15 @@
 //! progress bar, the manifest.
 //!
 //! There is one render path. A timeline's output has parts
-//! ([`parts`]): a plain timeline is one part, a comparison timeline one
+//! (`parts.rs`): a plain timeline is one part, a comparison timeline one
 //! part per variant (or the timeline's own, without variants) plus the
-//! grid. [`render_sequence`] sets them up once (geometry, plans, exposure,
-//! the directory's survey for `--resume` and `--force`, the shard's frames,
-//! the lock, the leftovers of a killed run), renders each frame of every
-//! part with the one part render ([`track`]), adds the grid step for a
-//! comparison ([`grid`]), then writes the manifests and, once every frame
-//! is on disk, the movies ([`finish`]).
+//! grid. [`render_sequence`] sets them up once (input files, geometry,
+//! plans, exposure, the directory's survey for `--resume` and `--force`,
+//! the shard's frames, the lock, the leftovers of a killed run), renders
+//! each frame of every part with the one part render (`track.rs`), adds
+//! the grid step for a comparison (`grid.rs`), then writes the manifests
+//! (`manifests.rs`) and, once every frame is on disk, the movies
+//! (`finish.rs`).
 //!
 //! `--resume`, `--frames`, `--shard` and `--force` work the same for every
 //! timeline, a frame being every part's files and the grid frame: a frame
@@ -19,25 +20,32 @@
 //! directory.
 
 mod exposure;
-pub mod finish;
-pub mod frames;
+pub(crate) mod finish;
+pub(crate) mod frames;
 mod geometry;
 mod grid;
-pub mod guard;
-pub mod inputs;
-pub mod interrupt;
+mod guard;
+pub(crate) mod inputs;
+mod interrupt;
 mod manifests;
 mod metadata;
-pub mod parts;
-pub mod progress;
+pub(crate) mod parts;
+mod progress;
 mod render;
-pub mod resume;
+pub(crate) mod resume;
 mod run;
-pub mod shard;
+pub(crate) mod shard;
 mod summary;
 mod track;
 mod watch;
 
+pub use finish::remake_movies;
+pub use frames::FrameRanges;
+pub use guard::{Claim, lock};
+pub use interrupt::install as install_interrupt_handlers;
+pub use progress::Progress;
+pub use resume::timeline_hash;
+pub use shard::{MergeReport, Shard, ShardMode, merge_manifests};
 pub use summary::RenderSummary;
 
 use crate::compare::ComparePlan;
@@ -66,13 +74,13 @@ pub struct RenderOptions {
     pub frames: Option<frames::FrameRanges>,
     /// No progress bar and no summary.
     pub quiet: bool,
-    /// How to report each finished frame (see [`progress`]).
+    /// How to report each finished frame ([`Progress`]).
     pub progress: progress::Progress,
-    /// Only this shard's part of the frames (see [`shard`]).
+    /// Only this shard's part of the frames ([`Shard`]).
     pub shard: Option<shard::Shard>,
     /// Skip the frames already complete on disk, and render again those
     /// another timeline (an earlier version of this one) made (see
-    /// [`resume`]).
+    /// `resume.rs`).
     pub resume: bool,
     /// Render over another timeline's frames instead of refusing to.
     pub force: bool,
@@ -80,7 +88,7 @@ pub struct RenderOptions {
 
 /// Render every frame (or `options.frames`, or a shard of them) of `scene`
 /// and write its files. Frames already written stay on disk if a later one
-/// fails or the render is interrupted ([`interrupt`]); after the first
+/// fails or the render is interrupted ([`install_interrupt_handlers`]); after the first
 /// failure no new frame is started. The manifest lists every frame of this
 /// timeline complete on disk (of the shard's frames, for a shard).
 pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderSummary> {
