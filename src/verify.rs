@@ -10,6 +10,13 @@
 //! writes one, else by a manifest of the timeline listing its frame (the
 //! rule `--resume` follows too).
 //!
+//! The input files the timeline names (OBJ, BPT, texture images) are
+//! hashed again and compared with those the manifest records: a changed one
+//! is named (`changed: PATH`), and the frames made from it are to render
+//! again; one that cannot be read here is named as not checked, and the
+//! frames are taken as made from the content recorded. The timeline and the
+//! files are found where the manifest says, from any working directory.
+//!
 //! A comparison timeline's directory is checked part by part: every
 //! variant's sequence in `variants/SLUG/` against the variant's own hash,
 //! and the grid frames `png/compare/NAME.####.png` (of the grid's size,

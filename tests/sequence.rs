@@ -214,7 +214,7 @@ fn a_manifest_with_keys_missing_is_damaged_and_rebuilt() {
     assert!(render(&timeline, &out, &[]).status.success());
     let manifest = out.join("manifest.json");
     let written = read_json(&manifest);
-    assert_eq!(written["schema"], 1, "{written}");
+    assert_eq!(written["schema"], 2, "{written}");
     let exr = common::exr::header_attribute(&out.join("exr/m.0001.exr"), "hilight");
     let header: serde_json::Value = serde_json::from_str(&exr).unwrap();
     assert_eq!(header["schema"], 1, "{header}");

@@ -72,7 +72,8 @@ mod tests {
     fn scene(objects: &str, models: &str) -> Scene {
         let json = format!(
             r#"{{"name": "g", "frames": 2, "resolution": [8, 8],
-                "objects": [{objects}], "models": [{models}]}}"#
+                "objects": [{objects}], "models": [{models}],
+                "lights": [{{"keys": [{{"frame": 1, "azimuth": 0}}]}}]}}"#
         );
         crate::scene::parse(&json, "g.json").unwrap()
     }

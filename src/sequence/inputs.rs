@@ -208,7 +208,7 @@ mod tests {
               {"type": "mesh", "file": "tri.obj", "material": "aluminum"},
               {"type": "sphere", "center": [0, 0, 0], "radius": 1, "material":
                 {"preset": "mgo", "roughness_texture": {"pattern": "image", "file": "t.png"}}}],
-            "models": ["phong"]}"#;
+            "lights": [{"keys": [{"frame": 1, "azimuth": 0}]}], "models": ["phong"]}"#;
         let path = dir.path().join("i.json");
         std::fs::write(&path, json).unwrap();
         let scene = crate::scene::load(&path).unwrap();

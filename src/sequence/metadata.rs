@@ -1,6 +1,7 @@
 //! What a render records about itself, as typed serde structs: the
 //! manifest ([`Manifest`], `manifest.json` or a shard's own) and the EXR
-//! header's `hilight` attribute ([`ExrHeader`]). Both carry [`SCHEMA`];
+//! header's `hilight` attribute ([`ExrHeader`]). Each carries its layout's
+//! version ([`SCHEMA`], [`EXR_SCHEMA`]);
 //! docs/output.md describes every field.
 //!
 //! Readers deserialize the whole struct: a file that is JSON but lacks a
@@ -16,11 +17,14 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-/// The version of the manifest's and the EXR header's layout. A reader
-/// refuses a higher one (a newer hilight wrote it), and reads schema 1,
-/// whose manifests record no input files (and whose timeline hashes do not
-/// cover their contents).
+/// The version of the manifest's layout. A reader refuses a higher one (a
+/// newer hilight wrote it), and reads schema 1, whose manifests record no
+/// input files (and whose timeline hashes do not cover their contents).
 pub const SCHEMA: u32 = 2;
+
+/// The version of the EXR header attribute's layout, which schema 2 of the
+/// manifest left as it was (its `timeline_hash` is the manifest's).
+pub const EXR_SCHEMA: u32 = 1;
 
 /// One input file the timeline names, as the manifest records it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -157,7 +161,7 @@ pub fn parameters(plan: &SequencePlan) -> Vec<Vec<ShaderRecord>> {
 /// attributes in hash order).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExrHeader {
-    /// [`SCHEMA`] when written.
+    /// [`EXR_SCHEMA`] when written.
     pub schema: u32,
     /// The hilight version that rendered the frame.
     pub version: String,
@@ -189,7 +193,7 @@ pub fn exr_attribute(
     timeline_hash: &str,
 ) -> (String, String) {
     let header = ExrHeader {
-        schema: SCHEMA,
+        schema: EXR_SCHEMA,
         version: env!("CARGO_PKG_VERSION").to_owned(),
         timeline_hash: timeline_hash.to_owned(),
         timeline: scene.name.clone(),

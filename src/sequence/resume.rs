@@ -19,7 +19,7 @@
 //! writes no EXR) a manifest of this timeline in the directory lists it.
 
 use super::inputs::Inputs;
-use super::metadata::{ExrHeader, FrameEntry, SCHEMA};
+use super::metadata::{EXR_SCHEMA, ExrHeader, FrameEntry};
 use crate::error::{Error, Result};
 use crate::output::{self, layout::Layout};
 use crate::scene::Scene;
@@ -102,7 +102,7 @@ pub fn check_exr(path: &Path, expected: &ExpectedExr) -> ExrCheck {
         }
     };
     // A newer hilight's frame carries another version, hence another hash.
-    if frame.timeline_hash != expected.hash || frame.schema > SCHEMA {
+    if frame.timeline_hash != expected.hash || frame.schema > EXR_SCHEMA {
         return ExrCheck::OtherTimeline;
     }
     let channels = output::exr::channel_names(expected.labels);
