@@ -11,8 +11,8 @@
 //!
 //! SHA-256 through the `sha2` crate, which the timeline hash already uses:
 //! no new dependency, a hash no accident collides, and on x86-64 it runs on
-//! the CPU's SHA extensions (about 2 GB/s on this machine, against tens of
-//! MB/s for parsing an OBJ), so hashing is a small part of reading a file.
+//! the CPU's SHA extensions where it finds them at run time (this machine
+//! has them), so hashing a file costs far less than parsing it.
 
 use super::metadata::InputEntry;
 use crate::error::Error;
