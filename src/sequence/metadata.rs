@@ -1,6 +1,7 @@
 //! What a render records about itself, as typed serde structs: the
 //! manifest ([`Manifest`], `manifest.json` or a shard's own) and the EXR
-//! header's `hilight` attribute ([`ExrHeader`]). Both carry [`SCHEMA`];
+//! header's `hilight` attribute ([`ExrHeader`]). Each carries its layout's
+//! version ([`SCHEMA`], [`EXR_SCHEMA`]);
 //! docs/output.md describes every field.
 //!
 //! Readers deserialize the whole struct: a file that is JSON but lacks a
@@ -14,10 +15,29 @@ use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
-/// The version of the manifest's and the EXR header's layout. A reader
-/// refuses a higher one (a newer hilight wrote it).
-pub const SCHEMA: u32 = 1;
+/// The version of the manifest's layout. A reader refuses a higher one (a
+/// newer hilight wrote it), and reads schema 1, whose manifests record no
+/// input files (and whose timeline hashes do not cover their contents).
+pub const SCHEMA: u32 = 2;
+
+/// The version of the EXR header attribute's layout, which schema 2 of the
+/// manifest left as it was (its `timeline_hash` is the manifest's).
+pub const EXR_SCHEMA: u32 = 1;
+
+/// One input file the timeline names, as the manifest records it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InputEntry {
+    /// The file as the timeline names it.
+    pub file: PathBuf,
+    /// As resolved: in the timeline's directory, absolute.
+    pub path: PathBuf,
+    /// SHA-256 of its content, lower-case hex (None only while a file
+    /// cannot be read; a manifest always has it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sha256: Option<String>,
+}
 
 /// One light of a frame: its angles relative to the camera, and the
 /// direction towards it.
@@ -141,7 +161,7 @@ pub fn parameters(plan: &SequencePlan) -> Vec<Vec<ShaderRecord>> {
 /// attributes in hash order).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExrHeader {
-    /// [`SCHEMA`] when written.
+    /// [`EXR_SCHEMA`] when written.
     pub schema: u32,
     /// The hilight version that rendered the frame.
     pub version: String,
@@ -173,7 +193,7 @@ pub fn exr_attribute(
     timeline_hash: &str,
 ) -> (String, String) {
     let header = ExrHeader {
-        schema: SCHEMA,
+        schema: EXR_SCHEMA,
         version: env!("CARGO_PKG_VERSION").to_owned(),
         timeline_hash: timeline_hash.to_owned(),
         timeline: scene.name.clone(),
@@ -313,6 +333,14 @@ pub struct Manifest {
     pub timeline_hash: String,
     /// The resolved timeline, every default filled in (docs/timeline.md).
     pub timeline: serde_json::Value,
+    /// The directory the timeline's relative files are read from, absolute
+    /// (schema 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_dir: Option<PathBuf>,
+    /// Each input file the timeline names, sorted (schema 2; None in a
+    /// manifest of schema 1, which records none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Vec<InputEntry>>,
     /// The model labels.
     pub models: Vec<String>,
     /// `parameters[object][model]`.
@@ -334,6 +362,10 @@ pub struct Manifest {
 pub struct ManifestHead {
     /// The timeline hash.
     pub hash: String,
+    /// The directory the timeline's relative files are read from, absolute.
+    pub base_dir: PathBuf,
+    /// The input files the timeline names.
+    pub inputs: Vec<InputEntry>,
     /// The display images' exposure.
     pub exposure: ExposureEntry,
     /// The shard, for a shard's manifest.
@@ -368,6 +400,8 @@ impl Manifest {
             hilight_version: env!("CARGO_PKG_VERSION").to_owned(),
             timeline_hash: head.hash,
             timeline: scene.resolved_json(),
+            base_dir: Some(head.base_dir),
+            inputs: Some(head.inputs),
             models: plan.labels.clone(),
             parameters: parameters(plan),
             shadow_rays: plan.shadows.is_some(),
