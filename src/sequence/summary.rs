@@ -27,7 +27,7 @@ pub struct RenderSummary {
     /// variant traced, whatever the number of models shaded from them.
     pub mpixels_per_s: f64,
     /// The fraction of the frames' pixels that adaptive sampling refined
-    /// (None without adaptive sampling, or for a comparison grid).
+    /// in every part (None without adaptive sampling).
     pub refined: Option<f64>,
     /// Half-float samples clamped at 65504.
     pub saturated: usize,
