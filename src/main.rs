@@ -14,6 +14,7 @@ use cli::{
 use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
 use hilight::sequence::{interrupt, render_sequence, shard};
+use hilight::tradeoff::Frames;
 use hilight::{Error, Result};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -257,7 +258,17 @@ fn run_bench(args: &BenchArgs) -> Result<()> {
 
 fn run_tradeoff(args: &TradeoffArgs) -> Result<()> {
     let scene = load(Some(&args.timeline))?;
-    let tradeoff = hilight::tradeoff::measure(&scene, args.frame, args.runs as usize)?;
+    let frames = match (args.frame, args.frames) {
+        (_, Some(run)) => Frames::Run(run),
+        (Some(frame), None) => Frames::One(frame),
+        (None, None) => Frames::Middle,
+    };
+    let options = hilight::tradeoff::Options {
+        frames,
+        runs: args.runs as usize,
+        progress: true,
+    };
+    let tradeoff = hilight::tradeoff::measure(&scene, &options)?;
     let dir = (args.out.clone()).unwrap_or_else(|| Path::new("out/tradeoff").join(&scene.name));
     hilight::tradeoff::write(&tradeoff, &dir)?;
     out!("{}", hilight::tradeoff::markdown(&tradeoff))?;

@@ -1,12 +1,18 @@
-//! `hilight tradeoff` on a tiny timeline: every configuration measured, the
-//! table, CSV and plot written, every number finite; and the forced general
-//! kernel agreeing with the specialised one.
+//! `hilight tradeoff` on a tiny timeline: every configuration of every
+//! model measured against the model's own reference, the table, CSV and
+//! plot written, every number finite; a run of frames with its flicker and
+//! progress on stderr; bad frames refused; and the forced general kernel
+//! agreeing with the specialised one.
 
-use hilight::film::Framebuffers;
+use hilight::brdf::ModelKind;
+use hilight::film::{Framebuffers, ToneMap};
+use hilight::output::png::model_rgb8;
 use hilight::plan::{Kernel, SequencePlan};
+use hilight::scene::Scene;
 use hilight::trace::Renderer;
 use hilight::trace::build::build;
-use hilight::tradeoff::configurations;
+use hilight::tradeoff::relative::relative_error;
+use hilight::tradeoff::{Configuration, Frames, Options, configurations, metrics};
 use std::path::Path;
 use std::process::Command;
 
@@ -31,8 +37,30 @@ fn tradeoff(dir: &Path, extra: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// The CSV's rows, split into cells.
+fn csv_rows(out: &Path) -> Vec<Vec<String>> {
+    let csv = std::fs::read_to_string(out.join("tradeoff.csv")).unwrap();
+    let lines = csv.lines().skip(1);
+    lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+/// Every configuration of every model of the tiny timeline (the four), in
+/// order, as (model, option).
+fn every_option() -> Vec<(String, String)> {
+    ModelKind::ALL
+        .into_iter()
+        .flat_map(|kind| {
+            configurations(kind)
+                .into_iter()
+                .map(move |c| (kind.name().to_string(), c.name))
+        })
+        .collect()
+}
+
 #[test]
-fn writes_a_row_of_finite_numbers_for_every_option() {
+fn writes_a_row_of_finite_numbers_for_every_model_and_option() {
     let dir = tempfile::tempdir().unwrap();
     let output = tradeoff(dir.path(), &["--frame", "3"]);
     assert!(
@@ -46,42 +74,101 @@ fn writes_a_row_of_finite_numbers_for_every_option() {
         markdown.contains("tiny frame 3 (40×40), median of 2 runs"),
         "{markdown}"
     );
-    let csv = std::fs::read_to_string(out.join("tradeoff.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
-    let names: Vec<String> = configurations().into_iter().map(|c| c.name).collect();
-    assert_eq!(rows.iter().map(|r| r[0]).collect::<Vec<_>>(), names);
-    for name in &names {
+    assert!(!markdown.contains("flicker"), "one frame has no flicker");
+    let rows = csv_rows(&out);
+    let names: Vec<(String, String)> = rows.iter().map(|r| (r[0].clone(), r[1].clone())).collect();
+    assert_eq!(names, every_option());
+    for kind in ModelKind::ALL {
+        assert!(
+            markdown.contains(&format!("**{}**", kind.name())),
+            "{markdown}"
+        );
+    }
+    for (_, name) in every_option() {
         assert!(
             markdown.contains(&format!("| {name} |"))
                 || markdown.contains(&format!("| **{name}** |"))
         );
     }
     for row in &rows {
-        // ms, speed-up, PSNR, max |Δ|, ꟻLIP: finite, except the reference's PSNR.
-        for (i, cell) in row[5..10].iter().enumerate() {
-            if i == 2 && row[0] == "reference" {
-                assert_eq!(*cell, "inf");
+        // ms, speed-up, PSNR, max |Δ|, ꟻLIP, relative rim and interior:
+        // finite, except the reference's PSNR.
+        for (i, cell) in row[6..13].iter().enumerate() {
+            if i == 2 && row[1] == "reference" {
+                assert_eq!(cell, "inf");
                 continue;
             }
             let value: f64 = cell.parse().unwrap_or_else(|_| panic!("{cell} in {row:?}"));
             assert!(value.is_finite() && value >= 0.0, "{row:?}");
         }
-        assert!(row[10] == "true" || row[10] == "false");
+        assert_eq!(row[13..15], ["", ""], "no flicker on one frame: {row:?}");
+        assert!(row[15] == "true" || row[15] == "false");
+        if row[1] == "reference" {
+            assert_eq!(row[10..13], ["0.0000", "0.000", "0.000"], "{row:?}");
+            assert_eq!(
+                row[15], "true",
+                "nothing is more accurate than the reference"
+            );
+        }
     }
-    assert_eq!(
-        rows[0][9], "0.0000",
-        "the reference has no error against itself"
-    );
-    assert_eq!(
-        rows[0][10], "true",
-        "nothing is more accurate than the reference"
-    );
+    // One sample misses the rim: every model's default errs most there.
+    for row in rows.iter().filter(|r| r[1] == "default (1 spp)") {
+        let (rim, interior): (f64, f64) = (row[11].parse().unwrap(), row[12].parse().unwrap());
+        assert!(rim > 0.0 && rim >= interior, "{row:?}");
+    }
     let plot = image::open(out.join("tradeoff.png")).unwrap();
     assert_eq!((plot.width(), plot.height()), hilight::tradeoff::plot::SIZE);
+}
+
+#[test]
+fn a_run_of_frames_measures_flicker_with_progress_on_stderr() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = tradeoff(dir.path(), &["--frames", "1-3"]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr),
+    );
+    assert!(output.status.success(), "{stderr}");
+    // stdout is the table and the files written, nothing else.
+    let markdown = std::fs::read_to_string(dir.path().join("out/tradeoff.md")).unwrap();
+    assert!(
+        markdown.starts_with("tiny frames 1–3 (40×40)"),
+        "{markdown}"
+    );
+    assert!(markdown.contains("flicker mean"), "{markdown}");
+    assert!(stdout.starts_with(&markdown), "{stdout}");
+    assert_eq!(
+        stdout[markdown.len()..].trim(),
+        format!(
+            "wrote {}/tradeoff.{{md,csv,png}}",
+            dir.path().join("out").display()
+        )
+    );
+    // stderr is the progress (plain lines: it is not a terminal), one a
+    // configuration, and no table.
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), every_option().len(), "{stderr}");
+    assert!(
+        lines.iter().all(|l| l.starts_with("tradeoff: ")),
+        "{stderr}"
+    );
+    assert!(
+        lines[0].starts_with("tradeoff: lambert reference:"),
+        "{stderr}"
+    );
+    assert!(
+        lines.last().unwrap().contains("(81 of 81 renders,"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("| option |"));
+    for row in csv_rows(&dir.path().join("out")) {
+        let mean: f64 = row[13].parse().unwrap_or_else(|_| panic!("{row:?}"));
+        let max: u16 = row[14].parse().unwrap_or_else(|_| panic!("{row:?}"));
+        assert!(mean.is_finite() && mean <= f64::from(max), "{row:?}");
+        if row[1] == "reference" {
+            assert_eq!((mean, max), (0.0, 0), "the reference against itself");
+        }
+    }
 }
 
 #[test]
@@ -95,6 +182,98 @@ fn a_frame_outside_the_timeline_is_bad_input() {
         "{stderr}"
     );
     assert!(!dir.path().join("out").exists());
+}
+
+#[test]
+fn bad_frames_exit_2_naming_the_flag() {
+    for (frames, says) in [
+        ("0-3", "`0-3` is not a run of frames A-B with 1 ≤ A < B"),
+        ("3-2", "`3-2` is not a run"),
+        ("2-2", "`2-2` is not a run"),
+        ("two", "`two` is not a run"),
+        ("1-4", "--frames 1-4: the timeline has frames 1 to 3"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let output = tradeoff(dir.path(), &["--frames", frames]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{frames}: {stderr}");
+        assert!(
+            stderr.contains("--frames") && stderr.contains(says),
+            "{frames}: {stderr}"
+        );
+        assert!(output.stdout.is_empty());
+        assert!(!dir.path().join("out").exists());
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let output = tradeoff(dir.path(), &["--frame", "2", "--frames", "1-3"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--frames"));
+}
+
+/// Frame 3 of `scene` as `configuration` renders it, tone-mapped.
+fn image(scene: &Scene, configuration: &Configuration) -> (Vec<u8>, Framebuffers) {
+    let film = hilight::tradeoff::render(scene, configuration, 3).unwrap();
+    let encoder = ToneMap::of(&scene.output).encoder();
+    (model_rgb8(&film, 0, &encoder), film)
+}
+
+#[test]
+fn each_model_is_measured_against_its_own_reference() {
+    let scene = hilight::scene::parse(TIMELINE, "tiny.json").unwrap();
+    let options = Options {
+        frames: Frames::One(3),
+        runs: 1,
+        progress: false,
+    };
+    let measured = hilight::tradeoff::measure(&scene, &options).unwrap();
+    assert_eq!(measured.models, ModelKind::ALL);
+    let mut references = Vec::new();
+    for kind in ModelKind::ALL {
+        let rows: Vec<_> = measured.rows_of(kind).collect();
+        let (reference, rest) = rows.split_first().unwrap();
+        assert_eq!(reference.configuration, hilight::tradeoff::reference(kind));
+        // The model at 256 samples in f64, rendered again, against its
+        // reference: no error at all.
+        let (expected, expected_film) = image(&scene, &reference.configuration);
+        let (again, again_film) = image(&scene, &reference.configuration);
+        let (w, h) = (scene.width, scene.height);
+        assert_eq!(metrics::measure(&expected, &again, w, h).max_abs, 0);
+        let none = relative_error(
+            (&expected_film.color, &expected_film.alpha),
+            (&again_film.color, &again_film.alpha),
+        );
+        assert_eq!(none.worst(), 0.0, "{kind:?}");
+        // Every other row's error is against this model's reference.
+        for row in rest {
+            let (test, test_film) = image(&scene, &row.configuration);
+            let error = metrics::measure(&expected, &test, w, h);
+            assert_eq!(
+                (row.error.psnr_db, row.error.max_abs),
+                (error.psnr_db, error.max_abs)
+            );
+            assert!(
+                (row.error.flip - error.flip).abs() < 1e-12,
+                "{kind:?} {}",
+                row.configuration.name
+            );
+            let relative = relative_error(
+                (&expected_film.color, &expected_film.alpha),
+                (&test_film.color, &test_film.alpha),
+            );
+            assert_eq!(
+                row.relative, relative,
+                "{kind:?} {}",
+                row.configuration.name
+            );
+        }
+        references.push(expected);
+    }
+    // The references differ from model to model (so the check above could fail).
+    for (i, a) in references.iter().enumerate() {
+        for b in &references[i + 1..] {
+            assert!(metrics::measure(a, b, scene.width, scene.height).max_abs > 0);
+        }
+    }
 }
 
 #[test]

@@ -2,6 +2,7 @@
 
 use clap::Args;
 use clap::builder::TypedValueParser;
+use hilight::tradeoff::FrameRun;
 use std::path::PathBuf;
 
 /// `hilight bench`.
@@ -42,13 +43,18 @@ pub struct TradeoffArgs {
     /// The timeline (JSON), e.g. sequences/bench-orbit.json.
     pub timeline: PathBuf,
     /// The frame to measure (1-based); the middle frame by default.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "frames")]
     pub frame: Option<u32>,
+    /// Measure a run of consecutive frames instead, e.g. 1-24: each frame
+    /// against the reference, and the flicker of the frame-to-frame changes.
+    #[arg(long, value_name = "A-B")]
+    pub frames: Option<FrameRun>,
     /// Write tradeoff.md, tradeoff.csv and tradeoff.png into DIR instead of
     /// out/tradeoff/NAME.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// How many times to render each configuration (the median is reported).
+    /// How many times to render each configuration a frame (the median is
+    /// reported).
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
     pub runs: u32,
 }

@@ -49,10 +49,11 @@ pub enum Command {
     /// machine: `ssh -L PORT:127.0.0.1:PORT`) and print its URL; files
     /// outside OUT_DIR are never served.
     View(ViewArgs),
-    /// Measure speed against accuracy on one frame: a 256-sample reference
-    /// shaded in f64, then fewer samples, Schlick's F, D1 and D2, the general
-    /// kernel and f64 shading, each timed and compared with the reference
-    /// (PSNR, max error, ꟻLIP).
+    /// Measure speed against accuracy for every model, on one frame or a
+    /// run of frames: each model's 256-sample reference shaded in f64, then
+    /// fewer samples (and for Torrance-Sparrow Schlick's F, D1 and D2), the
+    /// general kernel and f64 shading, each timed and compared with the
+    /// reference (PSNR, max error, ꟻLIP, relative error, flicker).
     Tradeoff(TradeoffArgs),
     /// Evaluate one model at one geometry and print its terms as JSON.
     ///

@@ -1,17 +1,17 @@
-//! The trade as a picture: ꟻLIP error against milliseconds per frame (log
-//! scale), every configuration a labelled point, the Pareto front joined
-//! and drawn in colour.
+//! The trade as a picture: a panel for each model, ꟻLIP error against
+//! milliseconds per frame (log scale), every configuration a labelled
+//! point, the model's Pareto front joined and drawn in the model's colour.
 
-use super::Tradeoff;
-use crate::output::chart::{DrawError, FONT, SUPERSAMPLING, register_font};
+use super::{Row, Tradeoff};
+use crate::output::chart::{COLOURS, DrawError, FONT, SUPERSAMPLING, register_font};
 use image::RgbImage;
 use image::imageops::{self, FilterType};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The plot's size in pixels.
-pub const SIZE: (u32, u32) = (1000, 640);
+pub const SIZE: (u32, u32) = (1400, 1000);
 
-const FRONT: RGBColor = RGBColor(214, 39, 40);
 const OTHER: RGBColor = RGBColor(110, 110, 110);
 
 /// A size in final-image pixels, in the supersampled drawing's pixels.
@@ -28,7 +28,23 @@ pub fn render(tradeoff: &Tradeoff) -> Result<RgbImage, DrawError> {
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (width, height)).into_drawing_area();
         root.fill(&WHITE)?;
-        draw(&root, tradeoff)?;
+        let title = format!(
+            "{} {}: error against time, each model against its own reference ({}×{})",
+            tradeoff.scene,
+            tradeoff.frames_label(),
+            tradeoff.size.0,
+            tradeoff.size.1
+        );
+        let body = root
+            .margin(px(10), 0, 0, 0)
+            .titled(&title, (FONT, px(24)))?;
+        let columns = tradeoff.models.len().clamp(1, 2);
+        let rows = tradeoff.models.len().div_ceil(columns).max(1);
+        let panels = body.split_evenly((rows, columns));
+        for (index, (&kind, panel)) in tradeoff.models.iter().zip(&panels).enumerate() {
+            let rows: Vec<&Row> = tradeoff.rows_of(kind).collect();
+            draw(panel, kind.name(), &rows, COLOURS[index % COLOURS.len()])?;
+        }
         root.present()?;
     }
     let big = RgbImage::from_raw(width, height, buffer)
@@ -48,52 +64,46 @@ fn ranges(points: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
     ((low / 2.0, high * 2.0), (0.0, top * 1.15))
 }
 
+/// One model's panel: its rows, its front in `colour`.
 fn draw(
-    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
-    tradeoff: &Tradeoff,
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    model: &str,
+    rows: &[&Row],
+    colour: RGBColor,
 ) -> Result<(), DrawError> {
-    let points: Vec<(f64, f64)> = tradeoff.rows.iter().map(|r| (r.ms, r.error.flip)).collect();
+    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.ms, r.error.flip)).collect();
     let ((x0, x1), (y0, y1)) = ranges(&points);
-    let title = format!(
-        "{} frame {}: error against time (Torrance-Sparrow, {}×{})",
-        tradeoff.scene, tradeoff.frame, tradeoff.size.0, tradeoff.size.1
-    );
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, (FONT, px(24)))
-        .margin(px(20))
-        .x_label_area_size(px(55))
-        .y_label_area_size(px(80))
+    let mut chart = ChartBuilder::on(area)
+        .caption(model, (FONT, px(22)).into_font().color(&colour))
+        .margin(px(14))
+        .x_label_area_size(px(48))
+        .y_label_area_size(px(72))
         .build_cartesian_2d((x0..x1).log_scale(), y0..y1)?;
     chart
         .configure_mesh()
         .x_desc("milliseconds per frame (log scale, median)")
-        .y_desc("mean ꟻLIP error against the reference")
-        .label_style((FONT, px(16)))
-        .axis_desc_style((FONT, px(18)))
+        .y_desc("mean ꟻLIP error")
+        .label_style((FONT, px(14)))
+        .axis_desc_style((FONT, px(15)))
         .x_label_formatter(&|v| format!("{v}"))
         .y_label_formatter(&|v| format!("{v:.3}"))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    let mut front: Vec<(f64, f64)> = (tradeoff.rows.iter().zip(&points))
+    let mut front: Vec<(f64, f64)> = (rows.iter().zip(&points))
         .filter(|(row, _)| row.pareto)
         .map(|(_, &p)| p)
         .collect();
     front.sort_by(|a, b| a.0.total_cmp(&b.0));
-    chart
-        .draw_series(LineSeries::new(front, FRONT.stroke_width(px(2))))?
-        .label("Pareto front")
-        .legend(|(x, y)| {
-            PathElement::new([(x, y), (x + px(20) as i32, y)], FRONT.stroke_width(px(2)))
-        });
-    let font = (FONT, px(15)).into_text_style(root);
+    chart.draw_series(LineSeries::new(front, colour.stroke_width(px(2))))?;
+    let font = (FONT, px(13)).into_text_style(area);
     let pixels: Vec<(i32, i32)> = points.iter().map(|&p| chart.backend_coord(&p)).collect();
     let mut placed: Vec<Rect> = pixels.iter().map(|&(x, y)| dot(x, y)).collect();
-    let right_edge = chart.plotting_area().get_pixel_range().0.end;
-    for ((row, &point), &(x, y)) in tradeoff.rows.iter().zip(&points).zip(&pixels) {
-        let colour = if row.pareto { FRONT } else { OTHER };
+    let edges = chart.plotting_area().get_pixel_range().0;
+    for ((row, &point), &(x, y)) in rows.iter().zip(&points).zip(&pixels) {
+        let ink = if row.pareto { colour } else { OTHER };
         let label = format!("{} ({:.1} ms)", row.configuration.name, row.ms);
-        let (w, h) = root.estimate_text_size(&label, &font)?;
-        let offset = place((x, y), (w as i32, h as i32), right_edge, &placed);
+        let (w, h) = area.estimate_text_size(&label, &font)?;
+        let offset = place((x, y), (w as i32, h as i32), &edges, &placed);
         placed.push(Rect {
             x0: x + offset.0,
             y0: y + offset.1,
@@ -102,17 +112,10 @@ fn draw(
         });
         chart.draw_series(std::iter::once(
             EmptyElement::at(point)
-                + Circle::new((0, 0), px(6), colour.filled())
-                + Text::new(label, offset, font.color(&colour)),
+                + Circle::new((0, 0), px(5), ink.filled())
+                + Text::new(label, offset, font.color(&ink)),
         ))?;
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, px(16)))
-        .border_style(OTHER)
-        .background_style(WHITE)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
     Ok(())
 }
 
@@ -144,8 +147,14 @@ fn dot(x: i32, y: i32) -> Rect {
 
 /// Where a label of `size` goes relative to its point at `at`: the first of
 /// above-right, below-right, above-left, below-left (further out each round)
-/// that overlaps no box already `placed` and stays left of `right_edge`.
-fn place(at: (i32, i32), size: (i32, i32), right_edge: i32, placed: &[Rect]) -> (i32, i32) {
+/// that overlaps no box already `placed` and stays between the plot's left
+/// and right `edges`.
+fn place(
+    at: (i32, i32),
+    size: (i32, i32),
+    edges: &std::ops::Range<i32>,
+    placed: &[Rect],
+) -> (i32, i32) {
     let gap = px(8) as i32;
     let candidates = (0..4).flat_map(|round| {
         let lift = round * size.1;
@@ -163,7 +172,7 @@ fn place(at: (i32, i32), size: (i32, i32), right_edge: i32, placed: &[Rect]) -> 
             x1: at.0 + dx + size.0,
             y1: at.1 + dy + size.1,
         };
-        rect.x1 <= right_edge && !placed.iter().any(|p| p.overlaps(&rect))
+        edges.start <= rect.x0 && rect.x1 <= edges.end && !placed.iter().any(|p| p.overlaps(&rect))
     };
     let candidates: Vec<(i32, i32)> = candidates.collect();
     // Where every spot is taken, above-right, overlapping.
@@ -179,10 +188,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn labels_avoid_each_other_and_the_right_edge() {
+    fn labels_avoid_each_other_and_the_edges() {
         let size = (100, 20);
+        let edges = 0..1000;
         // Nothing in the way: above and to the right.
-        let free = place((500, 500), size, 1000, &[]);
+        let free = place((500, 500), size, &edges, &[]);
         assert!(free.0 > 0 && free.1 < 0);
         // The right-hand spots taken: to the left.
         let taken = [Rect {
@@ -191,10 +201,19 @@ mod tests {
             x1: 700,
             y1: 600,
         }];
-        let left = place((500, 500), size, 1000, &taken);
+        let left = place((500, 500), size, &edges, &taken);
         assert!(left.0 < 0, "{left:?}");
         // Near the right edge: to the left.
-        let edge = place((950, 500), size, 1000, &[]);
+        let edge = place((950, 500), size, &edges, &[]);
         assert!(edge.0 < 0, "{edge:?}");
+        // Near the left edge, with the right-hand spots taken: below, to the right.
+        let taken = [Rect {
+            x0: 50,
+            y0: 380,
+            x1: 200,
+            y1: 500,
+        }];
+        let low = place((50, 500), size, &edges, &taken);
+        assert!(low.0 > 0 && low.1 > 0, "{low:?}");
     }
 }
