@@ -10,9 +10,8 @@ use hilight::output::png::model_rgb8;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene::Scene;
 use hilight::trace::Renderer;
-use hilight::trace::build::build;
-use hilight::tradeoff::relative::relative_error;
-use hilight::tradeoff::{Configuration, Frames, Options, configurations, metrics};
+use hilight::trace::build;
+use hilight::tradeoff::{Configuration, Frames, Options, configurations, metrics, relative_error};
 use std::path::Path;
 use std::process::Command;
 

@@ -4,7 +4,6 @@
 
 use glam::Vec3;
 use hilight::tradeoff::flicker::flicker;
-use hilight::tradeoff::relative::relative_error;
 
 #[test]
 fn relative_error_by_hand() {

@@ -9,9 +9,9 @@
 //! compared with the reference: its tone-mapped 8-bit image, what a PNG
 //! frame would hold, by PSNR, maximum absolute error and mean ꟻLIP
 //! ([`metrics`]); its linear values by the worst error as a fraction of
-//! max(1, reference value), on the rim and elsewhere ([`relative`]); and,
+//! max(1, reference value), on the rim and elsewhere ([`relative_error`]); and,
 //! over a run of frames, its frame-to-frame changes against the
-//! reference's ([`flicker`]). The speed-up is relative to the model's
+//! reference's ([`flicker()`]). The speed-up is relative to the model's
 //! default configuration: one sample, the kernel [`SequencePlan::new`]
 //! chooses, shading in f32. Among the options is the same frame shaded in
 //! f64 ([`Kernel::GeneralF64`]), which measures what f32 shading costs.
@@ -20,28 +20,28 @@
 //! [`Kernel::GeneralF64`]: crate::plan::Kernel::GeneralF64
 
 mod configuration;
-pub mod flicker;
+mod flicker;
 mod frames;
 mod measure;
 pub mod metrics;
 pub mod plot;
 mod progress;
-pub mod relative;
+mod relative;
 mod table;
 
 pub use configuration::{
     Configuration, KernelChoice, REFERENCE_SAMPLES, Sampling, configurations, reference,
 };
+pub use flicker::{Flicker, FlickerSum, flicker};
 pub use frames::{FrameRun, Frames};
 pub use measure::{measure, render};
+pub use relative::{RelativeError, relative_error};
 pub use table::{csv, markdown};
 
 use crate::brdf::ModelKind;
 use crate::error::{Error, Result};
 use crate::plan::Kernel;
-use flicker::Flicker;
 use metrics::ImageError;
-use relative::RelativeError;
 use std::path::Path;
 
 /// What to measure.
