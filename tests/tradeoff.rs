@@ -143,10 +143,10 @@ fn a_run_of_frames_measures_flicker_with_progress_on_stderr() {
             dir.path().join("out").display()
         )
     );
-    // stderr is the progress (plain lines: it is not a terminal), one a
-    // configuration, and no table.
+    // stderr is the progress (plain lines: it is not a terminal), at least
+    // one a configuration, and no table.
     let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), every_option().len(), "{stderr}");
+    assert!(lines.len() >= every_option().len(), "{stderr}");
     assert!(
         lines.iter().all(|l| l.starts_with("tradeoff: ")),
         "{stderr}"

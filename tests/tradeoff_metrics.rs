@@ -3,7 +3,7 @@
 //! and interior, and the flicker of a sequence.
 
 use glam::Vec3;
-use hilight::tradeoff::flicker::flicker;
+use hilight::tradeoff::{flicker, relative_error};
 
 #[test]
 fn relative_error_by_hand() {

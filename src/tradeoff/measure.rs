@@ -182,9 +182,7 @@ impl Totals {
 
 /// `scene` as `configuration` renders it: its sampling and its one model.
 fn configured(scene: &Scene, configuration: &Configuration) -> Scene {
-    let samples = match configuration.sampling {
-        Sampling::Stratified(samples) => samples,
-    };
+    let Sampling::Stratified(samples) = configuration.sampling;
     Scene {
         samples,
         models: vec![configuration.spec],

@@ -86,7 +86,7 @@ fn draw(
         .label_style((FONT, px(14)))
         .axis_desc_style((FONT, px(15)))
         .x_label_formatter(&|v| format!("{v}"))
-        .y_label_formatter(&|v| format!("{v:.3}"))
+        .y_label_formatter(&|v| format!("{v:.4}"))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     let mut front: Vec<(f64, f64)> = (rows.iter().zip(&points))
