@@ -61,7 +61,7 @@ pub fn reference(kind: ModelKind) -> Configuration {
     }
 }
 
-/// The configurations of `kind` measured, the [`reference`] first and the
+/// The configurations of `kind` measured, the [`reference()`] first and the
 /// default (one sample, the planned kernel) second. Torrance-Sparrow, the
 /// only model with a choice of D and F, adds Schlick's F, D1 and D2.
 pub fn configurations(kind: ModelKind) -> Vec<Configuration> {
