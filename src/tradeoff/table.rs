@@ -4,6 +4,7 @@ use super::metrics::format_psnr;
 use super::{Row, Tradeoff};
 use crate::brdf::ModelKind;
 use crate::plan::Kernel;
+use crate::words::count;
 use std::fmt::Write;
 
 /// The kernel's short name.
@@ -78,7 +79,7 @@ pub fn markdown(tradeoff: &Tradeoff) -> String {
         ";"
     };
     let mut text = format!(
-        "{} {} ({}×{}), median of {} runs; error against each model's reference (256 \
+        "{} {} ({}×{}), median of {}; error against each model's reference (256 \
          samples, f64) on the tone-mapped 8-bit image, and as a fraction of max(1, value) on \
          the linear one{over_frames} **bold**: on the model's Pareto front of time against \
          ꟻLIP.\n",
@@ -86,7 +87,7 @@ pub fn markdown(tradeoff: &Tradeoff) -> String {
         tradeoff.frames_label(),
         tradeoff.size.0,
         tradeoff.size.1,
-        tradeoff.runs,
+        count(tradeoff.runs as u64, "run"),
     );
     for &kind in &tradeoff.models {
         // Writing into a String cannot fail.
