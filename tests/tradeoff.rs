@@ -4,14 +4,16 @@
 //! progress on stderr; bad frames refused; and the forced general kernel
 //! agreeing with the specialised one.
 
-use hilight::brdf::ModelKind;
+use hilight::brdf::{ModelKind, ModelSpec};
 use hilight::film::{Framebuffers, ToneMap};
 use hilight::output::png::model_rgb8;
 use hilight::plan::{Kernel, SequencePlan};
 use hilight::scene::Scene;
 use hilight::trace::Renderer;
 use hilight::trace::build;
-use hilight::tradeoff::{Configuration, Frames, Options, configurations, metrics, relative_error};
+use hilight::tradeoff::{
+    Configuration, Frames, Options, configurations, flicker, metrics, relative_error,
+};
 use std::path::Path;
 use std::process::Command;
 
@@ -327,5 +329,61 @@ fn f64_shading_agrees_with_f32_to_f32_precision() {
         }
         // Not the same code path run twice: f64 rounds differently.
         assert!(differ > 0, "frame {frame}: f64 gave the f32 pixels");
+    }
+}
+
+#[test]
+fn a_run_of_frames_takes_the_worst_frame_the_mean_flip_and_the_flicker_of_the_images() {
+    let scene = Scene {
+        models: vec![ModelSpec::new(ModelKind::Phong)],
+        ..hilight::scene::parse(TIMELINE, "tiny.json").unwrap()
+    };
+    let options = Options {
+        frames: Frames::Run("1-3".parse().unwrap()),
+        runs: 1,
+        progress: false,
+    };
+    let measured = hilight::tradeoff::measure(&scene, &options).unwrap();
+    assert_eq!(measured.frames, [1, 2, 3]);
+    let (w, h) = (scene.width, scene.height);
+    let encoder = ToneMap::of(&scene.output).encoder();
+    let sequence = |configuration: &Configuration| -> Vec<(Vec<u8>, Framebuffers)> {
+        (1..=3)
+            .map(|frame| {
+                let film = hilight::tradeoff::render(&scene, configuration, frame).unwrap();
+                (model_rgb8(&film, 0, &encoder), film)
+            })
+            .collect()
+    };
+    let reference = sequence(&hilight::tradeoff::reference(ModelKind::Phong));
+    let reference_images: Vec<Vec<u8>> = reference.iter().map(|(i, _)| i.clone()).collect();
+    for row in measured.rows_of(ModelKind::Phong).skip(1) {
+        let test = sequence(&row.configuration);
+        let errors: Vec<_> = (reference.iter().zip(&test))
+            .map(|((r, _), (t, _))| metrics::measure(r, t, w, h))
+            .collect();
+        let worst_psnr = errors
+            .iter()
+            .map(|e| e.psnr_db)
+            .fold(f64::INFINITY, f64::min);
+        let mean_flip = errors.iter().map(|e| e.flip).sum::<f64>() / 3.0;
+        assert_eq!(row.error.psnr_db, worst_psnr);
+        assert_eq!(
+            row.error.max_abs,
+            errors.iter().map(|e| e.max_abs).max().unwrap()
+        );
+        assert!((row.error.flip - mean_flip).abs() < 1e-12);
+        let relative = (reference.iter().zip(&test))
+            .map(|((_, r), (_, t))| relative_error((&r.color, &r.alpha), (&t.color, &t.alpha)))
+            .fold(Default::default(), hilight::tradeoff::RelativeError::max);
+        assert_eq!(row.relative, relative);
+        let test_images: Vec<Vec<u8>> = test.into_iter().map(|(i, _)| i).collect();
+        assert_eq!(
+            row.flicker,
+            flicker(&reference_images, &test_images),
+            "{}",
+            row.configuration.name
+        );
+        assert!(row.flicker.is_some());
     }
 }
