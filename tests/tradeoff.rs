@@ -157,10 +157,9 @@ fn a_run_of_frames_measures_flicker_with_progress_on_stderr() {
         lines[0].starts_with("tradeoff: lambert reference:"),
         "{stderr}"
     );
-    assert!(
-        lines.last().unwrap().contains("(81 of 81 renders,"),
-        "{stderr}"
-    );
+    let renders = every_option().len() * 3;
+    let last = format!("({renders} of {renders} renders,");
+    assert!(lines.last().unwrap().contains(&last), "{stderr}");
     assert!(!stderr.contains("| option |"));
     for row in csv_rows(&dir.path().join("out")) {
         let mean: f64 = row[13].parse().unwrap_or_else(|_| panic!("{row:?}"));

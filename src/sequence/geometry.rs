@@ -86,7 +86,7 @@ mod tests {
         let first = scene(teapot, r#""phong""#);
         let small = Scene {
             width: 2,
-            samples: 1,
+            samples: crate::scene::Sampling::Stratified(1),
             ..first.clone()
         };
         geometries.of(&first).unwrap();

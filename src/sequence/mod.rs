@@ -52,7 +52,7 @@ use crate::compare::ComparePlan;
 use crate::error::{Error, Result};
 use crate::film::{Framebuffers, ToneMap};
 use crate::output::layout::Layout;
-use crate::scene::Scene;
+use crate::scene::{Sampling, Scene};
 use crate::words::significant;
 use geometry::Geometries;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -165,6 +165,10 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         models: scene.models.len(),
         wall,
         mpixels_per_s: traced / wall.as_secs_f64() / 1e6,
+        refined: (scene.samples == Sampling::Adaptive && traced > 0.0).then(|| {
+            let refined: u64 = tracks.iter().map(|t| t.renderer.refined_pixels()).sum();
+            refined as f64 / traced
+        }),
         saturated: records.iter().map(|r| r.saturated).sum(),
         clamped: records.iter().map(|r| r.clamped).sum(),
         exposure,

@@ -2,35 +2,17 @@
 //! the reference first, the default second, then the cheaper options.
 
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
-use std::fmt;
+use crate::scene::Sampling;
 
 /// Samples per pixel of every model's reference image.
 pub const REFERENCE_SAMPLES: u32 = 256;
-
-/// How a configuration places its samples in a pixel: the one field that
-/// each sampling mode of the renderer adds a value to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Sampling {
-    /// N stratified samples per pixel (1 = the pixel centre), the
-    /// timeline's `samples: N`.
-    Stratified(u32),
-}
-
-impl fmt::Display for Sampling {
-    /// The table's cell: the count of stratified samples.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Sampling::Stratified(samples) => write!(f, "{samples}"),
-        }
-    }
-}
 
 /// One way of rendering the frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Configuration {
     /// A short name for tables and the plot.
     pub name: String,
-    /// Where the samples go.
+    /// Where the samples go: the timeline's `samples`.
     pub sampling: Sampling,
     /// The model with its distribution and Fresnel term.
     pub spec: ModelSpec,
@@ -62,7 +44,8 @@ pub fn reference(kind: ModelKind) -> Configuration {
 }
 
 /// The configurations of `kind` measured, the [`reference()`] first and the
-/// default (one sample, the planned kernel) second. Torrance-Sparrow, the
+/// default (one sample, the planned kernel) second, then 4 and 16 samples
+/// and adaptive sampling (`samples: "adaptive"`). Torrance-Sparrow, the
 /// only model with a choice of D and F, adds Schlick's F, D1 and D2.
 pub fn configurations(kind: ModelKind) -> Vec<Configuration> {
     let exact = ModelSpec::new(kind);
@@ -78,6 +61,12 @@ pub fn configurations(kind: ModelKind) -> Vec<Configuration> {
         with("default (1 spp)", 1, exact, Planned),
         with("4 spp", 4, exact, Planned),
         with("16 spp", 16, exact, Planned),
+        Configuration {
+            name: "adaptive".to_string(),
+            sampling: Sampling::Adaptive,
+            spec: exact,
+            kernel: Planned,
+        },
     ];
     if kind == ModelKind::TorranceSparrow {
         let distribution = |distribution| ModelSpec {

@@ -1,7 +1,7 @@
 //! The measurement: every model's reference rendered first, then each of
 //! its configurations frame by frame against it.
 
-use super::configuration::{Configuration, KernelChoice, Sampling, configurations};
+use super::configuration::{Configuration, KernelChoice, configurations};
 use super::flicker::FlickerSum;
 use super::metrics::{self, ImageError};
 use super::progress::Progress;
@@ -182,9 +182,8 @@ impl Totals {
 
 /// `scene` as `configuration` renders it: its sampling and its one model.
 fn configured(scene: &Scene, configuration: &Configuration) -> Scene {
-    let Sampling::Stratified(samples) = configuration.sampling;
     Scene {
-        samples,
+        samples: configuration.sampling,
         models: vec![configuration.spec],
         ..scene.clone()
     }

@@ -30,7 +30,7 @@ mod relative;
 mod table;
 
 pub use configuration::{
-    Configuration, KernelChoice, REFERENCE_SAMPLES, Sampling, configurations, reference,
+    Configuration, KernelChoice, REFERENCE_SAMPLES, configurations, reference,
 };
 pub use flicker::{Flicker, FlickerSum, flicker};
 pub use frames::{FrameRun, Frames};

@@ -4,6 +4,7 @@ use super::metrics::format_psnr;
 use super::{Row, Tradeoff};
 use crate::brdf::ModelKind;
 use crate::plan::Kernel;
+use crate::scene::Sampling;
 use crate::words::count;
 use std::fmt::Write;
 
@@ -34,7 +35,10 @@ fn cells(row: &Row) -> Vec<String> {
     };
     vec![
         c.name.clone(),
-        c.sampling.to_string(),
+        match c.sampling {
+            Sampling::Stratified(samples) => samples.to_string(),
+            Sampling::Adaptive => "adaptive".to_string(),
+        },
         distribution,
         fresnel,
         kernel_name(row.kernel).to_string(),
