@@ -201,6 +201,26 @@ fn the_summary_counts_frames_variants_and_pixels() {
     }
 }
 
+/// The EXR header says how the frame was sampled, as the timeline says it:
+/// `"adaptive"` by default, the count for `samples: N` (not the centre's one
+/// sample of an adaptive frame).
+#[test]
+fn the_exr_header_records_the_sampling() {
+    let work = tempfile::tempdir().unwrap();
+    for (extra, expected) in [
+        ("", serde_json::json!("adaptive")),
+        (r#", "samples": 4"#, serde_json::json!(4)),
+    ] {
+        let timeline = write_timeline(work.path(), "s", 1, extra);
+        let out = work.path().join("out");
+        let rendered = render(&timeline, &out, &["--force"]);
+        assert!(rendered.status.success(), "{}", stderr(&rendered));
+        let exr = common::exr::header_attribute(&out.join("exr/s.0001.exr"), "hilight");
+        let header: serde_json::Value = serde_json::from_str(&exr).unwrap();
+        assert_eq!(header["samples"], expected, "{header}");
+    }
+}
+
 /// The manifest is typed, with a schema version. One that is JSON but not
 /// a manifest (cut short at a value boundary, or with keys missing) is
 /// damaged: `--resume` says so and rebuilds it, `verify` exits 3; it is

@@ -12,7 +12,7 @@
 use crate::brdf::{Facets, Fresnel, Shader, SpecularLobe};
 use crate::film::ModelDifference;
 use crate::plan::{FramePlan, SequencePlan};
-use crate::scene::Scene;
+use crate::scene::{Sampling, Scene};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -156,6 +156,26 @@ pub fn parameters(plan: &SequencePlan) -> Vec<Vec<ShaderRecord>> {
         .collect()
 }
 
+/// The sampling a frame was rendered with, as the timeline wrote it: a
+/// count (the same JSON number as before adaptive sampling existed) or a
+/// mode's name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SamplesRecord {
+    /// `samples: N`, stratified.
+    PerPixel(u32),
+    /// A named mode.
+    Mode(SamplingMode),
+}
+
+/// The named sampling modes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SamplingMode {
+    /// `samples: "adaptive"` (docs/sampling.md).
+    Adaptive,
+}
+
 /// The EXR header attribute `hilight`: one JSON text, so that the header's
 /// bytes are the same on every run (the exr crate writes separate custom
 /// attributes in hash order).
@@ -173,8 +193,8 @@ pub struct ExrHeader {
     pub frame: u32,
     /// The frame's time, seconds: (frame − 1) / fps.
     pub time_s: f32,
-    /// Samples per pixel.
-    pub samples: u32,
+    /// The timeline's `samples`: a count per pixel, or `"adaptive"`.
+    pub samples: SamplesRecord,
     /// The frame's sample seed.
     pub seed: u64,
     /// The model labels, in layer order.
@@ -199,7 +219,10 @@ pub fn exr_attribute(
         timeline: scene.name.clone(),
         frame: frame.frame,
         time_s: time_s(scene, frame.frame),
-        samples: scene.samples.per_pixel(),
+        samples: match scene.samples {
+            Sampling::Stratified(n) => SamplesRecord::PerPixel(n),
+            Sampling::Adaptive => SamplesRecord::Mode(SamplingMode::Adaptive),
+        },
         seed: frame.seed,
         models: plan.labels.clone(),
         lights: lights(frame),
