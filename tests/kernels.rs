@@ -12,7 +12,14 @@ fn specialised_kernels_match_the_general_one_on_every_sequence() {
     let mut specialised = 0;
     for entry in std::fs::read_dir("sequences").unwrap() {
         let path = entry.unwrap().path();
-        let scene = scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let mut scene = scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        // Adaptive sampling's exact silhouette coverage exists only in the
+        // packet kernel, so there the kernels differ by design (tests/adaptive.rs
+        // measures both against the reference); at one sample, the pass
+        // adaptive sampling starts from, they must agree to the bit.
+        if scene.samples == scene::Sampling::Adaptive {
+            scene.samples = scene::Sampling::Stratified(1);
+        }
         let plan = SequencePlan::new(&scene).unwrap();
         if plan.kernel == Kernel::General {
             continue;
