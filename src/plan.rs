@@ -34,6 +34,10 @@ pub struct SequencePlan {
 /// resolve (docs/sampling.md has the errors it reaches).
 pub const REFINED_SAMPLES: u32 = 16;
 
+/// The stratified samples (a 6×6 jittered grid) of a refined pixel the
+/// orthographic sphere's silhouette crosses and a light faces.
+pub const PARTIAL_SAMPLES: u32 = 36;
+
 /// An adaptive render refines a pixel whose first sample's value, for some
 /// model, differs from a horizontal or vertical neighbour's on the same
 /// object by more than this fraction of max(1, either value): where the
@@ -287,10 +291,11 @@ impl SequencePlan {
             Sampling::Stratified(n) => format!("sampling: {n} stratified samples in every pixel"),
             Sampling::Adaptive => {
                 let coverage = match self.kernel {
-                    Kernel::OrthographicSphere { .. } => {
-                        "; the silhouette's coverage is the disc's exact area in the pixel"
-                    }
-                    _ => "",
+                    Kernel::OrthographicSphere { .. } => format!(
+                        "; the silhouette's coverage is the disc's exact area in the pixel, \
+                         and a lit pixel it crosses gets {PARTIAL_SAMPLES} samples"
+                    ),
+                    _ => String::new(),
                 };
                 format!(
                     "sampling: adaptive: every pixel's centre, then {REFINED_SAMPLES} stratified \

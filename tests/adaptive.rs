@@ -79,7 +79,15 @@ fn bits(film: &Framebuffers) -> Vec<u32> {
 #[test]
 fn adaptive_frames_are_within_a_tenth_of_the_supersampled_reference() {
     // The targets: MgO edge-lit and aluminum front-lit at 160–192 px.
-    for (material, light, size) in [(MGO, (160.0, 0.0), 176), (ALUMINUM, (20.0, 10.0), 160)] {
+    // The light at 165° is docs/tradeoff/mgo-edge-160.json's last frame,
+    // whose Phong rim pixel (a silhouette pixel half covered) was 0.1001
+    // off with 16 samples in it.
+    let frames = [
+        (MGO, (160.0, 0.0), 176),
+        (MGO, (165.0, 0.0), 160),
+        (ALUMINUM, (20.0, 10.0), 160),
+    ];
+    for (material, light, size) in frames {
         let scene = sphere(material, light, size, "");
         assert_eq!(scene.samples, Sampling::Adaptive, "the default");
         let reference = reference(&scene);

@@ -22,7 +22,10 @@
 //!    stratified samples (the general kernel's per-sample path; on the
 //!    sphere, 8 samples of a pixel per SIMD packet). With the exact
 //!    coverage, the samples give only the shading: the mean over the
-//!    samples that hit, times the exact area.
+//!    samples that hit, times the exact area. A pixel the silhouette
+//!    crosses that faces a light gets [`PARTIAL_SAMPLES`]: only its
+//!    samples inside the disc count, and a grazing highlight there varies
+//!    fastest.
 //!
 //! Every first-pass value is a function of its pixel alone, so the decision
 //! and the refined values are too: a frame has the same bits for any
@@ -34,7 +37,7 @@ use super::packet::{OrthographicSphere, RefinedRow};
 use super::visibility::Visibility;
 use super::{Renderer, average};
 use crate::brdf::Scalar;
-use crate::plan::{FramePlan, Kernel, REFINE_TOLERANCE, REFINED_SAMPLES};
+use crate::plan::{FramePlan, Kernel, PARTIAL_SAMPLES, REFINE_TOLERANCE, REFINED_SAMPLES};
 use crate::scene::Projection;
 use crate::trace::band::Band;
 use crate::trace::sampling::pixel_hash;
@@ -54,6 +57,9 @@ const LIT_LIGHTS: usize = 7;
 
 /// The bit of the first light in a hit.
 const LIT_SHIFT: u32 = 24;
+
+/// The lights' bits in a hit, shifted down by [`LIT_SHIFT`].
+const LIT_MASK: u32 = (1 << LIT_LIGHTS) - 1;
 
 /// What a centre hit: `object` + 1 (below 2²⁴) and which of the first
 /// [`LIT_LIGHTS`] lights face its normal `n` at `point`.
@@ -120,16 +126,26 @@ impl Renderer<'_> {
             for (y, color, coverage) in band.rows() {
                 let pixels = &refine[y as usize];
                 if let Some(sphere) = &sphere {
-                    let samples = REFINED_SAMPLES;
-                    let row = RefinedRow {
-                        sphere,
-                        y,
-                        pixels,
-                        samples,
-                        color,
-                        coverage,
-                    };
-                    self.level.run(row);
+                    // A lit pixel the silhouette crosses: the grazing
+                    // highlight varies fastest there, and only its samples
+                    // inside the disc count.
+                    let hits = rows[y as usize].1;
+                    let (partial, whole): (Vec<u32>, Vec<u32>) = pixels.iter().partition(|&&x| {
+                        coverage[x as usize] < 1.0 && hits[x as usize] >> LIT_SHIFT & LIT_MASK != 0
+                    });
+                    for (pixels, samples) in
+                        [(&whole, REFINED_SAMPLES), (&partial, PARTIAL_SAMPLES)]
+                    {
+                        let row = RefinedRow {
+                            sphere,
+                            y,
+                            pixels,
+                            samples,
+                            color: &mut *color,
+                            coverage,
+                        };
+                        self.level.run(row);
+                    }
                     continue;
                 }
                 for &x in pixels {
