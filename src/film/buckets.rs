@@ -14,13 +14,17 @@ const SHIFT: u32 = f32::MANTISSA_DIGITS - 1 - OCTAVE_BITS;
 
 /// The codes of a monotone map from positive floats to 8-bit codes, by the
 /// float's top bits: each bucket's code at its lower end and the least
-/// value in it with the next code.
+/// value in it with the next code, from the bucket of 0 up.
 pub(super) struct Buckets {
-    /// The bucket (bits >> SHIFT) of the first entry.
-    base: u32,
-    /// For each bucket, the least value in it that has the next code, or
-    /// NaN (no value compares above NaN) where the bucket has one code; and
-    /// the code at its lower end. Side by side: one read per value.
+    /// For each bucket (bits >> SHIFT), from 0 to the bucket of the least
+    /// value with code 255, the least value in it that has the next code,
+    /// or NaN (no value compares above NaN) where the bucket has one code;
+    /// and the code at its lower end. Side by side: one read per value.
+    /// Starting at 0 rather than at the first bucket with a code (which
+    /// makes the table 260 KB rather than 25 KB at exposure 0, filled once
+    /// a frame in about 0.05 ms) makes the read at a value of 0, the
+    /// background of most frames, an ordinary one rather than a branch:
+    /// a fifth less time a value.
     pub(super) entries: Vec<(f32, u8)>,
 }
 
@@ -47,8 +51,8 @@ impl Buckets {
         let first = least(1, 1, max)?;
         let last = least(255, first, max)?;
         let base = (first - 1) >> SHIFT;
-        let count = ((last >> SHIFT) - base + 1) as usize;
-        let mut entries = Vec::with_capacity(count);
+        let mut entries = Vec::with_capacity((last >> SHIFT) as usize + 1);
+        entries.resize(base as usize, (f32::NAN, 0));
         for bucket in base..=last >> SHIFT {
             let (lo, hi) = (bucket << SHIFT, ((bucket + 1) << SHIFT) - 1);
             let low = at(lo);
@@ -59,20 +63,21 @@ impl Buckets {
             };
             entries.push((step, low));
         }
-        Some(Buckets { base, entries })
+        Some(Buckets { entries })
     }
 
     /// The code of `v`: 0 for NaN, negatives and zero.
     #[inline(always)]
     pub(super) fn code(&self, v: f32) -> u8 {
-        if v.is_nan() || v <= 0.0 {
-            return 0;
+        // Zero and positive values below the 255 threshold's bucket are in
+        // the table. Past it are values at 255 (infinity among them) and,
+        // by their bits, every negative value and NaN, at 0; in a frame
+        // those are runs (a highlight under `Clip`), so the branch is
+        // rarely mispredicted.
+        match self.entries.get((v.to_bits() >> SHIFT) as usize) {
+            Some(&(step, low)) => low + u8::from(v >= step),
+            None if v > 0.0 => 255,
+            None => 0,
         }
-        // Below the first bucket is code 0, as the first bucket's start;
-        // above the last (only infinity and values past the 255 threshold),
-        // the last bucket's code with its step passed: 255.
-        let bucket = (v.to_bits() >> SHIFT).saturating_sub(self.base) as usize;
-        let (step, low) = self.entries[bucket.min(self.entries.len() - 1)];
-        low + u8::from(v >= step)
     }
 }

@@ -36,7 +36,9 @@ pub fn model_rgb8(film: &Framebuffers, model: usize, encoder: &Encoder) -> Vec<u
 pub fn models_rgb8(film: &Framebuffers, encoder: &Encoder) -> Vec<Vec<u8>> {
     let (width, models) = (film.width as usize, film.models);
     let pixels = width * film.height as usize;
-    let mut images = vec![vec![0; pixels * 3]; models];
+    // Each image zeroed on its own, not cloned from a first one:
+    // `vec![image; models]` copies 768 KB a model for nothing.
+    let mut images: Vec<Vec<u8>> = (0..models).map(|_| vec![0; pixels * 3]).collect();
     for (y, row) in film.color.chunks_exact(width * models).enumerate() {
         for (model, image) in images.iter_mut().enumerate() {
             let out = &mut image[y * width * 3..(y + 1) * width * 3];

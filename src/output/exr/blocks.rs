@@ -63,8 +63,10 @@ pub fn channels(labels: &[String]) -> Vec<(String, Source)> {
 pub struct Scratch {
     /// One scan line as planes: `planes[(model·3 + component)·width + x]`.
     planes: Vec<f32>,
+    /// One channel of one scan line in the file's sample type.
+    line: Vec<u16>,
     /// The predicted bytes of a ZIP block.
-    predicted: Vec<u8>,
+    predicted: Predicted,
     /// zlib's state (its allocation is a quarter of a megabyte).
     deflate: Compress,
 }
@@ -73,7 +75,8 @@ impl Default for Scratch {
     fn default() -> Scratch {
         Scratch {
             planes: Vec::new(),
-            predicted: Vec::new(),
+            line: Vec::new(),
+            predicted: Predicted::default(),
             deflate: Compress::new(flate2::Compression::new(ZIP_LEVEL), true),
         }
     }
@@ -132,6 +135,32 @@ pub(crate) fn append_samples(
     }
 }
 
+/// Each channel's samples of each scan line `index` covers, in the
+/// file's order (for each line, each channel in turn), handed to `visit`;
+/// each line's colour is split into `planes` once.
+fn each_channel_line(
+    film: &Framebuffers,
+    channels: &[(String, Source)],
+    index: BlockIndex,
+    planes: &mut Vec<f32>,
+    mut visit: impl FnMut(&[f32]),
+) {
+    let width = film.width as usize;
+    let first = index.pixel_position.y();
+    for y in first..first + index.pixel_size.height() {
+        split_row(film, y, planes);
+        for &(_, source) in channels {
+            visit(match source {
+                Source::Alpha => &film.alpha[y * width..(y + 1) * width],
+                Source::Color { model, component } => {
+                    let plane = (model * 3 + component) * width;
+                    &planes[plane..plane + width]
+                }
+            });
+        }
+    }
+}
+
 /// The scan lines `index` covers (for each line, each channel's samples in
 /// turn) as 16-bit words of the file's little-endian bytes, and the number
 /// of samples clamped.
@@ -142,28 +171,21 @@ pub(super) fn gather(
     precision: ExrPrecision,
     scratch: &mut Scratch,
 ) -> (Vec<u16>, usize) {
+    let mut words = Vec::with_capacity(words_of(channels, index, precision));
+    let mut saturated = 0;
+    each_channel_line(film, channels, index, &mut scratch.planes, |values| {
+        saturated += append_samples(values, precision, &mut words);
+    });
+    (words, saturated)
+}
+
+/// The number of 16-bit words of the block `index` covers.
+fn words_of(channels: &[(String, Source)], index: BlockIndex, precision: ExrPrecision) -> usize {
     let words_per_sample = match precision {
         ExrPrecision::Half => 1,
         ExrPrecision::Float => 2,
     };
-    let width = film.width as usize;
-    let mut words = Vec::with_capacity(index.pixel_size.area() * channels.len() * words_per_sample);
-    let mut saturated = 0;
-    let first = index.pixel_position.y();
-    for y in first..first + index.pixel_size.height() {
-        split_row(film, y, &mut scratch.planes);
-        for &(_, source) in channels {
-            let values = match source {
-                Source::Alpha => &film.alpha[y * width..(y + 1) * width],
-                Source::Color { model, component } => {
-                    let plane = (model * 3 + component) * width;
-                    &scratch.planes[plane..plane + width]
-                }
-            };
-            saturated += append_samples(values, precision, &mut words);
-        }
-    }
-    (words, saturated)
+    index.pixel_size.area() * channels.len() * words_per_sample
 }
 
 /// The little-endian bytes of `words`.
@@ -171,43 +193,124 @@ fn bytes(words: &[u16]) -> Vec<u8> {
     words.iter().flat_map(|w| w.to_le_bytes()).collect()
 }
 
-/// OpenEXR's ZIP predictor over the bytes of `words`: the bytes at even
-/// offsets (each word's low byte), then those at odd offsets (the high
-/// bytes), each stored as its difference to the one before plus 128
-/// (mod 256).
-pub fn zip_predict(words: &[u16], out: &mut Vec<u8>) {
-    let n = words.len();
-    out.clear();
-    out.resize(2 * n, 0);
-    let (Some(&first), Some(&last)) = (words.first(), words.last()) else {
-        return;
-    };
-    let (low, high) = out.split_at_mut(n);
-    let delta = |byte: u16, previous: u16| (byte as u8).wrapping_sub(previous as u8) ^ 0x80;
-    low[0] = first as u8;
-    high[0] = delta(first >> 8, last);
-    // Pairs of neighbours as two shifted slices, so that the loop vectorises.
-    let pairs = words[1..].iter().zip(&words[..n - 1]);
-    for ((l, h), (&word, &previous)) in low[1..].iter_mut().zip(&mut high[1..]).zip(pairs) {
-        *l = delta(word, previous);
-        *h = delta(word >> 8, previous >> 8);
+/// OpenEXR's ZIP predictor, fed a run of words at a time: the bytes at
+/// even offsets of the words' little-endian stream (each word's low byte),
+/// then those at odd offsets (the high bytes), each stored as its
+/// difference to the one before plus 128 (mod 256). The two halves are
+/// kept apart while they grow, so that a block is predicted a channel's
+/// line at a time, straight from the conversion, and every byte is written
+/// once (no zeroed buffer, no words of the whole block).
+#[derive(Default)]
+struct Predicted {
+    /// The low bytes' differences.
+    low: Vec<u8>,
+    /// The high bytes' differences; the first is against the last low byte,
+    /// known only at the end ([`Predicted::finish`]).
+    high: Vec<u8>,
+    /// The last word pushed.
+    previous: u16,
+}
+
+impl Predicted {
+    /// Start a stream of `words` words.
+    fn start(&mut self, words: usize) {
+        self.low.clear();
+        self.high.clear();
+        self.low.reserve(words);
+        self.high.reserve(words);
+        // A low byte of 128 before the first makes its difference the byte
+        // itself, as the format stores it.
+        self.previous = 0x80;
+    }
+
+    /// The next `words` of the stream.
+    fn push(&mut self, words: &[u16]) {
+        let (Some(&first), Some(&last)) = (words.first(), words.last()) else {
+            return;
+        };
+        let delta = |byte: u16, previous: u16| (byte as u8).wrapping_sub(previous as u8) ^ 0x80;
+        self.low.push(delta(first, self.previous));
+        self.high.push(delta(first >> 8, self.previous >> 8));
+        // The rest as pairs of neighbours in two shifted slices, so that
+        // each half's loop vectorises (a chained iterator does not).
+        let pairs = || words[1..].iter().zip(words);
+        (self.low).extend(pairs().map(|(&word, &previous)| delta(word, previous)));
+        (self.high).extend(pairs().map(|(&word, &previous)| delta(word >> 8, previous >> 8)));
+        self.previous = last;
+    }
+
+    /// The predicted stream, in its two halves.
+    fn finish(&mut self) -> [&[u8]; 2] {
+        // The first high byte follows the last low byte in the stream; it
+        // was taken against the high byte of `start`'s 0x80, which is 0.
+        if let Some(first) = self.high.first_mut() {
+            let byte = *first ^ 0x80;
+            *first = byte.wrapping_sub(self.previous as u8) ^ 0x80;
+        }
+        [&self.low, &self.high]
     }
 }
 
-/// `words` as a zlib stream after [`zip_predict`], or None where that is
+/// OpenEXR's ZIP predictor ([`Predicted`]) over the bytes of `words`, into
+/// `out`.
+pub fn zip_predict(words: &[u16], out: &mut Vec<u8>) {
+    let mut predicted = Predicted::default();
+    predicted.start(words.len());
+    predicted.push(words);
+    out.clear();
+    predicted
+        .finish()
+        .iter()
+        .for_each(|half| out.extend_from_slice(half));
+}
+
+/// `halves`, a predicted stream, as a zlib stream, or None where that is
 /// not shorter than the raw bytes (OpenEXR then stores the block raw).
-fn zip(words: &[u16], scratch: &mut Scratch) -> Option<Vec<u8>> {
-    zip_predict(words, &mut scratch.predicted);
-    let raw_length = scratch.predicted.len();
-    let deflate = &mut scratch.deflate;
-    deflate.reset();
+fn deflate(halves: [&[u8]; 2], zlib: &mut Compress) -> Option<Vec<u8>> {
+    let raw_length = halves[0].len() + halves[1].len();
+    zlib.reset();
     let mut out = Vec::with_capacity(raw_length);
-    // With `out` as long as the raw bytes, the stream either ends in one
-    // call or is not worth storing.
-    match deflate.compress_vec(&scratch.predicted, &mut out, FlushCompress::Finish) {
+    // With `out` as long as the raw bytes, the stream either ends within it
+    // or is not worth storing. The halves go in one after the other, which
+    // gives the bytes of one call on the two joined.
+    let ended = (zlib.compress_vec(halves[0], &mut out, FlushCompress::None))
+        .and_then(|_| zlib.compress_vec(halves[1], &mut out, FlushCompress::Finish));
+    match ended {
         Ok(Status::StreamEnd) if out.len() < raw_length => Some(out),
         _ => None,
     }
+}
+
+/// The scan lines `index` covers as a ZIP block's bytes: converted and
+/// predicted a channel's line at a time, then deflated; the raw bytes
+/// where deflating does not shrink them. And the number of samples
+/// clamped.
+fn zip_block(
+    film: &Framebuffers,
+    channels: &[(String, Source)],
+    index: BlockIndex,
+    precision: ExrPrecision,
+    scratch: &mut Scratch,
+) -> (Vec<u8>, usize) {
+    let Scratch {
+        planes,
+        line,
+        predicted,
+        deflate: zlib,
+    } = scratch;
+    predicted.start(words_of(channels, index, precision));
+    let mut saturated = 0;
+    each_channel_line(film, channels, index, planes, |values| {
+        line.clear();
+        saturated += append_samples(values, precision, line);
+        predicted.push(line);
+    });
+    let bytes = deflate(predicted.finish(), zlib).unwrap_or_else(|| {
+        // Rare (noise): gathered again rather than kept, so that the
+        // common case never holds the block's words.
+        bytes(&gather(film, channels, index, precision, scratch).0)
+    });
+    (bytes, saturated)
 }
 
 /// The scan lines `index` covers, compressed into a chunk of the file, and
@@ -220,21 +323,28 @@ pub fn compress(
     precision: ExrPrecision,
     scratch: &mut Scratch,
 ) -> exr::error::Result<(Chunk, usize)> {
-    let (words, saturated) = gather(film, channels, index, precision, scratch);
-    let chunk = match headers[0].compression {
-        Compression::ZIP1 | Compression::ZIP16 => Chunk {
-            layer_index: 0,
-            compressed_block: CompressedBlock::ScanLine(CompressedScanLineBlock {
+    let (chunk, saturated) = match headers[0].compression {
+        Compression::ZIP1 | Compression::ZIP16 => {
+            let (bytes, saturated) = zip_block(film, channels, index, precision, scratch);
+            let block = CompressedScanLineBlock {
                 // Frames are at most 8192 lines high (scene::validate::MAX_SIDE).
                 y_coordinate: index.pixel_position.y() as i32,
-                compressed_pixels_le: zip(&words, scratch).unwrap_or_else(|| bytes(&words)),
-            }),
-        },
+                compressed_pixels_le: bytes,
+            };
+            let compressed_block = CompressedBlock::ScanLine(block);
+            let chunk = Chunk {
+                layer_index: 0,
+                compressed_block,
+            };
+            (chunk, saturated)
+        }
         // The crate's blocks are native endian; on a big-endian machine the
-        // little-endian bytes gathered above would be wrong for it.
+        // little-endian bytes gathered here would be wrong for it.
         _ if cfg!(target_endian = "little") => {
+            let (words, saturated) = gather(film, channels, index, precision, scratch);
             let data = bytes(&words);
-            UncompressedBlock { index, data }.compress_to_chunk(headers)?
+            let chunk = UncompressedBlock { index, data }.compress_to_chunk(headers)?;
+            (chunk, saturated)
         }
         _ => {
             let message = "EXR writing on a big-endian machine";
@@ -260,6 +370,13 @@ mod tests {
         assert!(out.is_empty());
     }
 
+    /// `words` predicted and deflated as a ZIP block is.
+    fn zip(words: &[u16], scratch: &mut Scratch) -> Option<Vec<u8>> {
+        scratch.predicted.start(words.len());
+        scratch.predicted.push(words);
+        deflate(scratch.predicted.finish(), &mut scratch.deflate)
+    }
+
     #[test]
     fn zip_gives_up_on_what_it_cannot_shrink() {
         let mut scratch = Scratch::default();
@@ -271,6 +388,95 @@ mod tests {
         // A zlib stream: CMF 0x78, and the check bits of the header.
         assert_eq!(packed[0], 0x78);
         assert_eq!(u16::from_be_bytes([packed[0], packed[1]]) % 31, 0);
+    }
+
+    #[test]
+    fn the_predictor_fed_in_pieces_is_the_predictor_of_the_whole() {
+        let words: Vec<u16> = (0..1000).map(|i| crate::math::mix(i) as u16).collect();
+        let mut whole = Vec::new();
+        zip_predict(&words, &mut whole);
+        let mut predicted = Predicted::default();
+        for pieces in [vec![1000], vec![1, 999], vec![3, 0, 500, 497], vec![999, 1]] {
+            predicted.start(words.len());
+            let mut rest = &words[..];
+            for length in pieces {
+                let (piece, after) = rest.split_at(length);
+                predicted.push(piece);
+                rest = after;
+            }
+            assert_eq!(predicted.finish().concat(), whole);
+        }
+    }
+
+    /// A ZIP block is what deflating the predictor's output of the
+    /// block's gathered words in one call gives (the encoder before the
+    /// block was predicted a line at a time), or those words raw where
+    /// that is not shorter: smooth and noisy blocks, half and float, one
+    /// model and two, a last block of 5 lines.
+    #[test]
+    fn zip_blocks_are_the_bytes_of_the_whole_block_deflated_at_once() {
+        // Finite half floats of random bits (an exponent of all ones, which
+        // is infinity or NaN, made 15): what deflate cannot shrink.
+        let random = |i: usize| {
+            let bits = crate::math::mix(i as u64) as u16;
+            let bits = if bits & 0x7c00 == 0x7c00 {
+                bits & !0x4000
+            } else {
+                bits
+            };
+            f16::from_bits(bits).to_f32()
+        };
+        let (mut scratch, mut raw) = (Scratch::default(), 0);
+        for models in [1, 2] {
+            let labels: Vec<String> = (0..models).map(|m| format!("model{m}")).collect();
+            let channels = channels(&labels);
+            let mut film = Framebuffers::new(37, 21, models);
+            // Smooth values first, noise after; the last block's coverage is
+            // noise too, so that with one model (the models share the
+            // coverage, which two copies of would let deflate shrink) it is
+            // stored raw in half floats.
+            for (i, c) in film.color.iter_mut().enumerate() {
+                *c = match i < 300 * models {
+                    true => glam::Vec3::new(i as f32 * 0.01, 0.5, i as f32 * 0.0025),
+                    false => glam::Vec3::new(random(3 * i), random(3 * i + 1), random(3 * i + 2)),
+                };
+            }
+            film.color[5] = glam::Vec3::new(70000.0, 1e30, HALF_MAX);
+            for (i, a) in film.alpha.iter_mut().enumerate() {
+                *a = if i < 16 * 37 {
+                    (i % 3) as f32 / 2.0
+                } else {
+                    random(i + 5000)
+                };
+            }
+            for precision in [ExrPrecision::Half, ExrPrecision::Float] {
+                for y in (0..21).step_by(16) {
+                    let index = BlockIndex {
+                        layer: 0,
+                        pixel_position: exr::math::Vec2(0, y),
+                        pixel_size: exr::math::Vec2(37, 16.min(21 - y)),
+                        level: exr::math::Vec2(0, 0),
+                    };
+                    let (words, saturated) =
+                        gather(&film, &channels, index, precision, &mut scratch);
+                    let mut predicted = Vec::new();
+                    zip_predict(&words, &mut predicted);
+                    let mut once = Compress::new(flate2::Compression::new(ZIP_LEVEL), true);
+                    let mut expected = Vec::with_capacity(predicted.len());
+                    let status =
+                        once.compress_vec(&predicted, &mut expected, FlushCompress::Finish);
+                    if !matches!(status, Ok(Status::StreamEnd)) || expected.len() >= predicted.len()
+                    {
+                        expected = bytes(&words);
+                        raw += 1;
+                    }
+                    let block = zip_block(&film, &channels, index, precision, &mut scratch);
+                    let at = format!("{models} models, {precision:?}, line {y}");
+                    assert_eq!(block, (expected, saturated), "{at}");
+                }
+            }
+        }
+        assert!(raw > 0, "a noisy block is stored raw");
     }
 
     #[test]
