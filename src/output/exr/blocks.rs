@@ -251,8 +251,10 @@ impl Predicted {
     }
 }
 
-/// OpenEXR's ZIP predictor ([`Predicted`]) over the bytes of `words`, into
-/// `out`.
+/// OpenEXR's ZIP predictor over the bytes of `words`, into `out`: the
+/// bytes at even offsets (each word's low byte), then those at odd offsets
+/// (the high bytes), each stored as its difference to the one before plus
+/// 128 (mod 256).
 pub fn zip_predict(words: &[u16], out: &mut Vec<u8>) {
     let mut predicted = Predicted::default();
     predicted.start(words.len());
