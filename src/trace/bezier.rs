@@ -315,11 +315,53 @@ impl PatchSurface {
     /// Whether the surface lies on the ray with t in (t_min, t_max): the
     /// first refined hit in range ends the walk, and no hit's point or
     /// normal is computed.
+    ///
+    /// A triangle hit in range is refused only when Newton's iteration
+    /// converges on the patch outside (t_min, t_max) (if it does not
+    /// converge, the triangle's own t stands). So where the whole patch,
+    /// its control points' hull, lies within the range along the ray, the
+    /// answer is yes without the iteration: the same answer as
+    /// [`PatchSurface::refine`]'s, sooner (the teapot's shadows fall from
+    /// one patch onto another, mostly).
     pub fn occludes(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
+        let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
         self.triangles.walk(ray, t_min, t_max, true, |hit, t_max| {
+            let patch = self.facets[hit.id as usize].patch as usize;
+            if self.hull_within(patch, o, d, t_min, t_max) {
+                return Some(hit.t);
+            }
             self.refine(ray, &hit, t_min, t_max)
                 .map(|found| found.t as f32)
         })
+    }
+
+    /// Whether every t at which the ray o + t·d could meet `patch`, as
+    /// [`newton`] accepts a hit, is within (t_min, t_max) once rounded to
+    /// f32. Newton's hit has |o + t·d − S(u, v)| ≤ 1e-12·(1 + |S|) with
+    /// (u, v) within 1e-9 of the patch, so t·|d|² = (S − o)·d + r·d with S
+    /// within 1e-9·6·size of the control points' hull (|S_u|, |S_v| ≤
+    /// 3·size): t·|d|² lies within `margin` of the range of (p − o)·d over
+    /// the control points p, with a margin 10⁻⁷·(1 + size + |o| + max |p|)·|d|,
+    /// above those errors and the rounding of these sums by orders of
+    /// magnitude.
+    fn hull_within(&self, patch: usize, o: DVec3, d: DVec3, t_min: f32, t_max: f32) -> bool {
+        let (mut lo, mut hi, mut farthest) = (f64::INFINITY, f64::NEG_INFINITY, 0f64);
+        for p in self.patches[patch].points.iter().flatten() {
+            let along = (*p - o).dot(d);
+            lo = lo.min(along);
+            hi = hi.max(along);
+            farthest = farthest.max(p.length_squared());
+        }
+        let length_squared = d.length_squared();
+        let scale = 1.0 + self.sizes[patch] + o.length() + farthest.sqrt();
+        let margin = 1e-7 * scale * length_squared.sqrt();
+        let (first, last) = (
+            (lo - margin) / length_squared,
+            (hi + margin) / length_squared,
+        );
+        // Rounding to f32 is monotonic: every t in [first, last] rounds
+        // into the range if both ends do.
+        (first as f32) > t_min && (last as f32) < t_max
     }
 
     /// The patch hit seeded by a triangle hit, if within (t_min, t_max).

@@ -8,9 +8,20 @@
 //! depth first: a node's left child follows it, the right child's index is
 //! stored. Traversal visits the nearer child first and stops descending
 //! into boxes beyond the nearest hit so far.
+//!
+//! Any-hit queries (shadow rays) walk a second, 4-wide copy of the same
+//! tree ([`WideNode`]): each node holds up to four of the binary tree's
+//! descendants, found by opening its largest inner children, and tests their
+//! four boxes in one SIMD step. The leaves are the binary tree's, and each
+//! box is tested with the same IEEE operations, so the wide walk reaches
+//! exactly the leaves the binary one would (a box inside its parent's is
+//! entered only if the parent is: the slab arithmetic is monotonic); an
+//! any-hit answer does not depend on the order of the visits. Nearest hits
+//! keep the binary tree, whose visiting order decides ties and which
+//! candidates a patch refines.
 
 use super::ray::Ray;
-use glam::{Vec3, Vec3A};
+use glam::{BVec4A, Vec3, Vec3A, Vec4};
 
 /// Centroid bins per split search.
 pub const BINS: usize = 16;
@@ -106,10 +117,30 @@ struct Node {
     count: u32,
 }
 
+/// Up to four children of the 4-wide tree, their boxes axis by axis in SIMD
+/// lanes (lane k: child k), so that one set of vector operations tests all
+/// four with the arithmetic of [`Slabs::entry`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct WideNode {
+    /// Least corners: x of the four children, then y, then z.
+    min: [Vec4; 3],
+    /// Greatest corners, likewise.
+    max: [Vec4; 3],
+    /// Child k: a leaf's first position in [`Bvh::order`] (`count[k] > 0`)
+    /// or a wide node's index (`count[k] == 0`).
+    first_or_node: [u32; 4],
+    /// Child k's primitive count, 0 for an inner node.
+    count: [u32; 4],
+    /// The lanes holding a child, as a bit mask (the others are unused).
+    lanes: u32,
+}
+
 /// The flattened hierarchy.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bvh {
     nodes: Vec<Node>,
+    /// The same tree four children a node, for any-hit queries.
+    wide: Vec<WideNode>,
     /// Primitive indices in leaf order: a leaf's primitives are contiguous here.
     pub order: Vec<u32>,
 }
@@ -133,11 +164,14 @@ impl Bvh {
             })
             .collect();
         let mut nodes = Vec::with_capacity(2 * boxes.len());
+        let mut wide = Vec::new();
         if !items.is_empty() {
             build_node(&mut nodes, &mut items, 0, 0);
+            widen(&nodes, &mut wide, 0);
         }
         Bvh {
             nodes,
+            wide,
             order: items.iter().map(|item| item.index).collect(),
         }
     }
@@ -155,14 +189,31 @@ impl Bvh {
     /// index in [`Bvh::order`] (so that primitive data stored in that order
     /// is read contiguously), returns the t of a hit it found
     /// below `t_max`, which then becomes the bound. With `any`, stops at the
-    /// first hit. Returns whether anything was hit.
+    /// first hit (walking the 4-wide tree). Returns whether anything was hit.
     #[inline]
     pub fn traverse(
         &self,
         ray: &Ray,
         t_min: f32,
-        mut t_max: f32,
+        t_max: f32,
         any: bool,
+        visit: impl FnMut(u32, f32) -> Option<f32>,
+    ) -> bool {
+        if any {
+            self.traverse_any(ray, t_min, t_max, visit)
+        } else {
+            self.traverse_nearest(ray, t_min, t_max, visit)
+        }
+    }
+
+    /// [`Bvh::traverse`] for the nearest hit, on the binary tree, nearer
+    /// child first.
+    #[inline]
+    fn traverse_nearest(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        mut t_max: f32,
         mut visit: impl FnMut(u32, f32) -> Option<f32>,
     ) -> bool {
         let Some(root) = self.nodes.first() else {
@@ -184,9 +235,6 @@ impl Bvh {
                     if let Some(t) = visit(position as u32, t_max) {
                         hit = true;
                         t_max = t;
-                        if any {
-                            return true;
-                        }
                     }
                 }
                 continue;
@@ -218,6 +266,152 @@ impl Bvh {
         }
         hit
     }
+
+    /// [`Bvh::traverse`] for any hit, on the 4-wide tree: the entered
+    /// children are visited farthest entry first, so a shadow ray looks
+    /// towards its light before among the triangles around its origin
+    /// (which it leaves, but whose patches it must refine to know that).
+    #[inline]
+    fn traverse_any(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        mut visit: impl FnMut(u32, f32) -> Option<f32>,
+    ) -> bool {
+        if self.wide.is_empty() {
+            return false;
+        }
+        let rays = RayLanes::new(ray, t_min, t_max);
+        // Each visit pops one entry and pushes at most four: 3 a level of
+        // the tree, whose depth is below 64 (see `SAH_DEPTH`).
+        let mut stack = [(0u32, 0u32); 3 * 64 + 1];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (first, count) = stack[top];
+            if count > 0 {
+                for position in first..first + count {
+                    if visit(position, t_max).is_some() {
+                        return true;
+                    }
+                }
+                continue;
+            }
+            let node = &self.wide[first as usize];
+            let (near, mut entered) = rays.enter(node);
+            let near = near.to_array();
+            // Push the entered children nearest first, so the farthest pops first.
+            let mut order = [0usize; 4];
+            let mut n = 0;
+            while entered != 0 {
+                let lane = entered.trailing_zeros() as usize;
+                entered &= entered - 1;
+                let mut k = n;
+                while k > 0 && near[order[k - 1]] > near[lane] {
+                    order[k] = order[k - 1];
+                    k -= 1;
+                }
+                order[k] = lane;
+                n += 1;
+            }
+            for &lane in &order[..n] {
+                stack[top] = (node.first_or_node[lane], node.count[lane]);
+                top += 1;
+            }
+        }
+        false
+    }
+}
+
+/// A ray's origin, inverse direction and interval, each splatted over
+/// four lanes for [`WideNode`]'s box tests.
+struct RayLanes {
+    origin: [Vec4; 3],
+    inv_dir: [Vec4; 3],
+    t_min: Vec4,
+    t_max: Vec4,
+}
+
+impl RayLanes {
+    fn new(ray: &Ray, t_min: f32, t_max: f32) -> RayLanes {
+        let inv_dir = ray.dir.recip();
+        RayLanes {
+            origin: ray.origin.to_array().map(Vec4::splat),
+            inv_dir: inv_dir.to_array().map(Vec4::splat),
+            t_min: Vec4::splat(t_min),
+            t_max: Vec4::splat(t_max),
+        }
+    }
+
+    /// The four children's entry distances and the mask of those the ray
+    /// enters within (t_min, t_max): per lane, the operations of
+    /// [`Slabs::entry`] (maxima and minima are exact, in any order).
+    #[inline]
+    fn enter(&self, node: &WideNode) -> (Vec4, u32) {
+        let mut near = self.t_min;
+        let mut far = self.t_max;
+        for axis in 0..3 {
+            let t0 = (node.min[axis] - self.origin[axis]) * self.inv_dir[axis];
+            let t1 = (node.max[axis] - self.origin[axis]) * self.inv_dir[axis];
+            // 0·∞ = NaN: parallel to the slab and on one of its planes, so inside it.
+            let on_plane: BVec4A = t0.is_nan_mask() | t1.is_nan_mask();
+            near = near.max(Vec4::select(on_plane, Vec4::NEG_INFINITY, t0.min(t1)));
+            far = far.min(Vec4::select(on_plane, Vec4::INFINITY, t0.max(t1)));
+        }
+        (near, near.cmple(far).bitmask() & node.lanes)
+    }
+}
+
+/// Append to `wide` the 4-wide node standing for binary node `index` (an
+/// inner node, or the root whatever it is) and its subtree; returns its
+/// index. Its children are found by opening, while there are fewer than
+/// four, the child of largest area that is not a leaf.
+fn widen(nodes: &[Node], wide: &mut Vec<WideNode>, index: u32) -> u32 {
+    let area = |i: u32| {
+        let b = nodes[i as usize].bounds;
+        Aabb {
+            min: b.min.into(),
+            max: b.max.into(),
+        }
+        .half_area()
+    };
+    let mut children = [index; 4];
+    let mut n = 1;
+    while n < 4 {
+        let inner = (0..n).filter(|&k| nodes[children[k] as usize].count == 0);
+        let Some(k) = inner.max_by(|&a, &b| area(children[a]).total_cmp(&area(children[b]))) else {
+            break;
+        };
+        let open = children[k];
+        children[k] = open + 1;
+        children[n] = nodes[open as usize].first_or_right;
+        n += 1;
+    }
+    let slot = wide.len();
+    wide.push(WideNode {
+        min: [Vec4::ZERO; 3],
+        max: [Vec4::ZERO; 3],
+        first_or_node: [0; 4],
+        count: [0; 4],
+        lanes: (1 << n) - 1,
+    });
+    let mut node = wide[slot];
+    for (lane, &child) in children[..n].iter().enumerate() {
+        let binary = &nodes[child as usize];
+        for axis in 0..3 {
+            node.min[axis][lane] = binary.bounds.min[axis];
+            node.max[axis][lane] = binary.bounds.max[axis];
+        }
+        node.count[lane] = binary.count;
+        node.first_or_node[lane] = if binary.count > 0 {
+            binary.first_or_right
+        } else {
+            widen(nodes, wide, child)
+        };
+    }
+    wide[slot] = node;
+    slot as u32
 }
 
 /// Build the node of `items` (which starts at `offset` in the final order)
@@ -360,6 +554,70 @@ mod tests {
         seen.sort_unstable();
         assert_eq!(seen, (0..1000).collect::<Vec<u32>>());
         assert!(bvh.nodes.iter().all(|n| n.count as usize <= MAX_LEAF));
+    }
+
+    /// The positions a walk visits when nothing is ever hit, sorted.
+    fn visited(bvh: &Bvh, ray: &Ray, any: bool) -> Vec<u32> {
+        let mut seen = Vec::new();
+        bvh.traverse(ray, 0.0, f32::INFINITY, any, |position, _| {
+            seen.push(position);
+            None
+        });
+        seen.sort_unstable();
+        seen
+    }
+
+    /// The 4-wide tree reaches exactly the primitives the binary tree does,
+    /// ray by ray, on rays that graze, cross and miss boxes of every size,
+    /// among them rays along the axes that start on box planes.
+    #[test]
+    fn the_wide_tree_visits_the_same_primitives_as_the_binary_one() {
+        let mut state = 11u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let boxes: Vec<Aabb> = (0..3000)
+            .map(|i| {
+                let c = Vec3::new(next(), next(), next());
+                let half =
+                    if i % 50 == 0 { 0.3 } else { 0.02 } * Vec3::new(next(), next(), next()).abs();
+                Aabb {
+                    min: c - half,
+                    max: c + half,
+                }
+            })
+            .collect();
+        let bvh = Bvh::build(&boxes);
+        assert!(
+            bvh.wide.len() * 2 < bvh.nodes.len(),
+            "the tree did not widen"
+        );
+        let mut reached = 0;
+        for k in 0..3000 {
+            let origin = Vec3::new(next(), next(), next()) * 1.5;
+            let ray = if k % 10 == 0 {
+                // Along an axis from a box's corner: the on-plane case.
+                Ray {
+                    origin: boxes[k].min,
+                    dir: [Vec3::X, Vec3::Y, Vec3::Z][k % 3],
+                }
+            } else {
+                Ray {
+                    origin,
+                    dir: (Vec3::new(next(), next(), next()) - origin).normalize(),
+                }
+            };
+            let wide = visited(&bvh, &ray, true);
+            assert_eq!(wide, visited(&bvh, &ray, false), "ray {ray:?}");
+            reached += wide.len();
+        }
+        assert!(
+            reached > 10_000,
+            "only {reached} visits: the test would prove little"
+        );
     }
 
     #[test]

@@ -198,6 +198,37 @@ mod tests {
         );
     }
 
+    /// Any-hit walks (on the 4-wide tree) answer as brute force does, in
+    /// and out of a bounded interval.
+    #[test]
+    fn any_hit_walks_agree_with_brute_force() {
+        let mut rng = Lcg(9);
+        let corners: Vec<[Vec3; 3]> = (0..3000)
+            .map(|_| {
+                let a = rng.vec();
+                [a, a + 0.1 * rng.vec(), a + 0.1 * rng.vec()]
+            })
+            .collect();
+        let triangles = Triangles::new(&corners);
+        let mut occluded = 0;
+        for k in 0..3000 {
+            let origin = 2.0 * rng.vec();
+            let ray = Ray {
+                origin,
+                dir: (0.5 * rng.vec() - origin).normalize(),
+            };
+            let t_max = if k % 2 == 0 { f32::INFINITY } else { 1.5 };
+            let expected = brute_force(&corners, &ray).is_some_and(|h| h.t < t_max);
+            let found = triangles.walk(&ray, 0.0, t_max, true, |hit, _| Some(hit.t));
+            assert_eq!(found, expected, "ray {ray:?}, t_max {t_max}");
+            occluded += usize::from(found);
+        }
+        assert!(
+            (500..2500).contains(&occluded),
+            "{occluded} of 3000 rays blocked: the test would prove little"
+        );
+    }
+
     #[test]
     fn a_ray_through_a_shared_edge_hits() {
         let (a, b, c, d) = (Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(1.0, 1.0, 0.0));

@@ -186,6 +186,65 @@ fn shadow_rays_leaving_the_surface_are_not_blocked_by_it() {
     assert_eq!(blocked, 0);
 }
 
+/// The shadow answer with the control-hull shortcut is the exact one,
+/// Newton's on every triangle hit, on shadow rays from points all over the
+/// teapot towards lights all around it, and on bounded intervals (the
+/// shortcut must then hold at both ends); and the shortcut decides many of
+/// the blocked rays.
+#[test]
+fn shadow_answers_with_the_hull_shortcut_are_newtons() {
+    let surface = teapot();
+    let exact = |ray: &Ray, t_max: f32| {
+        (surface.triangles).walk(ray, 0.0, t_max, true, |hit, t_max| {
+            surface
+                .refine(ray, &hit, 0.0, t_max)
+                .map(|found| found.t as f32)
+        })
+    };
+    let (mut blocked, mut by_hull, mut rays) = (0, 0, 0);
+    for (index, patch) in surface.patches().iter().enumerate() {
+        for (u, v) in samples() {
+            let Some(n) = patch.normal(u, v) else {
+                continue;
+            };
+            let p = patch.eval(u, v).point;
+            for k in 0..12 {
+                let azimuth = (k as f64 + 0.37 * index as f64) * std::f64::consts::TAU / 12.0;
+                let elevation: f64 = [0.2, 0.6, 1.1][k % 3];
+                let light = DVec3::new(
+                    elevation.cos() * azimuth.cos(),
+                    elevation.cos() * azimuth.sin(),
+                    elevation.sin(),
+                );
+                let out = if n.dot(light) > 0.0 { n } else { -n };
+                let ray = Ray {
+                    origin: (p + 1e-4 * p.length().max(1.0) * out).as_vec3(),
+                    dir: light.as_vec3(),
+                };
+                let t_max = if k % 4 == 0 { 0.8 } else { f32::INFINITY };
+                let answer = surface.occludes(&ray, 0.0, t_max);
+                assert_eq!(answer, exact(&ray, t_max), "ray {ray:?}, t_max {t_max}");
+                rays += 1;
+                blocked += usize::from(answer);
+                let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
+                by_hull += usize::from(
+                    answer
+                        && (surface.triangles).walk(&ray, 0.0, t_max, true, |hit, t_max| {
+                            let patch = surface.facets[hit.id as usize].patch as usize;
+                            surface
+                                .hull_within(patch, o, d, 0.0, t_max)
+                                .then_some(hit.t)
+                        }),
+                );
+            }
+        }
+    }
+    assert!(
+        blocked > rays / 10 && by_hull > blocked / 4,
+        "{blocked} of {rays} rays blocked, {by_hull} by the hull: the test would prove little"
+    );
+}
+
 #[test]
 fn bpt_errors_name_the_problem() {
     let err = |text: &str| parse_bpt(text).unwrap_err().0;
