@@ -320,9 +320,9 @@ impl PatchSurface {
     /// converges on the patch outside (t_min, t_max) (if it does not
     /// converge, the triangle's own t stands). So where the whole patch,
     /// its control points' hull, lies within the range along the ray, the
-    /// answer is yes without the iteration: the same answer as
-    /// [`PatchSurface::refine`]'s, sooner (the teapot's shadows fall from
-    /// one patch onto another, mostly).
+    /// answer is yes without the iteration: the same answer as the
+    /// refinement's, sooner (the teapot's shadows fall from one patch onto
+    /// another, mostly).
     pub fn occludes(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
         let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
         self.triangles.walk(ray, t_min, t_max, true, |hit, t_max| {
