@@ -3,7 +3,7 @@
 //! object list, the shadow test, the (u, v) or a per-pixel F, each lane the
 //! general kernel's arithmetic so that each pixel is the same to the bit.
 
-use super::{Renderer, average, reflected};
+use super::{Renderer, reflected};
 use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Vector3};
 use crate::plan::FramePlan;
 use crate::trace::ray::Ray;
@@ -21,6 +21,14 @@ pub(super) const LANES: usize = 8;
 pub(super) struct PacketSample {
     normal: [[f32; LANES]; 3],
     hit: u8,
+}
+
+impl PacketSample {
+    /// 1 in each lane that hit, 0 elsewhere.
+    #[inline(always)]
+    fn hits(&self) -> F32x8 {
+        F32x8::new(std::array::from_fn(|i| f32::from(self.hit >> i & 1)))
+    }
 }
 
 /// The one sphere of the orthographic-sphere kernel, traced a packet at a
@@ -41,12 +49,14 @@ struct PacketLight<'r> {
     fresnel: &'r [f32],
 }
 
-/// The orthographic-sphere kernel's per-frame constants: E, and each light's
-/// L, H, radiance and F (for the one object).
+/// The orthographic-sphere kernel's per-frame constants: E, each model's
+/// ambient part, and each light's L, H, radiance and F (for the one
+/// object).
 pub(super) struct OrthographicSphere<'r> {
     sphere: Sphere<'r>,
     frame: &'r FramePlan,
     eye: Vector3<F32x8>,
+    ambient: Vec<Vector3<F32x8>>,
     lights: Vec<PacketLight<'r>>,
 }
 
@@ -74,10 +84,14 @@ impl<'r> OrthographicSphere<'r> {
                 })
             })
             .collect();
+        let ambient = (renderer.plan.shaders[0].iter())
+            .map(|shader| Vector3::splat(shader.ambient()))
+            .collect();
         OrthographicSphere {
             sphere: Sphere::new(renderer, center, radius),
             frame,
             eye,
+            ambient,
             lights,
         }
     }
@@ -99,68 +113,75 @@ impl<'r> OrthographicSphere<'r> {
         cached: Option<&[PacketSample]>,
         scratch: &mut Scratch,
     ) {
-        let renderer = self.sphere.renderer;
-        let shaders = &renderer.plan.shaders[0];
-        let models = shaders.len();
-        let samples = renderer.samples();
-        let hashes = self.sphere.hashes(self.frame.seed, x0, y);
-        let mut hits = [0u32; LANES];
-        let Scratch { sums, lit } = scratch;
+        let Scratch {
+            sums,
+            staged,
+            traced,
+        } = scratch;
+        let samples = self.sphere.renderer.samples();
+        let packet = match cached {
+            Some(cached) => cached,
+            None => {
+                let hashes = self.sphere.hashes(self.frame.seed, x0, y);
+                traced.clear();
+                traced.extend(
+                    (0..samples).map(|k| (self.sphere).trace(&hashes, x0, y, k, coverage.len())),
+                );
+                traced.as_slice()
+            }
+        };
+        // A packet no sample hits (a fifth of the paper's frame) is black
+        // and transparent, as shading it would leave it.
+        if packet.iter().all(|sample| sample.hit == 0) {
+            out.fill(Vec3::ZERO);
+            coverage.fill(0.0);
+            return;
+        }
         sums.clear();
-        sums.resize(models, Vector3::splat(Vec3::ZERO));
-        for k in 0..samples {
-            let sample = match cached {
-                Some(cached) => cached[k as usize],
-                None => (self.sphere).trace(&hashes, x0, y, k, coverage.len()),
-            };
-            for (i, hits) in hits.iter_mut().enumerate() {
-                *hits += u32::from(sample.hit >> i & 1);
-            }
-            self.shade(&sample, sums, lit);
+        sums.extend(self.ambient.iter().map(|_| Vector3::splat(Vec3::ZERO)));
+        let mut hits = F32x8::ZERO;
+        for sample in packet {
+            hits = hits + sample.hits();
+            self.shade(sample, sums);
         }
-        for (m, sum) in sums.iter().enumerate() {
-            let [x, y, z] = [sum.x, sum.y, sum.z].map(F32x8::to_array);
-            for (i, pixel) in out.chunks_mut(models).enumerate() {
-                pixel[m] = Vec3::new(x[i], y[i], z[i]);
-            }
+        // The mean, weighed as `average` weighs a scalar pixel's values.
+        let count = F32x8::splat(samples as f32);
+        if samples > 1 {
+            let weight = F32x8::ONE / count;
+            sums.iter_mut().for_each(|sum| *sum = *sum * weight);
         }
-        for ((pixel, coverage), hits) in out.chunks_mut(models).zip(coverage).zip(hits) {
-            *coverage = average(pixel, hits, samples);
-        }
+        store(sums, out, staged);
+        let lanes = coverage.len();
+        coverage.copy_from_slice(&(hits / count).to_array()[..lanes]);
     }
 }
 
 impl OrthographicSphere<'_> {
     /// Add every model's radiance at each lane of `sample` that hit into
-    /// `sums` (`lit`: working space).
+    /// `sums`: its ambient, then each light that lights some lane, in the
+    /// scalar kernel's order (a light that lights no lane would add 0, and
+    /// no sum is −0, so leaving it out changes no bit).
     #[inline(always)]
-    fn shade(
-        &self,
-        sample: &PacketSample,
-        sums: &mut [Vector3<F32x8>],
-        lit: &mut Vec<(Geometry<F32x8>, M32x8)>,
-    ) {
-        let hit = F32x8::new(std::array::from_fn(|i| f32::from(sample.hit >> i & 1)));
-        let hit = hit.eq(F32x8::ONE);
+    fn shade(&self, sample: &PacketSample, sums: &mut [Vector3<F32x8>]) {
+        let hit = sample.hits().eq(F32x8::ONE);
         if !hit.any() {
             return;
         }
         let shaders = &self.sphere.renderer.plan.shaders[0];
+        for (sum, ambient) in sums.iter_mut().zip(&self.ambient) {
+            *sum = *sum + masked(hit, *ambient);
+        }
         let [nx, ny, nz] = sample.normal.map(F32x8::new);
         let n = Vector3::new(nx, ny, nz);
-        lit.clear();
-        lit.extend(self.lights.iter().map(|light| {
+        for light in &self.lights {
+            let lit = hit & n.dot(light.l).gt(F32x8::ZERO);
+            if !lit.any() {
+                continue;
+            }
             let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
-            (geometry, hit & geometry.n_dot_l.gt(F32x8::ZERO))
-        }));
-        for (m, (shader, sum)) in shaders.iter().zip(sums.iter_mut()).enumerate() {
-            // The scalar kernel's sums in its order: ambient, then each
-            // lit light (adding 0 where a lane has none changes nothing).
-            *sum = *sum + masked(hit, Vector3::splat(shader.ambient()));
-            for (light, (geometry, lit)) in self.lights.iter().zip(lit.iter()) {
-                let f = F32x8::splat(light.fresnel[m]);
-                let contribution = reflected(geometry, shader, shader.lobe, f);
-                *sum = *sum + masked(*lit, times(light.radiance, contribution));
+            for ((shader, sum), &f) in shaders.iter().zip(sums.iter_mut()).zip(light.fresnel) {
+                let contribution = reflected(&geometry, shader, shader.lobe, F32x8::splat(f));
+                *sum = *sum + masked(lit, times(light.radiance, contribution));
             }
         }
     }
@@ -171,15 +192,12 @@ impl OrthographicSphere<'_> {
     /// returned.
     #[inline(always)]
     fn supersampled(&self, (x, y): (u32, u32), (hash, n): (u64, u32), out: &mut [Vec3]) -> u32 {
-        let models = out.len();
-        let mut scratch = Scratch::default();
-        let Scratch { sums, lit } = &mut scratch;
-        sums.resize(models, Vector3::splat(Vec3::ZERO));
+        let mut sums = vec![Vector3::splat(Vec3::ZERO); out.len()];
         let mut hits = 0;
         for k0 in (0..n).step_by(LANES) {
             let sample = self.sphere.trace_samples((x, y), (hash, k0, n));
             hits += sample.hit.count_ones();
-            self.shade(&sample, sums, lit);
+            self.shade(&sample, &mut sums);
         }
         for (out, sum) in out.iter_mut().zip(sums.iter()) {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(|lanes| lanes.to_array().iter().sum());
@@ -267,7 +285,11 @@ impl<'r> Sphere<'r> {
     /// of the packet at (x0, y) under `seed`.
     #[inline(always)]
     pub(super) fn hashes(&self, seed: u64, x0: u32, y: u32) -> [u64; LANES] {
-        std::array::from_fn(|i| self.renderer.hash(seed, x0 + i as u32, y))
+        let mut hashes = [0; LANES];
+        for (x, hash) in (x0..).zip(&mut hashes) {
+            *hash = self.renderer.hash(seed, x, y);
+        }
+        hashes
     }
 
     /// Sample `k` of the packet at (x0, y), whose pixels' hashes are
@@ -386,12 +408,29 @@ impl<'r> Sphere<'r> {
 }
 
 /// A packet row's working space, reused from packet to packet: each model's
-/// radiance summed over lights and samples, and each light's geometry with
-/// the lanes it lights.
+/// radiance summed over lights and samples, the packet's pixels as the
+/// framebuffer lays them out, and its samples where they are traced.
 #[derive(Default)]
 struct Scratch {
     sums: Vec<Vector3<F32x8>>,
-    lit: Vec<(Geometry<F32x8>, M32x8)>,
+    staged: Vec<Vec3>,
+    traced: Vec<PacketSample>,
+}
+
+/// Each model's sums into `out`, pixel-major (lane i's model m at
+/// `out[i · models + m]`), for as many lanes as `out` holds. The pixels are
+/// laid out in `staged`, which stays in L1, and `out` takes one contiguous
+/// copy: a lane at a time, the stores into the framebuffer stalled the row.
+#[inline(always)]
+fn store(sums: &[Vector3<F32x8>], out: &mut [Vec3], staged: &mut Vec<Vec3>) {
+    let models = sums.len();
+    staged.resize(LANES * models, Vec3::ZERO);
+    for (i, pixel) in staged.chunks_exact_mut(models).enumerate() {
+        for (value, sum) in pixel.iter_mut().zip(sums) {
+            *value = Vec3::new(sum.x.0[i], sum.y.0[i], sum.z.0[i]);
+        }
+    }
+    out.copy_from_slice(&staged[..out.len()]);
 }
 
 /// `v` where `mask` is set, 0 elsewhere.
