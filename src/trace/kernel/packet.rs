@@ -96,7 +96,8 @@ impl<'r> OrthographicSphere<'r> {
         }
     }
 
-    /// Pixels (x0, y) to (x0 + 7, y), or as many as `coverage` holds: each lane
+    /// Pixels (x0, y) to (x0 + 7, y), or as many as `coverage` holds, into
+    /// `out` and `coverage`, which are black and transparent on entry: each lane
     /// the same hit as the general kernel's (the same f32 ray, the same f64
     /// sphere solution) and the same arithmetic, so the same pixel to the
     /// bit, without the object list, the shadow test, the (u, v) or a
@@ -113,11 +114,7 @@ impl<'r> OrthographicSphere<'r> {
         cached: Option<&[PacketSample]>,
         scratch: &mut Scratch,
     ) {
-        let Scratch {
-            sums,
-            staged,
-            traced,
-        } = scratch;
+        let Scratch { sums, traced } = scratch;
         let samples = self.sphere.renderer.samples();
         let packet = match cached {
             Some(cached) => cached,
@@ -130,11 +127,9 @@ impl<'r> OrthographicSphere<'r> {
                 traced.as_slice()
             }
         };
-        // A packet no sample hits (a fifth of the paper's frame) is black
-        // and transparent, as shading it would leave it.
+        // A packet no sample hits (a fifth of the paper's frame) stays
+        // black and transparent, as shading it would leave it.
         if packet.iter().all(|sample| sample.hit == 0) {
-            out.fill(Vec3::ZERO);
-            coverage.fill(0.0);
             return;
         }
         sums.clear();
@@ -150,7 +145,7 @@ impl<'r> OrthographicSphere<'r> {
             let weight = F32x8::ONE / count;
             sums.iter_mut().for_each(|sum| *sum = *sum * weight);
         }
-        store(sums, out, staged);
+        store(sums, out);
         let lanes = coverage.len();
         coverage.copy_from_slice(&(hits / count).to_array()[..lanes]);
     }
@@ -263,12 +258,20 @@ impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
         let models = renderer.plan.labels.len();
         let samples = renderer.samples() as usize;
         let mut scratch = Scratch::default();
-        let packets = (self.color.chunks_mut(LANES * models)).zip(self.coverage.chunks_mut(LANES));
+        // The row is laid out black in L1 first, and the framebuffer takes
+        // it in one copy: written a packet at a time, its stores stalled
+        // the row (each line fetched before it was overwritten), and a
+        // row's copy is long enough for the CPU to write whole lines.
+        let mut color = vec![Vec3::ZERO; self.color.len()];
+        let mut coverage = vec![0.0; self.coverage.len()];
+        let packets = (color.chunks_mut(LANES * models)).zip(coverage.chunks_mut(LANES));
         for (p, (out, coverage)) in packets.enumerate() {
             let cached = (self.cached).map(|row| &row[p * samples..(p + 1) * samples]);
             let x0 = (p * LANES) as u32;
             (self.sphere).packet((x0, self.y), out, coverage, cached, &mut scratch);
         }
+        self.color.copy_from_slice(&color);
+        self.coverage.copy_from_slice(&coverage);
     }
 }
 
@@ -408,29 +411,23 @@ impl<'r> Sphere<'r> {
 }
 
 /// A packet row's working space, reused from packet to packet: each model's
-/// radiance summed over lights and samples, the packet's pixels as the
-/// framebuffer lays them out, and its samples where they are traced.
+/// radiance summed over lights and samples, and the packet's samples where
+/// they are traced.
 #[derive(Default)]
 struct Scratch {
     sums: Vec<Vector3<F32x8>>,
-    staged: Vec<Vec3>,
     traced: Vec<PacketSample>,
 }
 
 /// Each model's sums into `out`, pixel-major (lane i's model m at
-/// `out[i · models + m]`), for as many lanes as `out` holds. The pixels are
-/// laid out in `staged`, which stays in L1, and `out` takes one contiguous
-/// copy: a lane at a time, the stores into the framebuffer stalled the row.
+/// `out[i · models + m]`), for as many lanes as `out` holds.
 #[inline(always)]
-fn store(sums: &[Vector3<F32x8>], out: &mut [Vec3], staged: &mut Vec<Vec3>) {
-    let models = sums.len();
-    staged.resize(LANES * models, Vec3::ZERO);
-    for (i, pixel) in staged.chunks_exact_mut(models).enumerate() {
+fn store(sums: &[Vector3<F32x8>], out: &mut [Vec3]) {
+    for (i, pixel) in out.chunks_exact_mut(sums.len()).enumerate() {
         for (value, sum) in pixel.iter_mut().zip(sums) {
             *value = Vec3::new(sum.x.0[i], sum.y.0[i], sum.z.0[i]);
         }
     }
-    out.copy_from_slice(&staged[..out.len()]);
 }
 
 /// `v` where `mask` is set, 0 elsewhere.
