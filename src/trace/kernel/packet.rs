@@ -127,7 +127,7 @@ impl<'r> OrthographicSphere<'r> {
                 traced.as_slice()
             }
         };
-        // A packet no sample hits (a fifth of the paper's frame) stays
+        // A packet no sample hits (a third of the paper's frame) stays
         // black and transparent, as shading it would leave it.
         if packet.iter().all(|sample| sample.hit == 0) {
             return;
