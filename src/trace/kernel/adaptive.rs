@@ -16,7 +16,7 @@
 //!    a centre off the disc taken at the rim's nearest point, so that a
 //!    lit crescent thinner than a pixel is found); and where, for some
 //!    model, its value differs from a horizontal or vertical neighbour's
-//!    with the same hit by more than [`REFINE_TOLERANCE`] of max(1, either
+//!    with the same hit by more than [`REFINE_TOLERANCE`](crate::plan::REFINE_TOLERANCE) of max(1, either
 //!    value): narrow highlights, the grazing rim, shadow and texture edges.
 //! 3. The refinement: those pixels traced again at [`REFINED_SAMPLES`]
 //!    stratified samples (the general kernel's per-sample path; on the
@@ -33,11 +33,12 @@
 //! from the whole frame's first pass, not from its band's).
 
 use super::coverage::Disc;
+use super::decision::refined_pixels;
 use super::packet::{OrthographicSphere, RefinedRow};
 use super::visibility::Visibility;
 use super::{Renderer, average};
 use crate::brdf::Scalar;
-use crate::plan::{FramePlan, Kernel, PARTIAL_SAMPLES, REFINE_TOLERANCE, REFINED_SAMPLES};
+use crate::plan::{FramePlan, Kernel, PARTIAL_SAMPLES, REFINED_SAMPLES};
 use crate::scene::Projection;
 use crate::trace::band::Band;
 use crate::trace::sampling::pixel_hash;
@@ -46,11 +47,11 @@ use rayon::prelude::*;
 use std::sync::atomic::Ordering;
 
 /// What a pixel's centre hit: the background.
-const MISS: u32 = 0;
+pub(super) const MISS: u32 = 0;
 
 /// The flag of a pixel the sphere's silhouette covers partly (or whose
 /// centre's hit disagrees with the exact coverage): always refined.
-const PARTIAL: u32 = 1 << 31;
+pub(super) const PARTIAL: u32 = 1 << 31;
 
 /// The lights whose N·L > 0 a hit records, one bit each above the object.
 const LIT_LIGHTS: usize = 7;
@@ -76,7 +77,7 @@ fn hit_of(frame: &FramePlan, object: u32, point: Vec3, n: Vec3) -> u32 {
 /// One row of the first pass: every model's r + g + b at each pixel's
 /// centre, and what each centre hit ([`hit_of`], [`MISS`], with
 /// [`PARTIAL`]).
-type FirstRow<'a> = (&'a [f32], &'a [u32]);
+pub(super) type FirstRow<'a> = (&'a [f32], &'a [u32]);
 
 impl Renderer<'_> {
     /// [`Renderer::render_bands`] with adaptive sampling (the module's
@@ -111,10 +112,7 @@ impl Renderer<'_> {
             "bands that do not cover the frame"
         );
         let exact = disc.is_some();
-        let refine: Vec<Vec<u32>> = (0..height as usize)
-            .into_par_iter()
-            .map(|y| refined_in_row(&rows, y, models, exact))
-            .collect();
+        let refine = refined_pixels(&rows, models, exact);
 
         let sphere = match self.plan.kernel {
             Kernel::OrthographicSphere { center, radius } => {
@@ -255,47 +253,4 @@ impl Renderer<'_> {
         }
         average(out, hits, REFINED_SAMPLES)
     }
-}
-
-/// The pixels of row `y` to refine, from the whole frame's first pass
-/// `rows`; `exact`: the coverage is exact, so that a neighbour off the
-/// object (on the disc, none) does not call for samples.
-fn refined_in_row(rows: &[FirstRow], y: usize, models: usize, exact: bool) -> Vec<u32> {
-    let (height, width) = (rows.len(), rows[y].1.len());
-    let (sums, hits) = rows[y];
-    let around = (y.saturating_sub(1)..=(y + 1).min(height - 1)).map(|ny| rows[ny].1);
-    let around: Vec<&[u32]> = around.collect();
-    // The same hit, ignoring the partial flag; on the disc, a miss agrees.
-    let agree = |own: u32, other: u32| {
-        let (own, other) = (own & !PARTIAL, other & !PARTIAL);
-        own == other || (exact && other == MISS)
-    };
-    // Mean brightness compared: |Σa − Σb| > τ·max(3, Σa, Σb) over r, g, b.
-    let varies = |a: &[f32], b: &[f32]| {
-        (a.iter().zip(b)).any(|(&a, &b)| (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0))
-    };
-    let mut refined = Vec::new();
-    for x in 0..width {
-        let own = hits[x];
-        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
-        let geometric = own & PARTIAL != 0
-            || (own != MISS || !exact)
-                && around
-                    .iter()
-                    .any(|row| row[x0..=x1].iter().any(|&h| !agree(own, h)));
-        let shading = !geometric && own != MISS && {
-            let pixel = &sums[x * models..][..models];
-            let same = |(sums, hits): FirstRow, nx: usize| {
-                hits[nx] == own && varies(pixel, &sums[nx * models..][..models])
-            };
-            (x > 0 && same(rows[y], x - 1))
-                || (x + 1 < width && same(rows[y], x + 1))
-                || (y > 0 && same(rows[y - 1], x))
-                || (y + 1 < height && same(rows[y + 1], x))
-        };
-        if geometric || shading {
-            refined.push(x as u32);
-        }
-    }
-    refined
 }

@@ -9,6 +9,7 @@
 
 mod adaptive;
 mod coverage;
+mod decision;
 mod general;
 mod packet;
 mod visibility;

@@ -1,0 +1,302 @@
+//! The adaptive render's decision: from the whole frame's first pass,
+//! which pixels get refined ([`refined_pixels`]; the criterion is in
+//! [`super::adaptive`] and docs/sampling.md).
+//!
+//! Both tests compare a pixel with a neighbour, and both are symmetric, so
+//! each pair of neighbours is compared once and marks both pixels. Rows
+//! are taken in chunks, so that the pairs between two rows of a chunk are
+//! compared once too, and each comparison is a pass along a row of plain
+//! arrays that the compiler vectorises: the decision visits every pixel of
+//! every frame, and it was a quarter of an adaptive frame's time when each
+//! pixel looked at its 8 neighbours in turn.
+
+use super::adaptive::{FirstRow, MISS, PARTIAL};
+use crate::plan::REFINE_TOLERANCE;
+use rayon::prelude::*;
+
+/// The rows a task decides: the pairs across a chunk's edge are compared by
+/// both chunks, 1 row in 16.
+const CHUNK_ROWS: usize = 16;
+
+/// The pixels to refine in each row of the frame whose first pass is
+/// `rows`, in order. `exact`: the coverage is exact (the orthographic
+/// sphere), so that a neighbour off the object does not call for samples.
+/// A pixel is refined where its centre is flagged [`PARTIAL`]; where it
+/// and one of its 8 neighbours hit different things ([`disagree`]); or
+/// where it and a horizontal or vertical neighbour hit the same thing and
+/// differ in value ([`varies`]).
+pub(super) fn refined_pixels(rows: &[FirstRow], models: usize, exact: bool) -> Vec<Vec<u32>> {
+    let height = rows.len();
+    (0..height.div_ceil(CHUNK_ROWS))
+        .into_par_iter()
+        .flat_map_iter(|chunk| {
+            let first = chunk * CHUNK_ROWS;
+            let chunk = Chunk::new(rows, first..(first + CHUNK_ROWS).min(height), models);
+            chunk.decide(exact)
+        })
+        .collect()
+}
+
+/// Whether two neighbours' centres hit different things, their partial
+/// flags aside; with the exact coverage, a miss differs from nothing.
+#[inline(always)]
+fn disagree(a: u32, b: u32, exact: bool) -> bool {
+    ((a ^ b) & !PARTIAL != 0) & !(exact & ((a == MISS) | (b == MISS)))
+}
+
+/// Whether a horizontal or vertical pair of neighbours that hit `a` and
+/// `b` calls for samples: they [`disagree`], or they hit the same and
+/// some model's value `varied` ([`varies`]). Without a branch, so that a
+/// row of pairs is decided in SIMD lanes.
+#[inline(always)]
+fn differ(a: u32, b: u32, varied: &[bool], exact: bool) -> bool {
+    let varied = varied.iter().fold(false, |any, &v| any | v);
+    disagree(a, b, exact) | (a == b) & (a != MISS) & varied
+}
+
+/// Whether two neighbours' values of one model, r + g + b each, differ by
+/// more than [`REFINE_TOLERANCE`] of max(1, either value's mean).
+#[inline(always)]
+fn varies(a: f32, b: f32) -> bool {
+    (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0)
+}
+
+/// The rows `rows` of a frame being decided, with a mark per pixel.
+struct Chunk<'f, 'r> {
+    frame: &'f [FirstRow<'r>],
+    rows: std::ops::Range<usize>,
+    models: usize,
+    width: usize,
+    /// `marks[(y − rows.start) · width + x]`: pixel (x, y) is refined.
+    marks: Vec<bool>,
+    /// Each pair's outcome along a row: pixel x against x + 1.
+    pairs: Vec<bool>,
+    /// Each pair's outcome between a row and the next: pixel x against the
+    /// one below, against x + 1 below, and x + 1 against x below.
+    across: [Vec<bool>; 3],
+    /// For each value of a row, whether it varies from its pair's.
+    values: Vec<bool>,
+}
+
+impl<'f, 'r> Chunk<'f, 'r> {
+    fn new(frame: &'f [FirstRow<'r>], rows: std::ops::Range<usize>, models: usize) -> Self {
+        let width = frame[0].1.len();
+        Chunk {
+            marks: vec![false; rows.len() * width],
+            pairs: vec![false; width.saturating_sub(1)],
+            across: [width, width.saturating_sub(1), width.saturating_sub(1)]
+                .map(|len| vec![false; len]),
+            values: vec![false; width * models],
+            frame,
+            rows,
+            models,
+            width,
+        }
+    }
+
+    /// Mark every pixel of the chunk that is refined, and list them row by
+    /// row.
+    fn decide(mut self, exact: bool) -> impl Iterator<Item = Vec<u32>> {
+        let below = self.rows.start.saturating_sub(1);
+        let above = (self.rows.end + 1).min(self.frame.len());
+        for y in self.rows.clone() {
+            self.partial(y);
+            self.along(y, exact);
+        }
+        for y in below..above - 1 {
+            self.across(y, exact);
+        }
+        let width = self.width;
+        let marks = self.marks;
+        (0..self.rows.len()).map(move |row| {
+            let marks = &marks[row * width..][..width];
+            (0..width as u32).filter(|&x| marks[x as usize]).collect()
+        })
+    }
+
+    /// Row `y`'s marks, if the chunk holds it.
+    fn marks(&mut self, y: usize) -> Option<&mut [bool]> {
+        let row = y
+            .checked_sub(self.rows.start)
+            .filter(|_| y < self.rows.end)?;
+        Some(&mut self.marks[row * self.width..][..self.width])
+    }
+
+    /// Mark row `y`'s pixels flagged [`PARTIAL`].
+    fn partial(&mut self, y: usize) {
+        let hits = self.frame[y].1;
+        let marks = self.marks(y).expect("a row of the chunk");
+        for (mark, &hit) in marks.iter_mut().zip(hits) {
+            *mark |= hit & PARTIAL != 0;
+        }
+    }
+
+    /// Compare each pixel of row `y` with the next one; mark both where
+    /// they disagree or vary.
+    fn along(&mut self, y: usize, exact: bool) {
+        let (sums, hits) = self.frame[y];
+        let (width, models) = (self.width, self.models);
+        if width < 2 {
+            return;
+        }
+        let values = &mut self.values[..(width - 1) * models];
+        for ((out, &a), &b) in values.iter_mut().zip(sums).zip(&sums[models..]) {
+            *out = varies(a, b);
+        }
+        let pixels = hits.iter().zip(&hits[1..]).zip(values.chunks_exact(models));
+        for (pair, ((&a, &b), varied)) in self.pairs.iter_mut().zip(pixels) {
+            *pair = differ(a, b, varied, exact);
+        }
+        let marks = &mut self.marks[(y - self.rows.start) * width..][..width];
+        for (mark, &pair) in marks.iter_mut().zip(&self.pairs) {
+            *mark |= pair;
+        }
+        for (mark, &pair) in marks[1..].iter_mut().zip(&self.pairs) {
+            *mark |= pair;
+        }
+    }
+
+    /// Compare each pixel of row `y` with the three of row `y + 1` it
+    /// touches (the one below for both tests, the diagonal ones for
+    /// [`disagree`]); mark both pixels of each pair where the chunk holds
+    /// their row.
+    fn across(&mut self, y: usize, exact: bool) {
+        let ((sums, hits), (sums_below, below)) = (self.frame[y], self.frame[y + 1]);
+        let (width, models) = (self.width, self.models);
+        let values = &mut self.values[..width * models];
+        for ((out, &a), &b) in values.iter_mut().zip(sums).zip(sums_below) {
+            *out = varies(a, b);
+        }
+        let [vertical, down_right, down_left] = &mut self.across;
+        let pixels = hits.iter().zip(below).zip(values.chunks_exact(models));
+        for (pair, ((&a, &b), varied)) in vertical.iter_mut().zip(pixels) {
+            *pair = differ(a, b, varied, exact);
+        }
+        // (x, y) against (x + 1, y + 1), and (x + 1, y) against (x, y + 1).
+        for (x, (right, left)) in down_right.iter_mut().zip(down_left.iter_mut()).enumerate() {
+            *right = disagree(hits[x], below[x + 1], exact);
+            *left = disagree(hits[x + 1], below[x], exact);
+        }
+        let [vertical, down_right, down_left] = std::mem::take(&mut self.across);
+        // Row y's pixel x meets x + 1 below through down_right[x], and its
+        // pixel x + 1 meets x below through down_left[x]; row y + 1 the
+        // other way round.
+        for (row, (to_next, from_next)) in [
+            (y, (&down_right, &down_left)),
+            (y + 1, (&down_left, &down_right)),
+        ] {
+            let Some(marks) = self.marks(row) else {
+                continue;
+            };
+            for (mark, &pair) in marks.iter_mut().zip(&vertical) {
+                *mark |= pair;
+            }
+            for (mark, &pair) in marks.iter_mut().zip(to_next.iter()) {
+                *mark |= pair;
+            }
+            for (mark, &pair) in marks[1..].iter_mut().zip(from_next.iter()) {
+                *mark |= pair;
+            }
+        }
+        self.across = [vertical, down_right, down_left];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::mix;
+
+    /// The criterion as the docs state it, pixel by pixel: its 8
+    /// neighbours for [`disagree`], its 4 for [`varies`].
+    fn one_by_one(frame: &[FirstRow], models: usize, exact: bool) -> Vec<Vec<u32>> {
+        let (height, width) = (frame.len() as i64, frame[0].1.len() as i64);
+        let at = |x: i64, y: i64| (0..width).contains(&x) && (0..height).contains(&y);
+        (0..height)
+            .map(|y| {
+                (0..width)
+                    .filter(|&x| {
+                        let own = frame[y as usize].1[x as usize];
+                        let sums =
+                            |x: i64, y: i64| &frame[y as usize].0[x as usize * models..][..models];
+                        let geometric = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)));
+                        let shading = [(-1, 0), (1, 0), (0, -1), (0, 1)];
+                        own & PARTIAL != 0
+                            || geometric
+                                .filter(|&(dx, dy)| at(x + dx, y + dy))
+                                .any(|(dx, dy)| {
+                                    disagree(
+                                        own,
+                                        frame[(y + dy) as usize].1[(x + dx) as usize],
+                                        exact,
+                                    )
+                                })
+                            || shading.iter().filter(|(dx, dy)| at(x + dx, y + dy)).any(
+                                |&(dx, dy)| {
+                                    let other = frame[(y + dy) as usize].1[(x + dx) as usize];
+                                    own == other
+                                        && own != MISS
+                                        && (sums(x, y).iter().zip(sums(x + dx, y + dy)))
+                                            .any(|(&a, &b)| varies(a, b))
+                                },
+                            )
+                    })
+                    .map(|x| x as u32)
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn each_pair_compared_once_refines_what_each_pixel_against_its_neighbours_does() {
+        let mut counter = 0u64;
+        let mut next = || {
+            counter = counter.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            mix(counter)
+        };
+        // Sizes across the chunks' edges, a row or a column alone.
+        for (width, height, models) in [(1, 1, 1), (1, 40, 2), (37, 1, 4), (9, 33, 3), (64, 17, 4)]
+        {
+            for exact in [false, true] {
+                // Few distinct hits and values, mostly the same, so that
+                // every case occurs and most pixels are not refined.
+                let hits: Vec<Vec<u32>> = (0..height)
+                    .map(|_| {
+                        (0..width)
+                            .map(|_| match next() % 100 {
+                                0 => MISS,
+                                1 => 1 | PARTIAL,
+                                2 => 2,
+                                _ => 1,
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let sums: Vec<Vec<f32>> = (0..height)
+                    .map(|_| {
+                        let values = [0.0, 1.0, 2.9, 3.0, 3.2, 10.4];
+                        (0..width * models)
+                            .map(|_| *values.get(next() as usize % 150).unwrap_or(&10.0))
+                            .collect()
+                    })
+                    .collect();
+                let frame: Vec<FirstRow> = sums
+                    .iter()
+                    .zip(&hits)
+                    .map(|(s, h)| (s.as_slice(), h.as_slice()))
+                    .collect();
+                let expected = one_by_one(&frame, models, exact);
+                let refined: usize = expected.iter().map(Vec::len).sum();
+                assert!(
+                    refined * 5 < width * height * 3 + 5,
+                    "{refined} of {width}×{height}"
+                );
+                assert_eq!(
+                    refined_pixels(&frame, models, exact),
+                    expected,
+                    "{width}×{height}, {models} models, exact {exact}"
+                );
+            }
+        }
+    }
+}
