@@ -63,6 +63,12 @@ pub const GENERAL_SAMPLE_BYTES: u64 = 48;
 /// above).
 pub const PACKET_SAMPLE_BYTES: u64 = 100;
 
+/// The packets the cache keeps of each pixel of the orthographic sphere's
+/// silhouette in an adaptive render: its refined samples at both counts,
+/// [`REFINED_SAMPLES`] and [`PARTIAL_SAMPLES`], 8 a packet (checked as
+/// above).
+pub const RING_PACKETS: u64 = (REFINED_SAMPLES.div_ceil(8) + PARTIAL_SAMPLES.div_ceil(8)) as u64;
+
 /// Why a scene needs shadow rays.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShadowCause {
@@ -391,8 +397,18 @@ fn visibility(scene: &Scene, kernel: Kernel) -> Visibility {
         Kernel::General | Kernel::GeneralF64 => {
             width * height * (samples * GENERAL_SAMPLE_BYTES + 4)
         }
-        Kernel::OrthographicSphere { .. } => {
-            height * width.div_ceil(8) * samples * PACKET_SAMPLE_BYTES
+        Kernel::OrthographicSphere { radius, .. } => {
+            let ring = match (scene.samples, scene.camera.projection) {
+                // A circle of radius r pixels crosses at most 2 of every
+                // grid line within its 2r + 1 columns and rows: a pixel
+                // per crossing, 8r + 4 of them.
+                (Sampling::Adaptive, Projection::Orthographic { height: view }) => {
+                    let r = f64::from(radius) * height as f64 / f64::from(view);
+                    (8.0 * r + 4.0).min((width * height) as f64) as u64
+                }
+                _ => 0,
+            };
+            (height * width.div_ceil(8) * samples + ring * RING_PACKETS) * PACKET_SAMPLE_BYTES
         }
     };
     if bytes > VISIBILITY_BUDGET_BYTES {

@@ -63,13 +63,10 @@ const LIT_SHIFT: u32 = 24;
 const LIT_MASK: u32 = (1 << LIT_LIGHTS) - 1;
 
 /// What a centre hit: `object` + 1 (below 2²⁴) and which of the first
-/// [`LIT_LIGHTS`] lights face its normal `n` at `point`.
-fn hit_of(frame: &FramePlan, object: u32, point: Vec3, n: Vec3) -> u32 {
-    let lit = (frame.lights.iter().take(LIT_LIGHTS).enumerate())
-        .filter(|(_, light)| {
-            let l = light.position.map_or(light.direction, |p| p - point);
-            n.dot(l) > 0.0
-        })
+/// [`LIT_LIGHTS`] lights, `towards` each of them, face its normal `n`.
+fn hit_of(object: u32, towards: impl Iterator<Item = Vec3>, n: Vec3) -> u32 {
+    let lit = (towards.take(LIT_LIGHTS).enumerate())
+        .filter(|(_, l)| n.dot(*l) > 0.0)
         .fold(0, |bits, (i, _)| bits | 1 << i);
     (object + 1).min((1 << LIT_SHIFT) - 1) | lit << LIT_SHIFT
 }
@@ -141,6 +138,7 @@ impl Renderer<'_> {
                             samples,
                             color: &mut *color,
                             coverage,
+                            ring: cached.and_then(|cached| cached.ring_row(frame, y)),
                         };
                         self.level.run(row);
                     }
@@ -160,7 +158,7 @@ impl Renderer<'_> {
     }
 
     /// The orthographic sphere's silhouette, where the plan chose its kernel.
-    fn silhouette(&self) -> Option<Disc> {
+    pub(super) fn silhouette(&self) -> Option<Disc> {
         let Kernel::OrthographicSphere { center, radius } = self.plan.kernel else {
             return None;
         };
@@ -189,23 +187,25 @@ impl Renderer<'_> {
             };
         };
         self.render_pass(frame, cached, rayon::iter::once(band.reborrow()));
+        // The sphere's lights are at infinity.
+        let towards: Vec<Vec3> = frame.lights.iter().map(|light| light.direction).collect();
+        let hit = |x: usize, y| hit_of(0, towards.iter().copied(), disc.normal(x as u32, y));
         let rows = band.coverage.chunks_mut(width).zip(hits.chunks_mut(width));
         for (dy, (coverage, hits)) in rows.enumerate() {
             let y = band.first_row + dy as u32;
-            for (x, (coverage, hit)) in coverage.iter_mut().zip(hits).enumerate() {
-                let exact = disc.coverage(x as u32, y);
-                let centre = *coverage > 0.0;
-                let partial = match (exact, centre) {
-                    (1.0, true) => 0,
-                    (0.0, false) => {
-                        *hit = MISS;
-                        continue;
-                    }
-                    _ => PARTIAL,
-                };
-                // The sphere's point does not matter: its lights are at infinity.
-                *hit = hit_of(frame, 0, Vec3::ZERO, disc.normal(x as u32, y)) | partial;
-                *coverage = exact;
+            // Away from the silhouette, the centre's coverage is exact.
+            for (x, (&coverage, own)) in coverage.iter().zip(hits.iter_mut()).enumerate() {
+                *own = if coverage > 0.0 { hit(x, y) } else { MISS };
+            }
+            let partial: Vec<(u32, f32)> = match cached.and_then(|cached| cached.ring_pixels(y)) {
+                Some(ring) => ring.pixels().collect(),
+                None => (0..width as u32)
+                    .filter_map(|x| Some((x, disc.partial(x, y, coverage[x as usize] > 0.0)?)))
+                    .collect(),
+            };
+            for (x, exact) in partial {
+                hits[x as usize] = hit(x as usize, y) | PARTIAL;
+                coverage[x as usize] = exact;
             }
         }
     }
@@ -233,7 +233,11 @@ impl Renderer<'_> {
                     self.shade::<R>(frame, surface, out);
                 }
                 *coverage = if surface.is_some() { 1.0 } else { 0.0 };
-                *hit = surface.map_or(MISS, |s| hit_of(frame, s.object, s.point, s.n));
+                *hit = surface.map_or(MISS, |s| {
+                    let towards = (frame.lights.iter())
+                        .map(|light| light.position.map_or(light.direction, |p| p - s.point));
+                    hit_of(s.object, towards, s.n)
+                });
             }
         }
     }

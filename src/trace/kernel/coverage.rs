@@ -74,6 +74,16 @@ impl Disc {
         area.clamp(0.0, 1.0) as f32
     }
 
+    /// Pixel (x, y)'s exact coverage where an adaptive render's first pass
+    /// flags it partial: where that is neither 0 nor 1, or disagrees with
+    /// whether its centre's ray hit (`centre`); None where the centre's
+    /// coverage, 0 or 1, is exact.
+    pub fn partial(&self, x: u32, y: u32, centre: bool) -> Option<f32> {
+        let exact = self.coverage(x, y);
+        let agrees = if centre { exact == 1.0 } else { exact == 0.0 };
+        (!agrees).then_some(exact)
+    }
+
     /// ∫ₐᵇ clamp(y, −h(X), h(X)) dX with h(X) = √(r² − X²) the disc's half
     /// chord (0 outside it): the disc's area inside [a, b]×(−∞, y] minus
     /// half its area inside [a, b], so that the area inside [a, b]×[y0, y1]

@@ -3,6 +3,7 @@
 //! object list, the shadow test, the (u, v) or a per-pixel F, each lane the
 //! general kernel's arithmetic so that each pixel is the same to the bit.
 
+use super::visibility::RingRow;
 use super::{Renderer, reflected};
 use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Vector3};
 use crate::plan::FramePlan;
@@ -20,7 +21,7 @@ pub(super) const LANES: usize = 8;
 #[derive(Clone, Copy, Debug)]
 pub(super) struct PacketSample {
     normal: [[f32; LANES]; 3],
-    hit: u8,
+    pub(super) hit: u8,
 }
 
 impl PacketSample {
@@ -182,17 +183,31 @@ impl OrthographicSphere<'_> {
     }
 
     /// Pixel (x, y) at `n` stratified samples placed by `hash`, 8 a packet
-    /// (an adaptive render's refinement): each model's radiance summed over
+    /// (an adaptive render's refinement), traced or taken from `cached`
+    /// (the same packets traced earlier): each model's radiance summed over
     /// the samples that hit written into `out`, the number that hit
     /// returned.
     #[inline(always)]
-    fn supersampled(&self, (x, y): (u32, u32), (hash, n): (u64, u32), out: &mut [Vec3]) -> u32 {
+    fn supersampled(
+        &self,
+        (x, y): (u32, u32),
+        (hash, n): (u64, u32),
+        cached: Option<&[PacketSample]>,
+        out: &mut [Vec3],
+    ) -> u32 {
         let mut sums = vec![Vector3::splat(Vec3::ZERO); out.len()];
         let mut hits = 0;
         for k0 in (0..n).step_by(LANES) {
-            let sample = self.sphere.trace_samples((x, y), (hash, k0, n));
+            let traced;
+            let sample = match cached {
+                Some(samples) => &samples[k0 as usize / LANES],
+                None => {
+                    traced = self.sphere.trace_samples((x, y), (hash, k0, n));
+                    &traced
+                }
+            };
             hits += sample.hit.count_ones();
-            self.shade(&sample, &mut sums);
+            self.shade(sample, &mut sums);
         }
         for (out, sum) in out.iter_mut().zip(sums.iter()) {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(|lanes| lanes.to_array().iter().sum());
@@ -214,6 +229,8 @@ pub(super) struct RefinedRow<'a, 'r> {
     pub samples: u32,
     pub color: &'a mut [Vec3],
     pub coverage: &'a [f32],
+    /// The row's silhouette ring from the trace-once cache.
+    pub ring: Option<&'a RingRow>,
 }
 
 impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
@@ -226,7 +243,8 @@ impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
         for &x in self.pixels {
             let out = &mut self.color[x as usize * models..][..models];
             let hash = pixel_hash(seed, x, self.y);
-            let hits = (self.sphere).supersampled((x, self.y), (hash, self.samples), out);
+            let cached = self.ring.and_then(|ring| ring.samples(x, self.samples));
+            let hits = (self.sphere).supersampled((x, self.y), (hash, self.samples), cached, out);
             // A sliver no sample hit is left black: it covers less than a
             // sample's cell.
             let exact = self.coverage[x as usize];
@@ -334,7 +352,11 @@ impl<'r> Sphere<'r> {
     /// Samples `k0..k0 + 8` of `n` of pixel (x, y), placed by `hash`, as
     /// the lanes of one packet (those past `n` left out).
     #[inline(always)]
-    fn trace_samples(&self, (x, y): (u32, u32), (hash, k0, n): (u64, u32, u32)) -> PacketSample {
+    pub(super) fn trace_samples(
+        &self,
+        (x, y): (u32, u32),
+        (hash, k0, n): (u64, u32, u32),
+    ) -> PacketSample {
         let rays: [Ray; LANES] = std::array::from_fn(|i| {
             let k = (k0 + i as u32).min(n - 1);
             self.renderer.sample_ray(hash, x, y, k, n)
