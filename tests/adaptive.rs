@@ -222,7 +222,13 @@ fn the_same_bits_for_any_thread_count_band_split_or_cache() {
     let general = general_scene();
     assert_eq!(SequencePlan::new(&general).unwrap().kernel, Kernel::General);
     let edge_lit = sphere(MGO, (165.0, 0.0), 45, "");
-    for scene in [general, edge_lit] {
+    // Samples placed elsewhere than the cache's silhouette ring was traced.
+    let moving = Scene {
+        seed_per_frame: true,
+        name: "moving samples".into(),
+        ..edge_lit.clone()
+    };
+    for scene in [general, edge_lit, moving] {
         let plan = SequencePlan::new(&scene).unwrap();
         let built = build(&scene).unwrap();
         let cached = Renderer::new(&scene, &built, plan.clone());

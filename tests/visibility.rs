@@ -121,6 +121,18 @@ fn the_plan_traces_every_frame_where_samples_move_or_the_cache_is_too_large() {
         "{:?}",
         plan.explain()
     );
+    // Adaptive, it keeps the silhouette ring's refined samples too: 2 + 5
+    // packets for each of at most 8r + 4 pixels, r = 512 / 2.2 pixels.
+    let adaptive = Scene {
+        samples: Sampling::Adaptive,
+        ..orbit.clone()
+    };
+    assert_eq!(
+        SequencePlan::new(&adaptive).unwrap().visibility,
+        Visibility::Cached {
+            bytes: (512 * 64 + 1865 * 7) * 100
+        }
+    );
     let moving = Scene {
         samples: Sampling::Stratified(4),
         seed_per_frame: true,
