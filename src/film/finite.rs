@@ -47,11 +47,19 @@ fn clamp_value(value: &mut f32) -> bool {
 }
 
 /// Clamp every colour value of `film` as the module says; returns how many
-/// were changed. A frame is almost always finite, so each chunk is checked
-/// first (a pass at the speed memory reads it) and only one that fails is
-/// walked value by value.
+/// were changed. The writers clamp a frame a block of rows at a time
+/// instead ([`RowsMut::clamp_to_finite`](super::RowsMut::clamp_to_finite)),
+/// which changes the same values.
 pub fn clamp_to_finite(film: &mut Framebuffers) -> usize {
-    (film.color.chunks_mut(CHUNK))
+    clamp_colors_to_finite(&mut film.color)
+}
+
+/// Clamp every value of `colors` as the module says; returns how many were
+/// changed. A frame is almost always finite, so each chunk is checked
+/// first (at the speed memory reads it) and only one that fails is walked
+/// value by value.
+pub(super) fn clamp_colors_to_finite(colors: &mut [Vec3]) -> usize {
+    (colors.chunks_mut(CHUNK))
         .filter(|chunk| !all_kept(chunk))
         .flat_map(|chunk| chunk.iter_mut())
         .flat_map(|c| AsMut::<[f32; 3]>::as_mut(c).iter_mut())

@@ -3,10 +3,12 @@
 mod buckets;
 mod differences;
 mod finite;
+mod rows;
 mod tonemap;
 
 pub use differences::{ModelDifference, differences};
 pub use finite::{MAX_RADIANCE, clamp_to_finite};
+pub use rows::{Rows, RowsMut};
 pub use tonemap::{Encoder, FILMIC_KNEE, ToneMap, encode_srgb8};
 
 use crate::plan::FramePlan;

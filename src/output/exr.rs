@@ -12,16 +12,16 @@
 mod blocks;
 
 pub(crate) use blocks::append_samples;
-pub use blocks::{HALF_MAX, ZIP_LEVEL, zip_predict};
+pub use blocks::{HALF_MAX, Scratch, ZIP_LEVEL, zip_predict};
 
-use crate::film::Framebuffers;
+use crate::film::{Framebuffers, Rows};
 use crate::scene::ExrPrecision;
 use blocks::Source;
 use exr::block::BlockIndex;
 use exr::block::chunk::Chunk;
 use exr::block::writer::ChunksWriter;
-use exr::meta::BlockDescription;
 use exr::meta::header::{Header, LayerAttributes};
+use exr::meta::{BlockDescription, Headers};
 use exr::prelude::*;
 use rayon::prelude::*;
 use std::fs::File;
@@ -44,9 +44,10 @@ fn text(value: &str) -> Text {
     Text::from_bytes_unchecked(value.as_bytes().into())
 }
 
-/// The one header of a frame's file: no layer name, scan lines top down.
+/// The one header of a `width`×`height` frame's file: no layer name, scan
+/// lines top down.
 fn header(
-    film: &Framebuffers,
+    (width, height): (usize, usize),
     channels: &[(String, Source)],
     precision: ExrPrecision,
     compression: Compression,
@@ -59,8 +60,7 @@ fn header(
     let descriptions = (channels.iter())
         .map(|(name, _)| ChannelDescription::named(text(name), sample_type))
         .collect();
-    let size = (film.width as usize, film.height as usize);
-    let mut header = Header::new(Text::default(), size, descriptions)
+    let mut header = Header::new(Text::default(), (width, height), descriptions)
         .with_encoding(
             compression,
             BlockDescription::ScanLines,
@@ -74,17 +74,86 @@ fn header(
     header
 }
 
-/// The blocks of scan lines of a `width`×`height` image, top down.
-fn block_indices(width: usize, height: usize, lines: usize) -> Vec<BlockIndex> {
-    (0..height)
-        .step_by(lines)
-        .map(|y| BlockIndex {
-            layer: 0,
-            pixel_position: Vec2(0, y),
-            pixel_size: Vec2(width, lines.min(height - y)),
-            level: Vec2(0, 0),
-        })
-        .collect()
+/// The blocks of `lines` scan lines that cover `rows`, top down (the last
+/// block of a frame may have fewer lines). `rows` must start at a block.
+fn block_indices(rows: Rows, lines: usize) -> impl Iterator<Item = BlockIndex> {
+    let (first, end, width) = (rows.first, rows.first + rows.count(), rows.width);
+    (first..end).step_by(lines).map(move |y| BlockIndex {
+        layer: 0,
+        pixel_position: Vec2(0, y),
+        pixel_size: Vec2(width, lines.min(end - y)),
+        level: Vec2(0, 0),
+    })
+}
+
+/// One compressed block of a frame's file and the samples clamped in it.
+pub type Block = (Chunk, usize);
+
+/// What every block of one frame's file shares: its header, its channels
+/// and where their samples come from. A frame is encoded a block at a time
+/// ([`FrameEncoder::encode`], in any order and on any thread: each block's
+/// bytes depend on its pixels alone), then written whole
+/// ([`FrameEncoder::finish`]).
+pub struct FrameEncoder {
+    channels: Vec<(String, Source)>,
+    headers: Headers,
+    precision: ExrPrecision,
+    lines: usize,
+}
+
+impl FrameEncoder {
+    /// The file of a `film`-sized frame with one layer per entry of
+    /// `labels`, with `attributes` (name, value) in the header, its blocks
+    /// compressed with `compression` ([`DEFAULT_COMPRESSION`] unless there
+    /// is a reason).
+    pub fn new(
+        film: &Framebuffers,
+        labels: &[String],
+        precision: ExrPrecision,
+        compression: Compression,
+        attributes: &[(String, String)],
+    ) -> FrameEncoder {
+        let channels = blocks::channels(labels);
+        let size = (film.width as usize, film.height as usize);
+        let header = header(size, &channels, precision, compression, attributes);
+        FrameEncoder {
+            channels,
+            headers: SmallVec::from_vec(vec![header]),
+            precision,
+            lines: compression.scan_lines_per_block(),
+        }
+    }
+
+    /// The scan lines of a block: `rows` given to [`FrameEncoder::encode`]
+    /// start at a multiple of it.
+    pub fn lines(&self) -> usize {
+        self.lines
+    }
+
+    /// The blocks that cover `rows`, compressed, top down, with `scratch`'s
+    /// buffers.
+    pub fn encode(&self, rows: Rows, scratch: &mut Scratch) -> exr::error::Result<Vec<Block>> {
+        debug_assert_eq!(rows.first % self.lines, 0, "rows start at a block");
+        (block_indices(rows, self.lines))
+            .map(|index| {
+                let (channels, headers) = (&self.channels, &self.headers);
+                blocks::compress(rows, channels, headers, index, self.precision, scratch)
+            })
+            .collect()
+    }
+
+    /// The file of every block of the frame, top down, written to `path`.
+    pub fn finish(self, blocks: Vec<Block>, path: &Path) -> exr::error::Result<ExrReport> {
+        let saturated = blocks.iter().map(|(_, s)| s).sum();
+        let file = BufWriter::new(File::create(path)?);
+        exr::block::write(file, self.headers, true, |_, writer| {
+            for (index, (chunk, _)) in blocks.into_iter().enumerate() {
+                writer.write_chunk(index, chunk)?;
+            }
+            Ok(())
+        })?;
+        Ok(ExrReport { saturated })
+    }
 }
 
 /// Write `film` to `path`, one layer per entry of `labels`, with `attributes`
@@ -92,7 +161,9 @@ fn block_indices(width: usize, height: usize, lines: usize) -> Vec<BlockIndex> {
 /// `compression` ([`DEFAULT_COMPRESSION`] unless there is a reason) as
 /// rayon tasks: on the render's own pool, where they fill the cores a
 /// frame's tracing leaves idle. The file is deterministic: each block's
-/// bytes depend on its pixels alone.
+/// bytes depend on its pixels alone. A render writes its frames a block of
+/// rows at a time instead, together with their other files
+/// ([`super::frame`]), to the same bytes.
 pub fn write(
     path: &Path,
     film: &Framebuffers,
@@ -101,29 +172,17 @@ pub fn write(
     compression: Compression,
     attributes: &[(String, String)],
 ) -> exr::error::Result<ExrReport> {
-    let channels = blocks::channels(labels);
-    let header = header(film, &channels, precision, compression, attributes);
-    let headers = SmallVec::from_vec(vec![header]);
-    let indices = block_indices(
-        film.width as usize,
-        film.height as usize,
-        compression.scan_lines_per_block(),
-    );
-    let chunks: Vec<(Chunk, usize)> = indices
+    let encoder = FrameEncoder::new(film, labels, precision, compression, attributes);
+    let rows = film.rows();
+    let indices: Vec<BlockIndex> = block_indices(rows, encoder.lines).collect();
+    let blocks: Vec<Block> = indices
         .into_par_iter()
-        .map_init(blocks::Scratch::default, |scratch, index| {
-            blocks::compress(film, &channels, &headers, index, precision, scratch)
+        .map_init(Scratch::default, |scratch, index| {
+            let (channels, headers) = (&encoder.channels, &encoder.headers);
+            blocks::compress(rows, channels, headers, index, precision, scratch)
         })
         .collect::<exr::error::Result<_>>()?;
-    let saturated = chunks.iter().map(|(_, s)| s).sum();
-    let file = BufWriter::new(File::create(path)?);
-    exr::block::write(file, headers, true, |_, writer| {
-        for (index, (chunk, _)) in chunks.into_iter().enumerate() {
-            writer.write_chunk(index, chunk)?;
-        }
-        Ok(())
-    })?;
-    Ok(ExrReport { saturated })
+    encoder.finish(blocks, path)
 }
 
 /// The predicted bytes ([`zip_predict`]) of every 16-line ZIP block of
@@ -131,11 +190,11 @@ pub fn write(
 /// deflaters on a real frame.
 pub fn zip_inputs(film: &Framebuffers, labels: &[String], precision: ExrPrecision) -> Vec<Vec<u8>> {
     let channels = blocks::channels(labels);
-    let mut scratch = blocks::Scratch::default();
+    let mut scratch = Scratch::default();
     let lines = Compression::ZIP16.scan_lines_per_block();
-    (block_indices(film.width as usize, film.height as usize, lines).into_iter())
+    (block_indices(film.rows(), lines))
         .map(|index| {
-            let (words, _) = blocks::gather(film, &channels, index, precision, &mut scratch);
+            let (words, _) = blocks::gather(film.rows(), &channels, index, precision, &mut scratch);
             let mut predicted = Vec::new();
             zip_predict(&words, &mut predicted);
             predicted

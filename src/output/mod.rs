@@ -7,6 +7,7 @@
 pub(crate) mod chart;
 pub(crate) mod differences_plot;
 pub mod exr;
+pub mod frame;
 pub(crate) mod layout;
 pub(crate) mod lobe_plot;
 pub(crate) mod metrics;

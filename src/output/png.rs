@@ -1,6 +1,6 @@
 //! 8-bit sRGB PNG frames, one per model.
 
-use crate::film::{Encoder, Framebuffers};
+use crate::film::{Encoder, Framebuffers, Rows};
 use glam::Vec3;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
@@ -29,23 +29,19 @@ pub fn model_rgb8(film: &Framebuffers, model: usize, encoder: &Encoder) -> Vec<u
     rgb
 }
 
-/// The tone-mapped RGB8 images of every model, a row at a time: the row
-/// (24 KB at 512 pixels and 4 models) stays in cache for its models, so the
-/// framebuffer (12 MB) is read from memory once, not once per model, which
-/// is what a model's pass on its own waits on.
-pub fn models_rgb8(film: &Framebuffers, encoder: &Encoder) -> Vec<Vec<u8>> {
-    let (width, models) = (film.width as usize, film.models);
-    let pixels = width * film.height as usize;
-    // Each image zeroed on its own, not cloned from a first one:
-    // `vec![image; models]` copies 768 KB a model for nothing.
-    let mut images: Vec<Vec<u8>> = (0..models).map(|_| vec![0; pixels * 3]).collect();
-    for (y, row) in film.color.chunks_exact(width * models).enumerate() {
+/// `rows` tone-mapped into the same rows of every model's RGB8 image
+/// (`images[model]` holds those rows alone), a row at a time: the row (24
+/// KB at 512 pixels and 4 models) stays in cache for its models, so the
+/// framebuffer is read from memory once, not once per model, which is what
+/// a model's pass on its own waits on.
+pub fn rows_rgb8(rows: Rows, encoder: &Encoder, images: &mut [&mut [u8]]) {
+    let (width, models) = (rows.width, rows.models);
+    for (row, y) in rows.color.chunks_exact(width * models).zip(0..) {
         for (model, image) in images.iter_mut().enumerate() {
             let out = &mut image[y * width * 3..(y + 1) * width * 3];
             row_rgb8(row, models, model, encoder, out);
         }
     }
-    images
 }
 
 /// Write an RGB8 image as PNG: each row stored as its difference to the
@@ -92,18 +88,32 @@ pub fn ends_cleanly(path: &Path) -> std::io::Result<bool> {
 mod tests {
     use super::*;
     use crate::film::ToneMap;
+    use rayon::prelude::*;
 
+    /// Every model's rows, tone-mapped together in blocks of rows of any
+    /// height, are that model's image by itself, pixel by pixel.
     #[test]
     fn every_models_image_is_that_models_own() {
-        let mut film = Framebuffers::new(5, 3, 3);
+        let mut film = Framebuffers::new(5, 7, 3);
         for (i, c) in film.color.iter_mut().enumerate() {
-            *c = Vec3::new(i as f32 / 45.0, 0.5, 1.0 - i as f32 / 45.0);
+            *c = Vec3::new(i as f32 / 105.0, 0.5, 1.0 - i as f32 / 105.0);
         }
         let encoder = ToneMap::default().encoder();
-        let images = models_rgb8(&film, &encoder);
-        assert_eq!(images.len(), 3);
-        for (model, image) in images.iter().enumerate() {
-            assert_eq!(*image, model_rgb8(&film, model, &encoder));
+        let alone: Vec<Vec<u8>> = (0..3).map(|m| model_rgb8(&film, m, &encoder)).collect();
+        for lines in [1, 3, 7] {
+            let mut images = vec![vec![0; 5 * 7 * 3]; 3];
+            let mut parts: Vec<_> = images
+                .iter_mut()
+                .map(|i| i.chunks_mut(lines * 15))
+                .collect();
+            let mut copy = film.clone();
+            for block in copy.row_blocks(lines).collect::<Vec<_>>() {
+                let mut rows: Vec<&mut [u8]> = parts.iter_mut().flat_map(|p| p.next()).collect();
+                rows_rgb8(block.rows(), &encoder, &mut rows);
+            }
+            assert_eq!(images, alone, "blocks of {lines} rows");
+        }
+        for (model, image) in alone.iter().enumerate() {
             // Pixel (4, 2) of this model, by hand from its index.
             let color = film.pixel(model, 4, 2);
             assert_eq!(
@@ -111,6 +121,6 @@ mod tests {
                 ToneMap::default().apply(color)
             );
         }
-        assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 45]);
+        assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 105]);
     }
 }

@@ -11,6 +11,7 @@ use super::{relative, with_path};
 use crate::error::{Error, Result};
 use crate::film::{self, Framebuffers, ToneMap};
 use crate::output;
+use crate::output::exr::FrameEncoder;
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
 use crate::trace::Renderer;
@@ -63,6 +64,8 @@ struct Written {
     files: Vec<PathBuf>,
     /// Half-float samples clamped.
     saturated: usize,
+    /// Colour values clamped to finite ones ([`film::clamp_to_finite`]).
+    clamped: usize,
     /// Each model against the reference.
     differences: Option<FrameDifferences>,
 }
@@ -73,7 +76,6 @@ impl Track<'_, '_> {
         let started = Instant::now();
         let plan = self.renderer.plan().frame(self.part.scene, frame);
         film.render(&self.renderer, &plan);
-        let clamped = film::clamp_to_finite(film);
         let rendered = Instant::now();
         let written = self.write_frame(&plan, film)?;
         Ok(FrameRecord {
@@ -85,7 +87,7 @@ impl Track<'_, '_> {
             render_ms: (rendered - started).as_secs_f64() * 1e3,
             write_ms: rendered.elapsed().as_secs_f64() * 1e3,
             saturated: written.saturated,
-            clamped,
+            clamped: written.clamped,
             differences: written.differences,
             resumed: false,
         })
@@ -116,40 +118,42 @@ impl Track<'_, '_> {
             .collect()
     }
 
-    /// Write `film`, frame `frame` of this part: its EXR, its PNGs and its
-    /// viewer script; measure its models' differences.
-    fn write_frame(&self, frame: &FramePlan, film: &Framebuffers) -> Result<Written> {
+    /// Clamp `film` to finite values, then write it, frame `frame` of this
+    /// part: its EXR, its PNGs and its viewer script; measure its models'
+    /// differences. The clamp, the tone map and the EXR's blocks are one
+    /// pass over the frame's rows ([`output::frame`]).
+    fn write_frame(&self, frame: &FramePlan, film: &mut Framebuffers) -> Result<Written> {
         let (scene, layout) = (self.part.scene, &self.part.layout);
         let plan = self.renderer.plan();
         let mut files = Vec::new();
         let mut saturated = 0;
-        if let Some(precision) = scene.output.exr {
-            let path = layout.exr(frame.frame);
+        let exr = scene.output.exr.map(|precision| {
             let attributes = [metadata::exr_attribute(scene, plan, frame, &self.part.hash)];
+            let compression = output::exr::DEFAULT_COMPRESSION;
+            FrameEncoder::new(film, &plan.labels, precision, compression, &attributes)
+        });
+        let measured = plan.labels.len() > 1 && scene.output.viewer;
+        let tone =
+            (scene.output.png || (measured && scene.output.flip)).then(|| self.tone.encoder());
+        let exr_error = |source| Error::Exr {
+            path: layout.exr(frame.frame),
+            source,
+        };
+        let encoded =
+            output::frame::encode(film, exr.as_ref(), tone.as_ref()).map_err(exr_error)?;
+        if let Some(exr) = exr {
+            let path = layout.exr(frame.frame);
             output::write_atomically(&path, |temporary| {
-                let report = output::exr::write(
-                    temporary,
-                    film,
-                    &plan.labels,
-                    precision,
-                    output::exr::DEFAULT_COMPRESSION,
-                    &attributes,
-                )
-                .map_err(|source| Error::Exr {
-                    path: path.clone(),
-                    source,
-                })?;
+                let report = exr
+                    .finish(encoded.exr_blocks, temporary)
+                    .map_err(exr_error)?;
                 saturated = report.saturated;
                 Ok::<(), Error>(())
             })
             .map_err(|e| with_path(e, &path))?;
             files.push(path);
         }
-        let measured = plan.labels.len() > 1 && scene.output.viewer;
-        let images = match scene.output.png || (measured && scene.output.flip) {
-            true => output::png::models_rgb8(film, &self.tone.encoder()),
-            false => Vec::new(),
-        };
+        let images = encoded.images;
         let differences = measured.then(|| FrameDifferences {
             reference: self.reference,
             models: match scene.output.flip {
@@ -186,6 +190,7 @@ impl Track<'_, '_> {
         Ok(Written {
             files,
             saturated,
+            clamped: encoded.clamped,
             differences,
         })
     }

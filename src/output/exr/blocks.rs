@@ -9,7 +9,7 @@
 //! a quarter of the CPU time for files a quarter larger (docs/speed.md).
 //! Every other compression is the crate's.
 
-use crate::film::Framebuffers;
+use crate::film::Rows;
 use crate::scene::ExrPrecision;
 use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
 use exr::block::{BlockIndex, UncompressedBlock};
@@ -59,7 +59,7 @@ pub fn channels(labels: &[String]) -> Vec<(String, Source)> {
     list
 }
 
-/// Buffers one worker reuses from block to block.
+/// Buffers one worker reuses from block to block (of any frame).
 pub struct Scratch {
     /// One scan line as planes: `planes[(model·3 + component)·width + x]`.
     planes: Vec<f32>,
@@ -84,10 +84,10 @@ impl Default for Scratch {
 
 /// Scan line `y` of the pixel-major colour as planes, one per model and
 /// component, in one sequential pass over the row.
-fn split_row(film: &Framebuffers, y: usize, planes: &mut Vec<f32>) {
-    let (width, models) = (film.width as usize, film.models);
+fn split_row(rows: Rows, y: usize, planes: &mut Vec<f32>) {
+    let (width, models) = (rows.width, rows.models);
     planes.resize(width * models * 3, 0.0);
-    let row = &film.color[y * width * models..(y + 1) * width * models];
+    let row = rows.color_row(y);
     for (model, rgb) in planes.chunks_exact_mut(3 * width).enumerate() {
         let (r, gb) = rgb.split_at_mut(width);
         let (g, b) = gb.split_at_mut(width);
@@ -139,19 +139,19 @@ pub(crate) fn append_samples(
 /// file's order (for each line, each channel in turn), handed to `visit`;
 /// each line's colour is split into `planes` once.
 fn each_channel_line(
-    film: &Framebuffers,
+    rows: Rows,
     channels: &[(String, Source)],
     index: BlockIndex,
     planes: &mut Vec<f32>,
     mut visit: impl FnMut(&[f32]),
 ) {
-    let width = film.width as usize;
+    let width = rows.width;
     let first = index.pixel_position.y();
     for y in first..first + index.pixel_size.height() {
-        split_row(film, y, planes);
+        split_row(rows, y, planes);
         for &(_, source) in channels {
             visit(match source {
-                Source::Alpha => &film.alpha[y * width..(y + 1) * width],
+                Source::Alpha => rows.alpha_row(y),
                 Source::Color { model, component } => {
                     let plane = (model * 3 + component) * width;
                     &planes[plane..plane + width]
@@ -161,11 +161,11 @@ fn each_channel_line(
     }
 }
 
-/// The scan lines `index` covers (for each line, each channel's samples in
-/// turn) as 16-bit words of the file's little-endian bytes, and the number
-/// of samples clamped.
+/// The scan lines `index` covers, which must be among `rows` (for each
+/// line, each channel's samples in turn), as 16-bit words of the file's
+/// little-endian bytes, and the number of samples clamped.
 pub(super) fn gather(
-    film: &Framebuffers,
+    rows: Rows,
     channels: &[(String, Source)],
     index: BlockIndex,
     precision: ExrPrecision,
@@ -173,7 +173,7 @@ pub(super) fn gather(
 ) -> (Vec<u16>, usize) {
     let mut words = Vec::with_capacity(words_of(channels, index, precision));
     let mut saturated = 0;
-    each_channel_line(film, channels, index, &mut scratch.planes, |values| {
+    each_channel_line(rows, channels, index, &mut scratch.planes, |values| {
         saturated += append_samples(values, precision, &mut words);
     });
     (words, saturated)
@@ -288,7 +288,7 @@ fn deflate(halves: [&[u8]; 2], zlib: &mut Compress) -> Option<Vec<u8>> {
 /// where deflating does not shrink them. And the number of samples
 /// clamped.
 fn zip_block(
-    film: &Framebuffers,
+    rows: Rows,
     channels: &[(String, Source)],
     index: BlockIndex,
     precision: ExrPrecision,
@@ -302,7 +302,7 @@ fn zip_block(
     } = scratch;
     predicted.start(words_of(channels, index, precision));
     let mut saturated = 0;
-    each_channel_line(film, channels, index, planes, |values| {
+    each_channel_line(rows, channels, index, planes, |values| {
         line.clear();
         saturated += append_samples(values, precision, line);
         predicted.push(line);
@@ -310,15 +310,15 @@ fn zip_block(
     let bytes = deflate(predicted.finish(), zlib).unwrap_or_else(|| {
         // Rare (noise): gathered again rather than kept, so that the
         // common case never holds the block's words.
-        bytes(&gather(film, channels, index, precision, scratch).0)
+        bytes(&gather(rows, channels, index, precision, scratch).0)
     });
     (bytes, saturated)
 }
 
-/// The scan lines `index` covers, compressed into a chunk of the file, and
-/// the number of samples clamped on the way.
+/// The scan lines `index` covers, which must be among `rows`, compressed
+/// into a chunk of the file, and the number of samples clamped on the way.
 pub fn compress(
-    film: &Framebuffers,
+    rows: Rows,
     channels: &[(String, Source)],
     headers: &Headers,
     index: BlockIndex,
@@ -327,7 +327,7 @@ pub fn compress(
 ) -> exr::error::Result<(Chunk, usize)> {
     let (chunk, saturated) = match headers[0].compression {
         Compression::ZIP1 | Compression::ZIP16 => {
-            let (bytes, saturated) = zip_block(film, channels, index, precision, scratch);
+            let (bytes, saturated) = zip_block(rows, channels, index, precision, scratch);
             let block = CompressedScanLineBlock {
                 // Frames are at most 8192 lines high (scene::validate::MAX_SIDE).
                 y_coordinate: index.pixel_position.y() as i32,
@@ -343,7 +343,7 @@ pub fn compress(
         // The crate's blocks are native endian; on a big-endian machine the
         // little-endian bytes gathered here would be wrong for it.
         _ if cfg!(target_endian = "little") => {
-            let (words, saturated) = gather(film, channels, index, precision, scratch);
+            let (words, saturated) = gather(rows, channels, index, precision, scratch);
             let data = bytes(&words);
             let chunk = UncompressedBlock { index, data }.compress_to_chunk(headers)?;
             (chunk, saturated)
@@ -359,6 +359,7 @@ pub fn compress(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::film::Framebuffers;
 
     #[test]
     fn the_predictor_splits_bytes_and_stores_differences() {
@@ -460,7 +461,7 @@ mod tests {
                         level: exr::math::Vec2(0, 0),
                     };
                     let (words, saturated) =
-                        gather(&film, &channels, index, precision, &mut scratch);
+                        gather(film.rows(), &channels, index, precision, &mut scratch);
                     let mut predicted = Vec::new();
                     zip_predict(&words, &mut predicted);
                     let mut once = Compress::new(flate2::Compression::new(ZIP_LEVEL), true);
@@ -472,7 +473,7 @@ mod tests {
                         expected = bytes(&words);
                         raw += 1;
                     }
-                    let block = zip_block(&film, &channels, index, precision, &mut scratch);
+                    let block = zip_block(film.rows(), &channels, index, precision, &mut scratch);
                     let at = format!("{models} models, {precision:?}, line {y}");
                     assert_eq!(block, (expected, saturated), "{at}");
                 }
