@@ -27,11 +27,14 @@ pub struct Encoded {
 
 /// Clamp `film` to finite values ([`crate::film::clamp_to_finite`]) and
 /// encode it in blocks of rows: the EXR's blocks with `exr`, and with
-/// `tone` every model's RGB8 image.
+/// `tone` every model's RGB8 image, into `images` (an earlier frame's, so
+/// that a frame does not allocate and zero its images: whatever they hold
+/// is overwritten; empty, or fewer, are allocated).
 pub fn encode(
     film: &mut Framebuffers,
     exr: Option<&FrameEncoder>,
     tone: Option<&Encoder>,
+    mut images: Vec<Vec<u8>>,
 ) -> exr::error::Result<Encoded> {
     let (width, height) = (film.width as usize, film.height as usize);
     // Whole EXR blocks a task: a task of ZIP's 16 lines is one block,
@@ -39,8 +42,10 @@ pub fn encode(
     let exr_lines = exr.map_or(1, FrameEncoder::lines);
     let lines = exr_lines * PASS_ROWS.div_ceil(exr_lines);
     let models = if tone.is_some() { film.models } else { 0 };
-    // Each image allocated on its own: `vec![image; models]` copies it.
-    let mut images: Vec<Vec<u8>> = (0..models).map(|_| vec![0; width * height * 3]).collect();
+    images.resize_with(models, Vec::new);
+    for image in &mut images {
+        image.resize(width * height * 3, 0);
+    }
     // Each task's rows of every image.
     let mut parts: Vec<_> = (images.iter_mut())
         .map(|image| image.chunks_mut(lines * width * 3))
@@ -156,7 +161,10 @@ mod tests {
         let mut film = film.clone();
         let exr = FrameEncoder::new(&film, &labels(), precision, compression, &[]);
         let encoder = tone.encoder();
-        let encoded = pool.install(|| encode(&mut film, Some(&exr), Some(&encoder)).unwrap());
+        // Images of another frame, to be overwritten.
+        let images = vec![vec![9; 3 * film.color.len() / film.models]; 3];
+        let encoded =
+            pool.install(|| encode(&mut film, Some(&exr), Some(&encoder), images).unwrap());
         exr.finish(encoded.exr_blocks, path).unwrap();
         let bytes = std::fs::read(path).unwrap();
         (encoded.clamped, bytes, encoded.images)
@@ -199,7 +207,7 @@ mod tests {
         let mut film = film();
         let mut expected = film.clone();
         let clamped = clamp_to_finite(&mut expected);
-        let encoded = encode(&mut film, None, None).unwrap();
+        let encoded = encode(&mut film, None, None, vec![vec![0; 9]]).unwrap();
         assert_eq!(encoded.clamped, clamped);
         assert!(encoded.exr_blocks.is_empty() && encoded.images.is_empty());
         let bits = |f: &Framebuffers| -> Vec<u32> {

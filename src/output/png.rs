@@ -29,17 +29,34 @@ pub fn model_rgb8(film: &Framebuffers, model: usize, encoder: &Encoder) -> Vec<u
     rgb
 }
 
+/// Pixels checked together for being black in every model: a run of
+/// them is written as zeros without a lookup (the background, a third of
+/// the bench orbit's frame), and a run is short enough that one at the
+/// sphere's edge costs little.
+const BLACK_RUN: usize = 8;
+
 /// `rows` tone-mapped into the same rows of every model's RGB8 image
-/// (`images[model]` holds those rows alone), a row at a time: the row (24
-/// KB at 512 pixels and 4 models) stays in cache for its models, so the
-/// framebuffer is read from memory once, not once per model, which is what
-/// a model's pass on its own waits on.
+/// (`images[model]` holds those rows alone; whatever they held is
+/// overwritten), a row at a time: the row (24 KB at 512 pixels and 4
+/// models) stays in cache for its models, so the framebuffer is read from
+/// memory once, not once per model, which is what a model's pass on its
+/// own waits on. Black (+0 in every component) is code 0 under every tone
+/// map, so a run of black pixels is zeros.
 pub fn rows_rgb8(rows: Rows, encoder: &Encoder, images: &mut [&mut [u8]]) {
     let (width, models) = (rows.width, rows.models);
     for (row, y) in rows.color.chunks_exact(width * models).zip(0..) {
-        for (model, image) in images.iter_mut().enumerate() {
-            let out = &mut image[y * width * 3..(y + 1) * width * 3];
-            row_rgb8(row, models, model, encoder, out);
+        for (run, x) in row.chunks(BLACK_RUN * models).zip((0..).step_by(BLACK_RUN)) {
+            // A fold of bits without a branch, which vectorises.
+            let bits = |c: &Vec3| c.x.to_bits() | c.y.to_bits() | c.z.to_bits();
+            let black = run.iter().fold(0, |all, c| all | bits(c)) == 0;
+            let pixels = run.len() / models;
+            for (model, image) in images.iter_mut().enumerate() {
+                let out = &mut image[(y * width + x) * 3..][..pixels * 3];
+                match black {
+                    true => out.fill(0),
+                    false => row_rgb8(run, models, model, encoder, out),
+                }
+            }
         }
     }
 }
@@ -91,36 +108,54 @@ mod tests {
     use rayon::prelude::*;
 
     /// Every model's rows, tone-mapped together in blocks of rows of any
-    /// height, are that model's image by itself, pixel by pixel.
+    /// height into images that held other bytes, are that model's image by
+    /// itself, pixel by pixel: on a gradient with black runs (a black
+    /// row, a row black but for one value in its last pixel, a run with a
+    /// −0, runs across a row's end), under a tone map that brightens.
     #[test]
     fn every_models_image_is_that_models_own() {
-        let mut film = Framebuffers::new(5, 7, 3);
+        let (width, height) = (21, 7);
+        let mut film = Framebuffers::new(width, height, 3);
         for (i, c) in film.color.iter_mut().enumerate() {
-            *c = Vec3::new(i as f32 / 105.0, 0.5, 1.0 - i as f32 / 105.0);
+            *c = Vec3::new(i as f32 / 441.0, 0.5, 1.0 - i as f32 / 441.0);
+        }
+        let row = |y: usize| y * width as usize * 3..(y + 1) * width as usize * 3;
+        film.color[row(0)].fill(Vec3::ZERO);
+        film.color[row(1)].fill(Vec3::ZERO);
+        film.color[row(2).end - 1].y = 1e-3;
+        film.color[row(3)][..30].fill(Vec3::ZERO);
+        film.color[row(3)][4].z = -0.0;
+        film.color[row(5).end - 6..row(6).start + 6].fill(Vec3::ZERO);
+        for tone in [
+            ToneMap::default(),
+            ToneMap {
+                exposure: 30.0,
+                ..ToneMap::default()
+            },
+        ] {
+            let encoder = tone.encoder();
+            let alone: Vec<Vec<u8>> = (0..3).map(|m| model_rgb8(&film, m, &encoder)).collect();
+            for lines in [1, 3, 7] {
+                let mut images = vec![vec![7; 21 * 7 * 3]; 3];
+                let mut parts: Vec<_> = (images.iter_mut())
+                    .map(|i| i.chunks_mut(lines * 63))
+                    .collect();
+                let mut copy = film.clone();
+                for block in copy.row_blocks(lines).collect::<Vec<_>>() {
+                    let mut rows: Vec<&mut [u8]> =
+                        parts.iter_mut().flat_map(|p| p.next()).collect();
+                    rows_rgb8(block.rows(), &encoder, &mut rows);
+                }
+                assert_eq!(images, alone, "{tone:?}, blocks of {lines} rows");
+            }
+            for (model, image) in alone.iter().enumerate() {
+                // Pixel (4, 2) of this model, by hand from its index.
+                let color = film.pixel(model, 4, 2);
+                assert_eq!(image[(2 * 21 + 4) * 3..][..3], tone.apply(color));
+            }
+            assert_eq!(tone.apply(Vec3::ZERO), [0; 3], "black is code 0");
         }
         let encoder = ToneMap::default().encoder();
-        let alone: Vec<Vec<u8>> = (0..3).map(|m| model_rgb8(&film, m, &encoder)).collect();
-        for lines in [1, 3, 7] {
-            let mut images = vec![vec![0; 5 * 7 * 3]; 3];
-            let mut parts: Vec<_> = images
-                .iter_mut()
-                .map(|i| i.chunks_mut(lines * 15))
-                .collect();
-            let mut copy = film.clone();
-            for block in copy.row_blocks(lines).collect::<Vec<_>>() {
-                let mut rows: Vec<&mut [u8]> = parts.iter_mut().flat_map(|p| p.next()).collect();
-                rows_rgb8(block.rows(), &encoder, &mut rows);
-            }
-            assert_eq!(images, alone, "blocks of {lines} rows");
-        }
-        for (model, image) in alone.iter().enumerate() {
-            // Pixel (4, 2) of this model, by hand from its index.
-            let color = film.pixel(model, 4, 2);
-            assert_eq!(
-                image[(2 * 5 + 4) * 3..][..3],
-                ToneMap::default().apply(color)
-            );
-        }
-        assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 105]);
+        assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 21 * 7 * 3]);
     }
 }

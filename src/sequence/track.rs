@@ -9,7 +9,7 @@ use super::parts::Part;
 use super::resume::{self, Survey};
 use super::{relative, with_path};
 use crate::error::{Error, Result};
-use crate::film::{self, Framebuffers, ToneMap};
+use crate::film::{self, Framebuffers, Pool, ToneMap};
 use crate::output;
 use crate::output::exr::FrameEncoder;
 use crate::plan::{FramePlan, SequencePlan};
@@ -30,6 +30,8 @@ pub(super) struct Track<'a, 's> {
     /// The display images' tone map (the timeline's, or its chosen
     /// exposure with `exposure: "auto"`).
     pub tone: ToneMap,
+    /// The RGB8 images of frames written, for later frames.
+    pub images: Pool<Vec<Vec<u8>>>,
 }
 
 /// The parts of `scene`, ready to render, each distinct geometry built once.
@@ -54,6 +56,7 @@ pub(super) fn tracks<'a, 's>(
                 index,
                 reference: scene.reference_model(),
                 tone,
+                images: Pool::default(),
             })
         })
         .collect()
@@ -139,8 +142,9 @@ impl Track<'_, '_> {
             path: layout.exr(frame.frame),
             source,
         };
+        let images = self.images.take().unwrap_or_default();
         let encoded =
-            output::frame::encode(film, exr.as_ref(), tone.as_ref()).map_err(exr_error)?;
+            output::frame::encode(film, exr.as_ref(), tone.as_ref(), images).map_err(exr_error)?;
         if let Some(exr) = exr {
             let path = layout.exr(frame.frame);
             output::write_atomically(&path, |temporary| {
@@ -187,6 +191,7 @@ impl Track<'_, '_> {
                 })?;
             files.push(path);
         }
+        self.images.give(images);
         Ok(Written {
             files,
             saturated,
