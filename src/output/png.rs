@@ -29,32 +29,27 @@ pub fn model_rgb8(film: &Framebuffers, model: usize, encoder: &Encoder) -> Vec<u
     rgb
 }
 
-/// Pixels checked together for being black in every model: a run of
-/// them is written as zeros without a lookup (the background, a third of
-/// the bench orbit's frame), and a run is short enough that one at the
-/// sphere's edge costs little.
-const BLACK_RUN: usize = 8;
-
 /// `rows` tone-mapped into the same rows of every model's RGB8 image
 /// (`images[model]` holds those rows alone; whatever they held is
-/// overwritten), a row at a time: the row (24 KB at 512 pixels and 4
-/// models) stays in cache for its models, so the framebuffer is read from
-/// memory once, not once per model, which is what a model's pass on its
-/// own waits on. Black (+0 in every component) is code 0 under every tone
-/// map, so a run of black pixels is zeros.
+/// overwritten), a pixel at a time for every model: the row (24 KB at 512
+/// pixels and 4 models) is read once, from cache. Black (+0 in every
+/// component) is code 0 under every tone map, so a pixel black in every
+/// model (the background, a third of the bench orbit's frame) is written
+/// as zeros without a lookup; the test stops at the first value that is
+/// not 0, which for a lit pixel is its first.
 pub fn rows_rgb8(rows: Rows, encoder: &Encoder, images: &mut [&mut [u8]]) {
     let (width, models) = (rows.width, rows.models);
+    let is_black = |c: &Vec3| (c.x.to_bits() | c.y.to_bits() | c.z.to_bits()) == 0;
     for (row, y) in rows.color.chunks_exact(width * models).zip(0..) {
-        for (run, x) in row.chunks(BLACK_RUN * models).zip((0..).step_by(BLACK_RUN)) {
-            // A fold of bits without a branch, which vectorises.
-            let bits = |c: &Vec3| c.x.to_bits() | c.y.to_bits() | c.z.to_bits();
-            let black = run.iter().fold(0, |all, c| all | bits(c)) == 0;
-            let pixels = run.len() / models;
-            for (model, image) in images.iter_mut().enumerate() {
-                let out = &mut image[(y * width + x) * 3..][..pixels * 3];
-                match black {
-                    true => out.fill(0),
-                    false => row_rgb8(run, models, model, encoder, out),
+        for (pixel, x) in row.chunks_exact(models).zip(0..) {
+            let at = (y * width + x) * 3;
+            if pixel.iter().all(is_black) {
+                images
+                    .iter_mut()
+                    .for_each(|image| image[at..at + 3].fill(0));
+            } else {
+                for (image, &color) in images.iter_mut().zip(pixel) {
+                    image[at..at + 3].copy_from_slice(&encoder.apply(color));
                 }
             }
         }
@@ -109,7 +104,7 @@ mod tests {
 
     /// Every model's rows, tone-mapped together in blocks of rows of any
     /// height into images that held other bytes, are that model's image by
-    /// itself, pixel by pixel: on a gradient with black runs (a black
+    /// itself, pixel by pixel: on a gradient with black pixels (a black
     /// row, a row black but for one value in its last pixel, a run with a
     /// −0, runs across a row's end), under a tone map that brightens.
     #[test]
