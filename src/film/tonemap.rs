@@ -311,11 +311,22 @@ mod tests {
                     assert_eq!(encoder.apply(linear), tone.apply(linear), "{tone:?} at {v}");
                 };
                 specials.into_iter().chain(tiny).for_each(check);
+                // NaNs of other signs and payloads (one in +∞'s bucket).
+                [0x7f80_0001, 0x7fff_ffff, 0xffc0_0000, 0xff80_0001]
+                    .map(f32::from_bits)
+                    .into_iter()
+                    .for_each(check);
+                // Both ends of every bucket of bits, negatives among them.
+                use crate::film::buckets::SHIFT;
+                for bucket in 0..1u32 << (32 - SHIFT) {
+                    check(f32::from_bits(bucket << SHIFT));
+                    check(f32::from_bits((bucket << SHIFT) | ((1 << SHIFT) - 1)));
+                }
                 // Log-spaced over 2^-20..2^12, then every float around each
                 // of the table's own steps.
                 (0..64_000).for_each(|i| check((i as f32 / 2000.0 - 20.0).exp2()));
-                let steps = encoder.buckets.iter().flat_map(|b| &b.entries);
-                for &(step, _) in steps.filter(|(s, _)| !s.is_nan()) {
+                let entries = encoder.buckets.iter().flat_map(|b| b.entries.iter());
+                for step in entries.map(|e| e.step).filter(|s| s.is_finite()) {
                     let bits = step.to_bits();
                     (bits - 3..=bits + 3).for_each(|b| check(f32::from_bits(b)));
                 }

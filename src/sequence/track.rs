@@ -9,7 +9,7 @@ use super::parts::Part;
 use super::resume::{self, Survey};
 use super::{relative, with_path};
 use crate::error::{Error, Result};
-use crate::film::{self, Framebuffers, Pool, ToneMap};
+use crate::film::{self, Encoder, Framebuffers, Pool, ToneMap};
 use crate::output;
 use crate::output::exr::FrameEncoder;
 use crate::plan::{FramePlan, SequencePlan};
@@ -28,8 +28,9 @@ pub(super) struct Track<'a, 's> {
     /// of the timeline, whose variants share its models).
     pub reference: usize,
     /// The display images' tone map (the timeline's, or its chosen
-    /// exposure with `exposure: "auto"`).
-    pub tone: ToneMap,
+    /// exposure with `exposure: "auto"`) as a table, built once for every
+    /// frame.
+    pub encoder: Encoder,
     /// The RGB8 images of frames written, for later frames.
     pub images: Pool<Vec<Vec<u8>>>,
 }
@@ -55,7 +56,7 @@ pub(super) fn tracks<'a, 's>(
                 part,
                 index,
                 reference: scene.reference_model(),
-                tone,
+                encoder: tone.encoder(),
                 images: Pool::default(),
             })
         })
@@ -136,15 +137,13 @@ impl Track<'_, '_> {
             FrameEncoder::new(film, &plan.labels, precision, compression, &attributes)
         });
         let measured = plan.labels.len() > 1 && scene.output.viewer;
-        let tone =
-            (scene.output.png || (measured && scene.output.flip)).then(|| self.tone.encoder());
+        let tone = (scene.output.png || (measured && scene.output.flip)).then_some(&self.encoder);
         let exr_error = |source| Error::Exr {
             path: layout.exr(frame.frame),
             source,
         };
         let images = self.images.take().unwrap_or_default();
-        let encoded =
-            output::frame::encode(film, exr.as_ref(), tone.as_ref(), images).map_err(exr_error)?;
+        let encoded = output::frame::encode(film, exr.as_ref(), tone, images).map_err(exr_error)?;
         if let Some(exr) = exr {
             let path = layout.exr(frame.frame);
             output::write_atomically(&path, |temporary| {
