@@ -68,7 +68,8 @@ impl ToneMap {
     }
 
     /// This tone map as a table from linear values straight to codes, for
-    /// an image's worth of pixels (building it costs about 0.1 ms).
+    /// an image's worth of pixels or more (building it costs a fraction
+    /// of a millisecond and fills 1 MB).
     pub fn encoder(&self) -> Encoder {
         let scale = self.exposure.exp2();
         let (curve, table) = (self.curve, table());
