@@ -16,7 +16,7 @@
 //!    a centre off the disc taken at the rim's nearest point, so that a
 //!    lit crescent thinner than a pixel is found); and where, for some
 //!    model, its value differs from a horizontal or vertical neighbour's
-//!    with the same hit by more than [`REFINE_TOLERANCE`] of max(1, either
+//!    with the same hit by more than [`REFINE_TOLERANCE`](crate::plan::REFINE_TOLERANCE) of max(1, either
 //!    value): narrow highlights, the grazing rim, shadow and texture edges.
 //! 3. The refinement: those pixels traced again at [`REFINED_SAMPLES`]
 //!    stratified samples (the general kernel's per-sample path; on the
@@ -33,11 +33,12 @@
 //! from the whole frame's first pass, not from its band's).
 
 use super::coverage::Disc;
+use super::decision::refined_pixels;
 use super::packet::{OrthographicSphere, RefinedRow};
 use super::visibility::Visibility;
 use super::{Renderer, average};
 use crate::brdf::Scalar;
-use crate::plan::{FramePlan, Kernel, PARTIAL_SAMPLES, REFINE_TOLERANCE, REFINED_SAMPLES};
+use crate::plan::{FramePlan, Kernel, PARTIAL_SAMPLES, REFINED_SAMPLES};
 use crate::scene::Projection;
 use crate::trace::band::Band;
 use crate::trace::sampling::pixel_hash;
@@ -46,11 +47,11 @@ use rayon::prelude::*;
 use std::sync::atomic::Ordering;
 
 /// What a pixel's centre hit: the background.
-const MISS: u32 = 0;
+pub(super) const MISS: u32 = 0;
 
 /// The flag of a pixel the sphere's silhouette covers partly (or whose
 /// centre's hit disagrees with the exact coverage): always refined.
-const PARTIAL: u32 = 1 << 31;
+pub(super) const PARTIAL: u32 = 1 << 31;
 
 /// The lights whose N·L > 0 a hit records, one bit each above the object.
 const LIT_LIGHTS: usize = 7;
@@ -62,13 +63,10 @@ const LIT_SHIFT: u32 = 24;
 const LIT_MASK: u32 = (1 << LIT_LIGHTS) - 1;
 
 /// What a centre hit: `object` + 1 (below 2²⁴) and which of the first
-/// [`LIT_LIGHTS`] lights face its normal `n` at `point`.
-fn hit_of(frame: &FramePlan, object: u32, point: Vec3, n: Vec3) -> u32 {
-    let lit = (frame.lights.iter().take(LIT_LIGHTS).enumerate())
-        .filter(|(_, light)| {
-            let l = light.position.map_or(light.direction, |p| p - point);
-            n.dot(l) > 0.0
-        })
+/// [`LIT_LIGHTS`] lights, `towards` each of them, face its normal `n`.
+fn hit_of(object: u32, towards: impl Iterator<Item = Vec3>, n: Vec3) -> u32 {
+    let lit = (towards.take(LIT_LIGHTS).enumerate())
+        .filter(|(_, l)| n.dot(*l) > 0.0)
         .fold(0, |bits, (i, _)| bits | 1 << i);
     (object + 1).min((1 << LIT_SHIFT) - 1) | lit << LIT_SHIFT
 }
@@ -76,7 +74,7 @@ fn hit_of(frame: &FramePlan, object: u32, point: Vec3, n: Vec3) -> u32 {
 /// One row of the first pass: every model's r + g + b at each pixel's
 /// centre, and what each centre hit ([`hit_of`], [`MISS`], with
 /// [`PARTIAL`]).
-type FirstRow<'a> = (&'a [f32], &'a [u32]);
+pub(super) type FirstRow<'a> = (&'a [f32], &'a [u32]);
 
 impl Renderer<'_> {
     /// [`Renderer::render_bands`] with adaptive sampling (the module's
@@ -111,10 +109,7 @@ impl Renderer<'_> {
             "bands that do not cover the frame"
         );
         let exact = disc.is_some();
-        let refine: Vec<Vec<u32>> = (0..height as usize)
-            .into_par_iter()
-            .map(|y| refined_in_row(&rows, y, models, exact))
-            .collect();
+        let refine = refined_pixels(&rows, models, exact);
 
         let sphere = match self.plan.kernel {
             Kernel::OrthographicSphere { center, radius } => {
@@ -143,6 +138,7 @@ impl Renderer<'_> {
                             samples,
                             color: &mut *color,
                             coverage,
+                            ring: cached.and_then(|cached| cached.ring_row(frame, y)),
                         };
                         self.level.run(row);
                     }
@@ -162,7 +158,7 @@ impl Renderer<'_> {
     }
 
     /// The orthographic sphere's silhouette, where the plan chose its kernel.
-    fn silhouette(&self) -> Option<Disc> {
+    pub(super) fn silhouette(&self) -> Option<Disc> {
         let Kernel::OrthographicSphere { center, radius } = self.plan.kernel else {
             return None;
         };
@@ -191,23 +187,25 @@ impl Renderer<'_> {
             };
         };
         self.render_pass(frame, cached, rayon::iter::once(band.reborrow()));
+        // The sphere's lights are at infinity.
+        let towards: Vec<Vec3> = frame.lights.iter().map(|light| light.direction).collect();
+        let hit = |x: usize, y| hit_of(0, towards.iter().copied(), disc.normal(x as u32, y));
         let rows = band.coverage.chunks_mut(width).zip(hits.chunks_mut(width));
         for (dy, (coverage, hits)) in rows.enumerate() {
             let y = band.first_row + dy as u32;
-            for (x, (coverage, hit)) in coverage.iter_mut().zip(hits).enumerate() {
-                let exact = disc.coverage(x as u32, y);
-                let centre = *coverage > 0.0;
-                let partial = match (exact, centre) {
-                    (1.0, true) => 0,
-                    (0.0, false) => {
-                        *hit = MISS;
-                        continue;
-                    }
-                    _ => PARTIAL,
-                };
-                // The sphere's point does not matter: its lights are at infinity.
-                *hit = hit_of(frame, 0, Vec3::ZERO, disc.normal(x as u32, y)) | partial;
-                *coverage = exact;
+            // Away from the silhouette, the centre's coverage is exact.
+            for (x, (&coverage, own)) in coverage.iter().zip(hits.iter_mut()).enumerate() {
+                *own = if coverage > 0.0 { hit(x, y) } else { MISS };
+            }
+            let partial: Vec<(u32, f32)> = match cached.and_then(|cached| cached.ring_pixels(y)) {
+                Some(ring) => ring.pixels().collect(),
+                None => (0..width as u32)
+                    .filter_map(|x| Some((x, disc.partial(x, y, coverage[x as usize] > 0.0)?)))
+                    .collect(),
+            };
+            for (x, exact) in partial {
+                hits[x as usize] = hit(x as usize, y) | PARTIAL;
+                coverage[x as usize] = exact;
             }
         }
     }
@@ -235,7 +233,11 @@ impl Renderer<'_> {
                     self.shade::<R>(frame, surface, out);
                 }
                 *coverage = if surface.is_some() { 1.0 } else { 0.0 };
-                *hit = surface.map_or(MISS, |s| hit_of(frame, s.object, s.point, s.n));
+                *hit = surface.map_or(MISS, |s| {
+                    let towards = (frame.lights.iter())
+                        .map(|light| light.position.map_or(light.direction, |p| p - s.point));
+                    hit_of(s.object, towards, s.n)
+                });
             }
         }
     }
@@ -255,47 +257,4 @@ impl Renderer<'_> {
         }
         average(out, hits, REFINED_SAMPLES)
     }
-}
-
-/// The pixels of row `y` to refine, from the whole frame's first pass
-/// `rows`; `exact`: the coverage is exact, so that a neighbour off the
-/// object (on the disc, none) does not call for samples.
-fn refined_in_row(rows: &[FirstRow], y: usize, models: usize, exact: bool) -> Vec<u32> {
-    let (height, width) = (rows.len(), rows[y].1.len());
-    let (sums, hits) = rows[y];
-    let around = (y.saturating_sub(1)..=(y + 1).min(height - 1)).map(|ny| rows[ny].1);
-    let around: Vec<&[u32]> = around.collect();
-    // The same hit, ignoring the partial flag; on the disc, a miss agrees.
-    let agree = |own: u32, other: u32| {
-        let (own, other) = (own & !PARTIAL, other & !PARTIAL);
-        own == other || (exact && other == MISS)
-    };
-    // Mean brightness compared: |Σa − Σb| > τ·max(3, Σa, Σb) over r, g, b.
-    let varies = |a: &[f32], b: &[f32]| {
-        (a.iter().zip(b)).any(|(&a, &b)| (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0))
-    };
-    let mut refined = Vec::new();
-    for x in 0..width {
-        let own = hits[x];
-        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
-        let geometric = own & PARTIAL != 0
-            || (own != MISS || !exact)
-                && around
-                    .iter()
-                    .any(|row| row[x0..=x1].iter().any(|&h| !agree(own, h)));
-        let shading = !geometric && own != MISS && {
-            let pixel = &sums[x * models..][..models];
-            let same = |(sums, hits): FirstRow, nx: usize| {
-                hits[nx] == own && varies(pixel, &sums[nx * models..][..models])
-            };
-            (x > 0 && same(rows[y], x - 1))
-                || (x + 1 < width && same(rows[y], x + 1))
-                || (y > 0 && same(rows[y - 1], x))
-                || (y + 1 < height && same(rows[y + 1], x))
-        };
-        if geometric || shading {
-            refined.push(x as u32);
-        }
-    }
-    refined
 }
