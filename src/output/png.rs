@@ -1,6 +1,6 @@
 //! 8-bit sRGB PNG frames, one per model.
 
-use crate::film::{Encoder, Framebuffers};
+use crate::film::{Encoder, Framebuffers, Rows};
 use glam::Vec3;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
@@ -29,23 +29,31 @@ pub fn model_rgb8(film: &Framebuffers, model: usize, encoder: &Encoder) -> Vec<u
     rgb
 }
 
-/// The tone-mapped RGB8 images of every model, a row at a time: the row
-/// (24 KB at 512 pixels and 4 models) stays in cache for its models, so the
-/// framebuffer (12 MB) is read from memory once, not once per model, which
-/// is what a model's pass on its own waits on.
-pub fn models_rgb8(film: &Framebuffers, encoder: &Encoder) -> Vec<Vec<u8>> {
-    let (width, models) = (film.width as usize, film.models);
-    let pixels = width * film.height as usize;
-    // Each image zeroed on its own, not cloned from a first one:
-    // `vec![image; models]` copies 768 KB a model for nothing.
-    let mut images: Vec<Vec<u8>> = (0..models).map(|_| vec![0; pixels * 3]).collect();
-    for (y, row) in film.color.chunks_exact(width * models).enumerate() {
-        for (model, image) in images.iter_mut().enumerate() {
-            let out = &mut image[y * width * 3..(y + 1) * width * 3];
-            row_rgb8(row, models, model, encoder, out);
+/// `rows` tone-mapped into the same rows of every model's RGB8 image
+/// (`images[model]` holds those rows alone; whatever they held is
+/// overwritten), a pixel at a time for every model: the row (24 KB at 512
+/// pixels and 4 models) is read once, from cache. Black (+0 in every
+/// component) is code 0 under every tone map, so a pixel black in every
+/// model (the background, a third of the bench orbit's frame) is written
+/// as zeros without a lookup; the test stops at the first value that is
+/// not 0, which for a lit pixel is its first.
+pub fn rows_rgb8(rows: Rows, encoder: &Encoder, images: &mut [&mut [u8]]) {
+    let (width, models) = (rows.width, rows.models);
+    let is_black = |c: &Vec3| (c.x.to_bits() | c.y.to_bits() | c.z.to_bits()) == 0;
+    for (row, y) in rows.color.chunks_exact(width * models).zip(0..) {
+        for (pixel, x) in row.chunks_exact(models).zip(0..) {
+            let at = (y * width + x) * 3;
+            if pixel.iter().all(is_black) {
+                images
+                    .iter_mut()
+                    .for_each(|image| image[at..at + 3].fill(0));
+            } else {
+                for (image, &color) in images.iter_mut().zip(pixel) {
+                    image[at..at + 3].copy_from_slice(&encoder.apply(color));
+                }
+            }
         }
     }
-    images
 }
 
 /// Write an RGB8 image as PNG: each row stored as its difference to the
@@ -92,25 +100,57 @@ pub fn ends_cleanly(path: &Path) -> std::io::Result<bool> {
 mod tests {
     use super::*;
     use crate::film::ToneMap;
+    use rayon::prelude::*;
 
+    /// Every model's rows, tone-mapped together in blocks of rows of any
+    /// height into images that held other bytes, are that model's image by
+    /// itself, pixel by pixel: on a gradient with black pixels (a black
+    /// row, a row black but for one value in its last pixel, a run with a
+    /// −0, runs across a row's end), under a tone map that brightens.
     #[test]
     fn every_models_image_is_that_models_own() {
-        let mut film = Framebuffers::new(5, 3, 3);
+        let (width, height) = (21, 7);
+        let mut film = Framebuffers::new(width, height, 3);
         for (i, c) in film.color.iter_mut().enumerate() {
-            *c = Vec3::new(i as f32 / 45.0, 0.5, 1.0 - i as f32 / 45.0);
+            *c = Vec3::new(i as f32 / 441.0, 0.5, 1.0 - i as f32 / 441.0);
+        }
+        let row = |y: usize| y * width as usize * 3..(y + 1) * width as usize * 3;
+        film.color[row(0)].fill(Vec3::ZERO);
+        film.color[row(1)].fill(Vec3::ZERO);
+        film.color[row(2).end - 1].y = 1e-3;
+        film.color[row(3)][..30].fill(Vec3::ZERO);
+        film.color[row(3)][4].z = -0.0;
+        film.color[row(5).end - 6..row(6).start + 6].fill(Vec3::ZERO);
+        for tone in [
+            ToneMap::default(),
+            ToneMap {
+                exposure: 30.0,
+                ..ToneMap::default()
+            },
+        ] {
+            let encoder = tone.encoder();
+            let alone: Vec<Vec<u8>> = (0..3).map(|m| model_rgb8(&film, m, &encoder)).collect();
+            for lines in [1, 3, 7] {
+                let mut images = vec![vec![7; 21 * 7 * 3]; 3];
+                let mut parts: Vec<_> = (images.iter_mut())
+                    .map(|i| i.chunks_mut(lines * 63))
+                    .collect();
+                let mut copy = film.clone();
+                for block in copy.row_blocks(lines).collect::<Vec<_>>() {
+                    let mut rows: Vec<&mut [u8]> =
+                        parts.iter_mut().flat_map(|p| p.next()).collect();
+                    rows_rgb8(block.rows(), &encoder, &mut rows);
+                }
+                assert_eq!(images, alone, "{tone:?}, blocks of {lines} rows");
+            }
+            for (model, image) in alone.iter().enumerate() {
+                // Pixel (4, 2) of this model, by hand from its index.
+                let color = film.pixel(model, 4, 2);
+                assert_eq!(image[(2 * 21 + 4) * 3..][..3], tone.apply(color));
+            }
+            assert_eq!(tone.apply(Vec3::ZERO), [0; 3], "black is code 0");
         }
         let encoder = ToneMap::default().encoder();
-        let images = models_rgb8(&film, &encoder);
-        assert_eq!(images.len(), 3);
-        for (model, image) in images.iter().enumerate() {
-            assert_eq!(*image, model_rgb8(&film, model, &encoder));
-            // Pixel (4, 2) of this model, by hand from its index.
-            let color = film.pixel(model, 4, 2);
-            assert_eq!(
-                image[(2 * 5 + 4) * 3..][..3],
-                ToneMap::default().apply(color)
-            );
-        }
-        assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 45]);
+        assert_eq!(model_rgb8(&film, 3, &encoder), vec![0; 21 * 7 * 3]);
     }
 }

@@ -9,8 +9,9 @@ use super::parts::Part;
 use super::resume::{self, Survey};
 use super::{relative, with_path};
 use crate::error::{Error, Result};
-use crate::film::{self, Framebuffers, ToneMap};
+use crate::film::{self, Encoder, Framebuffers, Pool, ToneMap};
 use crate::output;
+use crate::output::exr::FrameEncoder;
 use crate::plan::{FramePlan, SequencePlan};
 use crate::scene::{ExrPrecision, Scene};
 use crate::trace::Renderer;
@@ -27,8 +28,11 @@ pub(super) struct Track<'a, 's> {
     /// of the timeline, whose variants share its models).
     pub reference: usize,
     /// The display images' tone map (the timeline's, or its chosen
-    /// exposure with `exposure: "auto"`).
-    pub tone: ToneMap,
+    /// exposure with `exposure: "auto"`) as a table, built once for every
+    /// frame.
+    pub encoder: Encoder,
+    /// The RGB8 images of frames written, for later frames.
+    pub images: Pool<Vec<Vec<u8>>>,
 }
 
 /// The parts of `scene`, ready to render, each distinct geometry built once.
@@ -52,7 +56,8 @@ pub(super) fn tracks<'a, 's>(
                 part,
                 index,
                 reference: scene.reference_model(),
-                tone,
+                encoder: tone.encoder(),
+                images: Pool::default(),
             })
         })
         .collect()
@@ -63,6 +68,8 @@ struct Written {
     files: Vec<PathBuf>,
     /// Half-float samples clamped.
     saturated: usize,
+    /// Colour values clamped to finite ones ([`film::clamp_to_finite`]).
+    clamped: usize,
     /// Each model against the reference.
     differences: Option<FrameDifferences>,
 }
@@ -73,7 +80,6 @@ impl Track<'_, '_> {
         let started = Instant::now();
         let plan = self.renderer.plan().frame(self.part.scene, frame);
         film.render(&self.renderer, &plan);
-        let clamped = film::clamp_to_finite(film);
         let rendered = Instant::now();
         let written = self.write_frame(&plan, film)?;
         Ok(FrameRecord {
@@ -85,7 +91,7 @@ impl Track<'_, '_> {
             render_ms: (rendered - started).as_secs_f64() * 1e3,
             write_ms: rendered.elapsed().as_secs_f64() * 1e3,
             saturated: written.saturated,
-            clamped,
+            clamped: written.clamped,
             differences: written.differences,
             resumed: false,
         })
@@ -116,40 +122,41 @@ impl Track<'_, '_> {
             .collect()
     }
 
-    /// Write `film`, frame `frame` of this part: its EXR, its PNGs and its
-    /// viewer script; measure its models' differences.
-    fn write_frame(&self, frame: &FramePlan, film: &Framebuffers) -> Result<Written> {
+    /// Clamp `film` to finite values, then write it, frame `frame` of this
+    /// part: its EXR, its PNGs and its viewer script; measure its models'
+    /// differences. The clamp, the tone map and the EXR's blocks are one
+    /// pass over the frame's rows ([`output::frame`]).
+    fn write_frame(&self, frame: &FramePlan, film: &mut Framebuffers) -> Result<Written> {
         let (scene, layout) = (self.part.scene, &self.part.layout);
         let plan = self.renderer.plan();
         let mut files = Vec::new();
         let mut saturated = 0;
-        if let Some(precision) = scene.output.exr {
-            let path = layout.exr(frame.frame);
+        let exr = scene.output.exr.map(|precision| {
             let attributes = [metadata::exr_attribute(scene, plan, frame, &self.part.hash)];
+            let compression = output::exr::DEFAULT_COMPRESSION;
+            FrameEncoder::new(film, &plan.labels, precision, compression, &attributes)
+        });
+        let measured = plan.labels.len() > 1 && scene.output.viewer;
+        let tone = (scene.output.png || (measured && scene.output.flip)).then_some(&self.encoder);
+        let exr_error = |source| Error::Exr {
+            path: layout.exr(frame.frame),
+            source,
+        };
+        let images = self.images.take().unwrap_or_default();
+        let encoded = output::frame::encode(film, exr.as_ref(), tone, images).map_err(exr_error)?;
+        if let Some(exr) = exr {
+            let path = layout.exr(frame.frame);
             output::write_atomically(&path, |temporary| {
-                let report = output::exr::write(
-                    temporary,
-                    film,
-                    &plan.labels,
-                    precision,
-                    output::exr::DEFAULT_COMPRESSION,
-                    &attributes,
-                )
-                .map_err(|source| Error::Exr {
-                    path: path.clone(),
-                    source,
-                })?;
+                let report = exr
+                    .finish(encoded.exr_blocks, temporary)
+                    .map_err(exr_error)?;
                 saturated = report.saturated;
                 Ok::<(), Error>(())
             })
             .map_err(|e| with_path(e, &path))?;
             files.push(path);
         }
-        let measured = plan.labels.len() > 1 && scene.output.viewer;
-        let images = match scene.output.png || (measured && scene.output.flip) {
-            true => output::png::models_rgb8(film, &self.tone.encoder()),
-            false => Vec::new(),
-        };
+        let images = encoded.images;
         let differences = measured.then(|| FrameDifferences {
             reference: self.reference,
             models: match scene.output.flip {
@@ -183,9 +190,11 @@ impl Track<'_, '_> {
                 })?;
             files.push(path);
         }
+        self.images.give(images);
         Ok(Written {
             files,
             saturated,
+            clamped: encoded.clamped,
             differences,
         })
     }
