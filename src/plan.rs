@@ -3,7 +3,7 @@
 //! the lights with the quantities that are constant over the frame hoisted.
 
 use crate::brdf::{Geometry, HalfVector, ModelSpec, ParameterError, Shader};
-use crate::scene::{Basis, LightKind, Projection, Sampling, Scene, Shape};
+use crate::scene::{Basis, LightKind, Projection, Sampling, Scene, Shape, SpecularFilter};
 use glam::Vec3;
 
 /// What the whole sequence shares: built once, read by every frame.
@@ -26,6 +26,8 @@ pub struct SequencePlan {
     pub visibility: Visibility,
     /// How each pixel's samples are chosen (the scene's).
     pub sampling: Sampling,
+    /// Whether the lobes are widened over each sample's footprint (the scene's).
+    pub specular_filter: SpecularFilter,
 }
 
 /// The stratified samples an adaptive render gives a pixel it refines (a
@@ -50,9 +52,10 @@ pub const REFINE_TOLERANCE: f32 = 0.05;
 pub const VISIBILITY_BUDGET_BYTES: u64 = 256 << 20;
 
 /// The cache's bytes per sample in the general kernel: hit point, normal,
-/// eye direction, texel and object (checked against the type in
+/// eye direction, texel, object and the normal's variance over the
+/// sample's footprint (checked against the type in
 /// `trace::kernel::visibility`).
-pub const GENERAL_SAMPLE_BYTES: u64 = 48;
+pub const GENERAL_SAMPLE_BYTES: u64 = 52;
 
 /// The cache's bytes per sample of an 8-pixel packet in the
 /// orthographic-sphere kernel: 8 normals and the lanes hit (checked as
@@ -178,6 +181,7 @@ impl SequencePlan {
             kernel,
             visibility,
             sampling: scene.samples,
+            specular_filter: scene.specular_filter,
         })
     }
 
@@ -246,6 +250,13 @@ impl SequencePlan {
         });
         lines.push(self.explain_visibility());
         lines.push(self.explain_sampling());
+        lines.push(match self.specular_filter {
+            SpecularFilter::None => "specular filter: none".to_string(),
+            SpecularFilter::Footprint => "specular filter: footprint: each sample's lobe widened \
+                by the variance of the normal over its share of the pixel, from the camera's ray \
+                differentials (biased; docs/sampling.md)"
+                .to_string(),
+        });
         lines.push(format!(
             "shading: one hit per sample shaded with {} models ({})",
             self.labels.len(),

@@ -19,6 +19,7 @@ mod blinn_phong;
 mod combine;
 mod distribution;
 mod dot_products;
+mod footprint;
 mod fresnel;
 mod geometrical_attenuation;
 mod lambert;
@@ -36,6 +37,9 @@ pub use distribution::{
     trowbridge_reitz_textured,
 };
 pub use dot_products::{Geometry, GeometryError, HalfVector};
+pub use footprint::{
+    KERNEL_ROUGHNESS_MAX, LobeParameter, Widened, filtered_specular, widen, widened_distribution,
+};
 pub use fresnel::{
     Fresnel, FresnelKind, fresnel_dielectric, fresnel_schlick, normal_incidence_reflectance,
 };

@@ -14,12 +14,28 @@ use super::{Facets, Fresnel, Geometry, Real, attenuation_over_n_dot_e};
 /// H is undefined.
 #[inline(always)]
 pub fn torrance_sparrow<R: Real>(geometry: &Geometry<R>, facets: Facets, fresnel: R) -> R {
+    torrance_sparrow_with(
+        geometry,
+        #[inline(always)]
+        |g: &Geometry<R>| facets.eval(g.n_dot_h, g.sin2_alpha),
+        fresnel,
+    )
+}
+
+/// [`torrance_sparrow`] with the distribution D given as a function of the
+/// geometry (a widened lobe's, [`crate::brdf::filtered_specular`]).
+#[inline(always)]
+pub fn torrance_sparrow_with<R: Real>(
+    geometry: &Geometry<R>,
+    distribution: impl FnOnce(&Geometry<R>) -> R,
+    fresnel: R,
+) -> R {
     let g = geometry;
     R::when(
         g.lit_and_seen(),
         #[inline(always)]
         || {
-            let d = facets.eval(g.n_dot_h, g.sin2_alpha);
+            let d = distribution(g);
             d * attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h) * fresnel
         },
         #[inline(always)]

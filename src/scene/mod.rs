@@ -56,6 +56,8 @@ pub struct Scene {
     pub height: u32,
     /// How many samples each pixel gets, and where.
     pub samples: Sampling,
+    /// Whether the specular lobes are widened over each sample's footprint.
+    pub specular_filter: SpecularFilter,
     /// Seed of the sample positions.
     pub seed: u64,
     /// Whether the seed changes every frame (moving noise) or not (static noise).
@@ -103,6 +105,37 @@ impl Sampling {
             Sampling::Stratified(n) => n,
             Sampling::Adaptive => 1,
         }
+    }
+}
+
+/// How the specular lobes are filtered over a pixel (the timeline's
+/// `specular_filter`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SpecularFilter {
+    /// Each sample shades the lobe as the model gives it.
+    #[default]
+    None,
+    /// Each sample shades the lobe widened by the variance of the normal
+    /// over its share of the pixel (`brdf::filtered_specular`): biased,
+    /// measured by `hilight tradeoff`.
+    Footprint,
+}
+
+impl SpecularFilter {
+    /// Both filters, in the order the timeline's documentation lists them.
+    pub const ALL: [SpecularFilter; 2] = [SpecularFilter::None, SpecularFilter::Footprint];
+
+    /// The name used in timelines.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpecularFilter::None => "none",
+            SpecularFilter::Footprint => "footprint",
+        }
+    }
+
+    /// The filter of a name.
+    pub fn from_name(name: &str) -> Option<SpecularFilter> {
+        SpecularFilter::ALL.into_iter().find(|f| f.name() == name)
     }
 }
 

@@ -37,6 +37,7 @@
 //! | `fps` | number | frames per second of the movies | 0.01..=1000 | 24 |
 //! | `resolution` | [w, h] | image size in pixels | each 1..=8192 | [512, 512] |
 //! | `samples` | integer or `"adaptive"` | samples per pixel: N stratified in every pixel (1 = pixel centre), or `"adaptive"`: the centre, then 16 stratified where a pixel's centre disagrees with a neighbour's about what it hit or its shading varies fast (docs/sampling.md) | 1..=1024 or `"adaptive"` | `"adaptive"` |
+//! | `specular_filter` | string | `"none"`, or `"footprint"`: widen every specular lobe by the variance of the normal over each sample's share of the pixel, from the camera's ray differentials (Kaplanyan et al. 2016, Tokuyoshi and Kaplanyan 2019): fewer sparkles and a steadier highlight for a bias, measured in docs/sampling.md | `"none"`, `"footprint"` | `"none"` |
 //! | `seed` | integer | seed of the sample positions | 0..=2⁶⁴−1 | 0 |
 //! | `seed_per_frame` | bool | change the seed every frame (moving noise) | | false |
 //! | `ambient` | number | the `pa` of every material that does not set its own | 0..=1e6 | 0 |
@@ -247,6 +248,8 @@ pub struct RawTimeline {
     pub resolution: Option<[u32; 2]>,
     /// `samples`.
     pub samples: Option<RawSamples>,
+    /// `specular_filter`.
+    pub specular_filter: Option<String>,
     /// `seed`.
     pub seed: Option<u64>,
     /// `seed_per_frame`.

@@ -3,7 +3,7 @@
 
 use super::{
     Camera, Compare, DirectionKey, Interpolation, Light, LightKind, Object, Output, PatchSource,
-    Pattern, Projection, Sampling, Scene, Shape, Texture, variants,
+    Pattern, Projection, Sampling, Scene, Shape, SpecularFilter, Texture, variants,
 };
 use crate::brdf::{Material, ModelKind, ModelSpec, Shininess};
 use crate::math::transform::{Rotation, Transform};
@@ -51,7 +51,7 @@ impl Scene {
 
     /// Everything but the variants and the grid.
     fn resolved_base(&self) -> Value {
-        json!({
+        let mut value = json!({
             "name": self.name,
             "frames": self.frames,
             "fps": number(self.fps),
@@ -68,7 +68,13 @@ impl Scene {
             "lights": self.lights.iter().map(light).collect::<Vec<_>>(),
             "models": self.models.iter().map(model).collect::<Vec<_>>(),
             "output": output(&self.output),
-        })
+        });
+        // Only where given, so that a timeline without the filter keeps its hash.
+        if let (SpecularFilter::Footprint, Value::Object(map)) = (self.specular_filter, &mut value)
+        {
+            map.insert("specular_filter".into(), json!(self.specular_filter.name()));
+        }
+        value
     }
 }
 

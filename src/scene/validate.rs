@@ -14,7 +14,7 @@ use super::error::TimelineError;
 use super::raw::{
     NameOr, RawCamera, RawExposure, RawExr, RawModel, RawOutput, RawSamples, RawTimeline,
 };
-use super::{Camera, ExrPrecision, Output, Projection, Sampling, Scene, variants};
+use super::{Camera, ExrPrecision, Output, Projection, Sampling, Scene, SpecularFilter, variants};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
 use checker::Checker;
 use glam::Vec3;
@@ -68,6 +68,18 @@ pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError>
     let width = count(&mut c, "resolution[0]", Some(width), 512, 1..=MAX_SIDE);
     let height = count(&mut c, "resolution[1]", Some(height), 512, 1..=MAX_SIDE);
     let samples = sampling(&mut c, raw.samples.as_ref());
+    let specular_filter = (raw.specular_filter.as_deref())
+        .and_then(|name| {
+            let valid = SpecularFilter::ALL.map(SpecularFilter::name);
+            c.named(
+                "specular_filter",
+                name,
+                "specular filter",
+                &valid,
+                SpecularFilter::from_name,
+            )
+        })
+        .unwrap_or_default();
     let ambient = c.number("ambient", raw.ambient, 0.0, coefficient, COEFFICIENT_RANGE);
     let camera = camera(&mut c, raw.camera.as_ref());
     let models = models(&mut c, raw.models.as_deref());
@@ -82,6 +94,7 @@ pub fn validate(raw: &RawTimeline, origin: &str) -> Result<Scene, TimelineError>
         width,
         height,
         samples,
+        specular_filter,
         seed: raw.seed.unwrap_or(0),
         seed_per_frame: raw.seed_per_frame.unwrap_or(false),
         camera,

@@ -53,4 +53,38 @@ impl RayGenerator {
             }
         }
     }
+
+    /// How the ray through (px, py) changes per pixel along x and along y
+    /// (its ray differentials, Igehy 1999): an orthographic ray's origin
+    /// moves and its direction stays, a perspective ray's direction turns.
+    #[inline]
+    pub fn differentials(&self, px: f32, py: f32, width: u32, height: u32) -> RayDifferentials {
+        let along_x = 2.0 * self.half_height * self.aspect / width as f32 * self.basis.right;
+        let along_y = -2.0 * self.half_height / height as f32 * self.basis.up;
+        if self.orthographic {
+            return RayDifferentials {
+                origin: [along_x, along_y],
+                dir: [Vec3::ZERO; 2],
+            };
+        }
+        // d = normalize(w), w = forward + offset: ∂d = (∂w − d(d·∂w))/|w|.
+        let x = (px / width as f32 - 0.5) * 2.0 * self.half_height * self.aspect;
+        let y = (0.5 - py / height as f32) * 2.0 * self.half_height;
+        let w = self.basis.forward + x * self.basis.right + y * self.basis.up;
+        let (length, d) = (w.length(), w.normalize());
+        let turn = |dw: Vec3| (dw - d * d.dot(dw)) / length;
+        RayDifferentials {
+            origin: [Vec3::ZERO; 2],
+            dir: [turn(along_x), turn(along_y)],
+        }
+    }
+}
+
+/// The change of a camera ray per pixel along x and along y.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayDifferentials {
+    /// ∂origin/∂x and ∂origin/∂y.
+    pub origin: [Vec3; 2],
+    /// ∂dir/∂x and ∂dir/∂y.
+    pub dir: [Vec3; 2],
 }

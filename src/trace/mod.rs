@@ -6,6 +6,7 @@ pub mod bezier;
 pub(crate) mod build;
 mod bvh;
 mod camera;
+mod footprint;
 mod kernel;
 mod mesh;
 mod ray;

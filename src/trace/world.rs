@@ -26,6 +26,12 @@ impl World {
         World { shapes }
     }
 
+    /// The shape of object `object`.
+    #[inline]
+    pub fn shape(&self, object: usize) -> &Shape {
+        &self.shapes[object]
+    }
+
     /// The nearest hit with t in (t_min, ∞).
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f32) -> Option<WorldHit> {

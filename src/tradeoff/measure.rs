@@ -184,6 +184,7 @@ impl Totals {
 fn configured(scene: &Scene, configuration: &Configuration) -> Scene {
     Scene {
         samples: configuration.sampling,
+        specular_filter: configuration.specular_filter,
         models: vec![configuration.spec],
         ..scene.clone()
     }

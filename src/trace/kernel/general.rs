@@ -3,9 +3,14 @@
 //! and F per sample where a light or the eye is not at infinity.
 
 use super::{Renderer, average, reflected};
-use crate::brdf::{Geometry, HalfVector, Scalar, Shader, Vector3};
+use crate::brdf::{
+    Geometry, HalfVector, Real, Scalar, Shader, SpecularLobe, Vector3, filtered_specular, lambert,
+};
 use crate::plan::{FrameLight, FramePlan};
+use crate::scene::SpecularFilter;
+use crate::trace::footprint::normal_variance;
 use crate::trace::ray::Ray;
+use crate::trace::sampling::sample_offset;
 use crate::trace::texture::textured_lobe;
 use crate::trace::world::WorldHit;
 use glam::Vec3;
@@ -29,6 +34,9 @@ pub(super) struct Surface {
     texel: Option<f32>,
     /// The object hit.
     pub(super) object: u32,
+    /// The variance of the normal over the sample's footprint, where the
+    /// plan filters the lobes over it (else 0).
+    normal_variance: f32,
 }
 
 impl Renderer<'_> {
@@ -83,7 +91,15 @@ impl Renderer<'_> {
     pub(super) fn trace(&self, hash: u64, x: u32, y: u32, (k, n): (u32, u32)) -> Option<Surface> {
         let ray = self.sample_ray(hash, x, y, k, n);
         let hit = self.world.nearest(&ray, 0.0)?;
-        Some(self.surface(&hit, &ray))
+        let mut surface = self.surface(&hit, &ray);
+        if self.plan.specular_filter == SpecularFilter::Footprint {
+            let (dx, dy) = sample_offset(hash, k, n);
+            let at = (x as f32 + dx, y as f32 + dy);
+            let size = (self.scene.width, self.scene.height);
+            let scene = (&self.world, &self.rays, size);
+            surface.normal_variance = normal_variance(scene, &hit, &ray, at, n);
+        }
+        Some(surface)
     }
 
     /// What shading needs of `hit`, which `ray` found.
@@ -101,6 +117,7 @@ impl Renderer<'_> {
             // Texture-mapped shininess (Figure 8): this hit's texel, if any.
             texel: (self.textures[hit.object].as_ref()).map(|texture| texture.value(hit.hit.uv)),
             object: hit.object as u32,
+            normal_variance: 0.0,
         }
     }
 
@@ -108,6 +125,8 @@ impl Renderer<'_> {
     pub(super) fn shade<R: Scalar>(&self, frame: &FramePlan, surface: &Surface, out: &mut [Vec3]) {
         let object = surface.object as usize;
         let shaders = &self.plan.shaders[object];
+        let filter = self.plan.specular_filter == SpecularFilter::Footprint;
+        let sigma2 = filter.then_some(surface.normal_variance);
         add_ambient(shaders, out);
         for light in &frame.lights {
             let Some((l, radiance)) = self.incident(light, surface.point, surface.n) else {
@@ -120,7 +139,8 @@ impl Renderer<'_> {
                 Vector3::splat(surface.e),
             );
             let geometry = Geometry::<R>::from_unit(n, l, e, &HalfVector::new(l, e));
-            add_light(&geometry, shaders, fresnel, surface.texel, radiance, out);
+            let at = (surface.texel, sigma2);
+            add_light(&geometry, shaders, fresnel, at, radiance, out);
         }
     }
 
@@ -165,13 +185,14 @@ fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
 
 /// Add every model's diffuse and specular parts for one light into `out`;
 /// `fresnel[model]` where F is constant over the frame, `texel` where a
-/// roughness texture drives the shininess.
+/// roughness texture drives the shininess, `sigma2` where the lobes are
+/// widened over the sample's footprint.
 #[inline]
 fn add_light<R: Scalar>(
     geometry: &Geometry<R>,
     shaders: &[Shader],
     fresnel: Option<&[f32]>,
-    texel: Option<f32>,
+    (texel, sigma2): (Option<f32>, Option<f32>),
     radiance: Vec3,
     out: &mut [Vec3],
 ) {
@@ -181,7 +202,24 @@ fn add_light<R: Scalar>(
             None => shader.lobe.fresnel(geometry),
         };
         let lobe = texel.map_or(shader.lobe, |t| textured_lobe(shader.lobe, t));
-        let v = reflected(geometry, shader, lobe, f);
+        let v = match sigma2 {
+            None => reflected(geometry, shader, lobe, f),
+            Some(sigma2) => filtered_reflected(geometry, shader, lobe, f, R::splat(sigma2)),
+        };
         *out += radiance * Vec3::new(v.x.to_f32(), v.y.to_f32(), v.z.to_f32());
     }
+}
+
+/// [`reflected`] with the lobe widened by the footprint's variance `sigma2`
+/// (`specular_filter: "footprint"`).
+#[inline(always)]
+pub(super) fn filtered_reflected<R: Real>(
+    geometry: &Geometry<R>,
+    shader: &Shader,
+    lobe: SpecularLobe,
+    f: R,
+    sigma2: R,
+) -> Vector3<R> {
+    let s = filtered_specular(&lobe, geometry, f, sigma2);
+    shader.reflected(lambert(geometry.n_dot_l), s)
 }

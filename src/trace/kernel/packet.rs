@@ -3,9 +3,12 @@
 //! object list, the shadow test, the (u, v) or a per-pixel F, each lane the
 //! general kernel's arithmetic so that each pixel is the same to the bit.
 
+use super::general::filtered_reflected;
 use super::{Renderer, average, reflected};
 use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Vector3};
 use crate::plan::FramePlan;
+use crate::scene::SpecularFilter;
+use crate::trace::footprint::{sphere_normal_variance, sphere_variance_scale};
 use crate::trace::ray::Ray;
 use crate::trace::sampling::pixel_hash;
 use crate::trace::shapes::{sphere_candidate, sphere_roots};
@@ -48,6 +51,9 @@ pub(super) struct OrthographicSphere<'r> {
     frame: &'r FramePlan,
     eye: Vector3<F32x8>,
     lights: Vec<PacketLight<'r>>,
+    /// Where the lobes are filtered over the footprint: the ray direction
+    /// and the hit point's change per pixel, the same in every pixel.
+    footprint: Option<(Vector3<F32x8>, [Vector3<F32x8>; 2])>,
 }
 
 impl<'r> OrthographicSphere<'r> {
@@ -74,11 +80,18 @@ impl<'r> OrthographicSphere<'r> {
                 })
             })
             .collect();
+        let footprint = (renderer.plan.specular_filter == SpecularFilter::Footprint).then(|| {
+            let (width, height) = (renderer.scene.width, renderer.scene.height);
+            let changes = renderer.rays.differentials(0.0, 0.0, width, height).origin;
+            let forward = Vector3::splat(renderer.plan.basis.forward);
+            (forward, changes.map(Vector3::splat))
+        });
         OrthographicSphere {
             sphere: Sphere::new(renderer, center, radius),
             frame,
             eye,
             lights,
+            footprint,
         }
     }
 
@@ -116,7 +129,7 @@ impl<'r> OrthographicSphere<'r> {
             for (i, hits) in hits.iter_mut().enumerate() {
                 *hits += u32::from(sample.hit >> i & 1);
             }
-            self.shade(&sample, sums, lit);
+            self.shade(&sample, samples, sums, lit);
         }
         for (m, sum) in sums.iter().enumerate() {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(F32x8::to_array);
@@ -131,12 +144,13 @@ impl<'r> OrthographicSphere<'r> {
 }
 
 impl OrthographicSphere<'_> {
-    /// Add every model's radiance at each lane of `sample` that hit into
-    /// `sums` (`lit`: working space).
+    /// Add every model's radiance at each lane of `sample` that hit, one of
+    /// `cells` samples of its pixel, into `sums` (`lit`: working space).
     #[inline(always)]
     fn shade(
         &self,
         sample: &PacketSample,
+        cells: u32,
         sums: &mut [Vector3<F32x8>],
         lit: &mut Vec<(Geometry<F32x8>, M32x8)>,
     ) {
@@ -148,6 +162,11 @@ impl OrthographicSphere<'_> {
         let shaders = &self.sphere.renderer.plan.shaders[0];
         let [nx, ny, nz] = sample.normal.map(F32x8::new);
         let n = Vector3::new(nx, ny, nz);
+        // The general kernel's σ² for the sphere, lane by lane.
+        let sigma2 = self.footprint.map(|(d, changes)| {
+            let scale = sphere_variance_scale(self.sphere.radius, cells);
+            sphere_normal_variance(n, d, changes, F32x8::splat(scale))
+        });
         lit.clear();
         lit.extend(self.lights.iter().map(|light| {
             let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
@@ -159,7 +178,10 @@ impl OrthographicSphere<'_> {
             *sum = *sum + masked(hit, Vector3::splat(shader.ambient()));
             for (light, (geometry, lit)) in self.lights.iter().zip(lit.iter()) {
                 let f = F32x8::splat(light.fresnel[m]);
-                let contribution = reflected(geometry, shader, shader.lobe, f);
+                let contribution = match sigma2 {
+                    None => reflected(geometry, shader, shader.lobe, f),
+                    Some(sigma2) => filtered_reflected(geometry, shader, shader.lobe, f, sigma2),
+                };
                 *sum = *sum + masked(*lit, times(light.radiance, contribution));
             }
         }
@@ -179,7 +201,7 @@ impl OrthographicSphere<'_> {
         for k0 in (0..n).step_by(LANES) {
             let sample = self.sphere.trace_samples((x, y), (hash, k0, n));
             hits += sample.hit.count_ones();
-            self.shade(&sample, sums, lit);
+            self.shade(&sample, n, sums, lit);
         }
         for (out, sum) in out.iter_mut().zip(sums.iter()) {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(|lanes| lanes.to_array().iter().sum());
