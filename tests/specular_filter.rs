@@ -156,45 +156,130 @@ fn a_plane_is_unchanged_by_the_filter() {
     }
 }
 
-/// A highlight much narrower than a pixel (c1 = 20000 on a 40-pixel
-/// sphere): one sample finds the peak or misses it, the filtered sample
-/// sees its mean. Against 256 samples unfiltered, the filtered 1-sample
-/// frame's error is smaller, in the models with a highlight; the filter's
-/// own bias (the filtered 256-sample frame) smaller still.
+/// A highlight much narrower than a sample's footprint: c1 = 20000 (α² ≈
+/// 1e-4) on a 36-pixel sphere, whose footprint at 1 sample has σ² ≈ 5e-4
+/// at the centre. One sample finds the peak or misses it; the filtered
+/// sample sees about the lobe's mean over the pixel. With the light at six
+/// places (the highlight falling on and between pixel centres), the
+/// material without ambient or diffuse part (so that only the highlight's
+/// error is counted) and on the pixels the disc covers with a pixel to
+/// spare (at the silhouette the error is the coverage's, which no lobe
+/// changes): against 256 samples unfiltered, the filtered 1-sample frames'
+/// summed error is below 0.6 of the unfiltered ones' in every model with
+/// a highlight (about 0.3 in Phong and Blinn-Phong; D3's heavy tail,
+/// widened as a whole, is raised by α'²/α² far from the peak, where the
+/// normal's variance does not reach), and the filter's own bias (the
+/// filtered 256-sample frames' error) below a tenth of that.
 #[test]
-#[ignore = "fails as written: the frame's summed error is the silhouette's (10.53 filtered against 10.56); restrict it to the interior"]
 fn the_filter_brings_one_sample_closer_to_the_reference_on_a_sub_pixel_highlight() {
-    let frame = |extra: &str| {
-        let json = sphere(
-            extra,
-            r#"{"preset": "aluminum", "c1": 20000}"#,
-            r#""azimuth": 25, "elevation": 15"#,
-        );
-        let scene = scene::parse(&json, "f.json").unwrap();
+    let frame = |extra: &str, light: &str| {
+        let material = r#"{"preset": "aluminum", "c1": 20000, "pa": 0, "pd": 0}"#;
+        let scene = scene::parse(&sphere(extra, material, light), "f.json").unwrap();
         render(&scene, SequencePlan::new(&scene).unwrap())
     };
-    let reference = frame(r#""samples": 256,"#);
-    let plain = frame(r#""samples": 1,"#);
-    let filtered = frame(r#""samples": 1, "specular_filter": "footprint","#);
-    let bias = frame(r#""samples": 256, "specular_filter": "footprint","#);
-    let models = plain.models;
-    // Summed |error| of model m over the frame (the coverage is the same).
-    let error = |film: &Framebuffers, m: usize| -> f64 {
-        let values = film
-            .color
-            .chunks(models)
-            .zip(reference.color.chunks(models));
-        values
-            .map(|(a, b)| f64::from((a[m] - b[m]).abs().element_sum()))
-            .sum()
-    };
+    let models = 6;
+    let [mut plain, mut filtered, mut bias] = [[0.0f64; 6]; 3];
+    for (azimuth, elevation) in [(15, 10), (19, 12), (23, 8), (27, 15), (31, 11), (35, 13)] {
+        let light = format!(r#""azimuth": {azimuth}, "elevation": {elevation}"#);
+        let reference = frame(r#""samples": 256,"#, &light);
+        let interior = interior_pixels(&reference);
+        assert!(interior.len() > 600, "{} interior pixels", interior.len());
+        // Summed |error| of model m over the interior, into `sums`.
+        let add = |film: &Framebuffers, sums: &mut [f64; 6]| {
+            for (m, sum) in sums.iter_mut().enumerate() {
+                *sum += (interior.iter())
+                    .map(|&i| {
+                        let (a, b) = (film.color[i * models + m], reference.color[i * models + m]);
+                        f64::from((a - b).abs().element_sum())
+                    })
+                    .sum::<f64>();
+            }
+        };
+        add(&frame(r#""samples": 1,"#, &light), &mut plain);
+        let filter = r#""specular_filter": "footprint","#;
+        add(
+            &frame(&format!(r#""samples": 1, {filter}"#), &light),
+            &mut filtered,
+        );
+        add(
+            &frame(&format!(r#""samples": 256, {filter}"#), &light),
+            &mut bias,
+        );
+    }
     for m in 1..models {
-        let (plain, filtered, bias) = (error(&plain, m), error(&filtered, m), error(&bias, m));
-        eprintln!("model {m}: |error| 1 spp {plain:.3}, filtered {filtered:.3}, bias {bias:.3}");
+        let (plain, filtered, bias) = (plain[m], filtered[m], bias[m]);
+        eprintln!(
+            "model {m}: interior |error| 1 spp {plain:.3}, filtered {filtered:.3}, bias {bias:.4}"
+        );
+    }
+    for m in 1..models {
+        let (plain, filtered, bias) = (plain[m], filtered[m], bias[m]);
         assert!(
-            filtered < 0.8 * plain,
+            filtered < 0.6 * plain,
             "model {m}: {filtered} against {plain}"
         );
-        assert!(bias < filtered, "model {m}: {bias} against {filtered}");
+        assert!(
+            bias < 0.1 * filtered,
+            "model {m}: {bias} against {filtered}"
+        );
     }
+}
+
+/// The pixels whose 3×3 neighbourhood every one of `film`'s samples hit:
+/// the interior, a pixel away from the silhouette.
+fn interior_pixels(film: &Framebuffers) -> Vec<usize> {
+    let (w, h) = (film.width as usize, film.height as usize);
+    let covered = |x: usize, y: usize| film.alpha[y * w + x] == 1.0;
+    (1..h - 1)
+        .flat_map(|y| (1..w - 1).map(move |x| (x, y)))
+        .filter(|&(x, y)| (0..3).all(|j| (0..3).all(|i| covered(x + i - 1, y + j - 1))))
+        .map(|(x, y)| y * w + x)
+        .collect()
+}
+
+/// Texture-mapped shininess (Figure 8) goes through the filter like the
+/// material's own: a checker at scale 0.5 is 0 over the whole of uv's
+/// [0, 1]², so the texture sets c3 = c_min everywhere and the textured
+/// sphere, filtered, is the plain sphere filtered (to f32's rounding: the
+/// textured D3 is computed in another form), while the filter itself
+/// changes the highlight.
+#[test]
+fn the_textured_shininess_is_filtered() {
+    let render_with = |texture: &str, extra: &str| {
+        let json = format!(
+            r#"{{"name": "textured", "frames": 1, "resolution": [48, 40], "samples": 1, {extra}
+            "camera": {{"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2.2}},
+            "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+                "material": {{"preset": "aluminum", "c3": 0.01 {texture}}}}}],
+            "lights": [{{"type": "directional", "keys": [{{"frame": 1, "azimuth": 20, "elevation": 10}}]}}],
+            "models": ["lambert", "torrance-sparrow"],
+            "output": {{"dir": "out/textured", "png": false}}}}"#
+        );
+        let scene = scene::parse(&json, "t.json").unwrap_or_else(|e| panic!("{e}"));
+        render(&scene, SequencePlan::new(&scene).unwrap())
+    };
+    let texture = r#", "roughness_texture": {"pattern": "checker", "scale": 0.5}"#;
+    let filter = r#""specular_filter": "footprint","#;
+    let textured = render_with(texture, filter);
+    let plain = render_with("", filter);
+    let unfiltered = render_with("", "");
+    assert_eq!(textured.alpha, plain.alpha);
+    let mut changed = 0.0f32;
+    for ((t, p), u) in (textured.color.iter())
+        .zip(&plain.color)
+        .zip(&unfiltered.color)
+    {
+        let tolerance = 1e-5 * p.max_element() + 1e-7;
+        assert!(
+            (*t - *p).abs().max_element() <= tolerance,
+            "{t} against {p}"
+        );
+        changed = changed.max((*p - *u).abs().max_element());
+    }
+    // The check above is not vacuous: the filter moves the highlight by
+    // hundreds of times its tolerance.
+    assert!(
+        changed > 1e-3,
+        "the filter changes the highlight by {changed}"
+    );
 }

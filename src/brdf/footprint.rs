@@ -259,16 +259,44 @@ mod tests {
         }
     }
 
+    /// The roughness α² of a lobe (the module's table).
+    fn roughness2(lobe: &SpecularLobe) -> f32 {
+        match *lobe {
+            SpecularLobe::Phong { c1 } => LobeParameter::PhongC1.roughness2(c1),
+            SpecularLobe::BlinnPhong { c1 } => LobeParameter::CosinePowerC1.roughness2(c1),
+            SpecularLobe::TorranceSparrow { facets, .. } => match facets {
+                Facets::D1 { c1 } => LobeParameter::CosinePowerC1.roughness2(c1),
+                Facets::D2 { c2 } => LobeParameter::GaussianC2.roughness2(c2),
+                Facets::D3 { c3 } | Facets::D3Textured { c3, .. } => {
+                    LobeParameter::EccentricityC3.roughness2(c3)
+                }
+            },
+            SpecularLobe::None => unreachable!(),
+        }
+    }
+
+    /// A lobe of slope-space roughness α², scaled by α²/α'² as it widens,
+    /// goes as (1/α²)·f(tan²α/α²): it falls where tan²α < α² and rises
+    /// where tan²α > α² (for D3 (c3²/(sin²α + c3²·cos²α))², the derivative
+    /// in c3² has the sign of tan²α − c3²). So the peak (α = 0) and the
+    /// tail at tan α = 2·√α² (past every lobe's width: at 25° the textured
+    /// D3 with c3 = 0.5 is still inside its core, and its value there falls)
+    /// move in opposite directions, strictly, for every σ² > 0.
     #[test]
-    #[ignore = "fails for the textured D3 at σ² = 1e-3: its widened peak is not below the unfiltered one; to investigate"]
     fn widening_lowers_the_peak_and_raises_the_tail_finitely() {
         for lobe in lobes() {
-            let (peak, tail) = (geometry(0.0, 30.0), geometry(25.0, 30.0));
+            let tail_deg = (2.0 * roughness2(&lobe).sqrt()).atan().to_degrees();
+            let (peak, tail) = (geometry(0.0, 30.0), geometry(tail_deg, 30.0));
             let at = |g: &Geometry, s2: f32| filtered_specular(&lobe, g, lobe.fresnel(g), s2);
+            assert!(
+                at(&tail, 0.0) > 0.0,
+                "{lobe:?}: the tail at {tail_deg}° is lit"
+            );
             for sigma2 in [1e-3, 0.05, 0.18, 10.0, f32::INFINITY, f32::NAN] {
-                assert!(at(&peak, sigma2) <= at(&peak, 0.0), "{lobe:?} {sigma2}");
-                assert!(at(&tail, sigma2) >= at(&tail, 0.0), "{lobe:?} {sigma2}");
-                assert!(at(&peak, sigma2).is_finite() && at(&tail, sigma2).is_finite());
+                let (p, t) = (at(&peak, sigma2), at(&tail, sigma2));
+                assert!(p < at(&peak, 0.0), "{lobe:?} σ² {sigma2}: the peak {p}");
+                assert!(t > at(&tail, 0.0), "{lobe:?} σ² {sigma2}: the tail {t}");
+                assert!(p.is_finite() && t.is_finite());
             }
             // Past κ the widening stops growing.
             assert_eq!(at(&tail, 10.0), at(&tail, KERNEL_ROUGHNESS_MAX));

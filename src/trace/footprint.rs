@@ -208,19 +208,39 @@ mod tests {
         ((p - (c + big * w.normalize())) / small).normalize()
     }
 
+    /// The closed form against central differences of the normal along
+    /// three tangents, on a ring, a nearly horn and a spindle torus. A point
+    /// C + R·radial + r·N(u, v) lies on the tube the renderer hits (the
+    /// points at distance r from the nearest point of the core circle, the
+    /// quartic's outer factor) only where it stays on radial's side of the
+    /// axis, R + r·cos v > 0. On the spindle (R < r), where that fails, the
+    /// point is on the lemon inside it (at distance r from the core's far
+    /// point), which the renderer never hits (`torus_normal` in
+    /// shapes/torus.rs refuses it), so the cases keep R + r·cos v > 0; the
+    /// spindle's v = ±2 come within 0.05 of the axis, where the core's term
+    /// R/ρ is 6.
     #[test]
-    #[ignore = "fails on the spindle torus case (R 0.3, r 0.6), where the test's parametrisation leaves the surface; the ring tori pass"]
     fn torus_derivative_matches_finite_differences_in_f64() {
         let (c, a) = (
             DVec3::new(0.3, -0.2, 1.0),
             DVec3::new(0.2, 1.0, 0.4).normalize(),
         );
-        for (big, small) in [(1.0, 0.3), (0.5, 0.45), (0.3, 0.6)] {
-            for (u, v) in [(0.3f64, 0.1f64), (2.0, 1.2), (4.0, 2.9), (5.5, -1.4)] {
+        let ring_angles = [(0.3f64, 0.1f64), (2.0, 1.2), (4.0, 2.9), (5.5, -1.4)];
+        let spindle_angles = [(0.3, 0.1), (2.0, 1.2), (4.0, 2.0), (5.5, -1.4), (1.0, -2.0)];
+        let tori = [
+            (1.0, 0.3, &ring_angles[..]),
+            (0.5, 0.45, &ring_angles[..]),
+            (0.3, 0.6, &spindle_angles[..]),
+        ];
+        for (big, small, angles) in tori {
+            for &(u, v) in angles {
+                let rho = big + small * v.cos();
+                assert!(rho > 0.0, "{big} {small} {v}: the case is on the tube");
                 let (e1, e2) = a.any_orthonormal_pair();
                 let radial = e1 * u.cos() + e2 * u.sin();
                 let n = radial * v.cos() + a * v.sin();
                 let p = c + radial * big + n * small;
+                assert!((torus_normal(c, a, big, small, p) - n).length() < 1e-12);
                 for t in [
                     radial.cross(a),
                     n.cross(radial.cross(a)),
