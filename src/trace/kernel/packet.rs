@@ -3,10 +3,13 @@
 //! object list, the shadow test, the (u, v) or a per-pixel F, each lane the
 //! general kernel's arithmetic so that each pixel is the same to the bit.
 
+use super::general::filtered_reflected;
 use super::visibility::RingRow;
 use super::{Renderer, reflected};
 use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Vector3};
 use crate::plan::FramePlan;
+use crate::scene::SpecularFilter;
+use crate::trace::footprint::{sphere_normal_variance, sphere_variance_scale};
 use crate::trace::ray::Ray;
 use crate::trace::sampling::pixel_hash;
 use crate::trace::shapes::{sphere_candidate, sphere_roots};
@@ -59,6 +62,9 @@ pub(super) struct OrthographicSphere<'r> {
     eye: Vector3<F32x8>,
     ambient: Vec<Vector3<F32x8>>,
     lights: Vec<PacketLight<'r>>,
+    /// Where the lobes are filtered over the footprint: the ray direction
+    /// and the hit point's change per pixel, the same in every pixel.
+    footprint: Option<(Vector3<F32x8>, [Vector3<F32x8>; 2])>,
 }
 
 impl<'r> OrthographicSphere<'r> {
@@ -85,6 +91,12 @@ impl<'r> OrthographicSphere<'r> {
                 })
             })
             .collect();
+        let footprint = (renderer.plan.specular_filter == SpecularFilter::Footprint).then(|| {
+            let (width, height) = (renderer.scene.width, renderer.scene.height);
+            let changes = renderer.rays.differentials(0.0, 0.0, width, height).origin;
+            let forward = Vector3::splat(renderer.plan.basis.forward);
+            (forward, changes.map(Vector3::splat))
+        });
         let ambient = (renderer.plan.shaders[0].iter())
             .map(|shader| Vector3::splat(shader.ambient()))
             .collect();
@@ -94,6 +106,7 @@ impl<'r> OrthographicSphere<'r> {
             eye,
             ambient,
             lights,
+            footprint,
         }
     }
 
@@ -138,7 +151,7 @@ impl<'r> OrthographicSphere<'r> {
         let mut hits = F32x8::ZERO;
         for sample in packet {
             hits = hits + sample.hits();
-            self.shade(sample, sums);
+            self.shade(sample, samples, sums);
         }
         // The mean, weighed as `average` weighs a scalar pixel's values.
         let count = F32x8::splat(samples as f32);
@@ -153,12 +166,13 @@ impl<'r> OrthographicSphere<'r> {
 }
 
 impl OrthographicSphere<'_> {
-    /// Add every model's radiance at each lane of `sample` that hit into
-    /// `sums`: its ambient, then each light that lights some lane, in the
-    /// scalar kernel's order (a light that lights no lane would add 0, and
-    /// no sum is −0, so leaving it out changes no bit).
+    /// Add every model's radiance at each lane of `sample` that hit, one of
+    /// `cells` samples of its pixel, into `sums`: its ambient, then each
+    /// light that lights some lane, in the scalar kernel's order (a light
+    /// that lights no lane would add 0, and no sum is −0, so leaving it out
+    /// changes no bit).
     #[inline(always)]
-    fn shade(&self, sample: &PacketSample, sums: &mut [Vector3<F32x8>]) {
+    fn shade(&self, sample: &PacketSample, cells: u32, sums: &mut [Vector3<F32x8>]) {
         let hit = sample.hits().eq(F32x8::ONE);
         if !hit.any() {
             return;
@@ -169,6 +183,11 @@ impl OrthographicSphere<'_> {
         }
         let [nx, ny, nz] = sample.normal.map(F32x8::new);
         let n = Vector3::new(nx, ny, nz);
+        // The general kernel's σ² for the sphere, lane by lane.
+        let sigma2 = self.footprint.map(|(d, changes)| {
+            let scale = sphere_variance_scale(self.sphere.radius, cells);
+            sphere_normal_variance(n, d, changes, F32x8::splat(scale))
+        });
         for light in &self.lights {
             let lit = hit & n.dot(light.l).gt(F32x8::ZERO);
             if !lit.any() {
@@ -176,7 +195,11 @@ impl OrthographicSphere<'_> {
             }
             let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
             for ((shader, sum), &f) in shaders.iter().zip(sums.iter_mut()).zip(light.fresnel) {
-                let contribution = reflected(&geometry, shader, shader.lobe, F32x8::splat(f));
+                let f = F32x8::splat(f);
+                let contribution = match sigma2 {
+                    None => reflected(&geometry, shader, shader.lobe, f),
+                    Some(sigma2) => filtered_reflected(&geometry, shader, shader.lobe, f, sigma2),
+                };
                 *sum = *sum + masked(lit, times(light.radiance, contribution));
             }
         }
@@ -207,7 +230,7 @@ impl OrthographicSphere<'_> {
                 }
             };
             hits += sample.hit.count_ones();
-            self.shade(sample, &mut sums);
+            self.shade(sample, n, &mut sums);
         }
         for (out, sum) in out.iter_mut().zip(sums.iter()) {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(|lanes| lanes.to_array().iter().sum());
