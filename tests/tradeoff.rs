@@ -95,7 +95,9 @@ fn writes_a_row_of_finite_numbers_for_every_model_and_option() {
         // ms, speed-up, PSNR, max |Δ|, ꟻLIP, relative rim and interior:
         // finite, except the reference's PSNR.
         for (i, cell) in row[6..13].iter().enumerate() {
-            if i == 2 && row[1] == "reference" {
+            // An image identical to the reference (max |Δ| 0) has an
+            // infinite PSNR.
+            if i == 2 && (row[1] == "reference" || row[9] == "0") {
                 assert_eq!(cell, "inf");
                 continue;
             }
@@ -106,9 +108,15 @@ fn writes_a_row_of_finite_numbers_for_every_model_and_option() {
         assert!(row[15] == "true" || row[15] == "false");
         if row[1] == "reference" {
             assert_eq!(row[10..13], ["0.0000", "0.000", "0.000"], "{row:?}");
-            assert_eq!(
-                row[15], "true",
-                "nothing is more accurate than the reference"
+            // Nothing is more accurate than the reference: it is on the
+            // front, unless a faster row ties it exactly (the footprint
+            // filter at the reference's samples, whose bias rounds away in
+            // 8 bits on this small frame).
+            let ms = |r: &Vec<String>| r[6].parse::<f64>().unwrap();
+            let tied_faster = (rows.iter()).any(|r| r[10] == "0.0000" && ms(r) < ms(row));
+            assert!(
+                row[15] == "true" || tied_faster,
+                "nothing is more accurate than the reference: {rows:?}"
             );
         }
     }
