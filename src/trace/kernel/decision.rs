@@ -8,11 +8,15 @@
 //! compared once too, and each comparison is a pass along a row of plain
 //! arrays that the compiler vectorises: the decision visits every pixel of
 //! every frame, and it was a quarter of an adaptive frame's time when each
-//! pixel looked at its 8 neighbours in turn.
+//! pixel looked at its 8 neighbours in turn. Two background pixels never
+//! call for samples, so each pass covers only the span of its rows from
+//! the first pixel that hit something to the last ([`occupied`]): a
+//! third of the bench orbit's frame is background.
 
 use super::adaptive::{FirstRow, MISS, PARTIAL};
 use crate::plan::REFINE_TOLERANCE;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// The rows a task decides: the pairs across a chunk's edge are compared by
 /// both chunks, 1 row in 16.
@@ -61,6 +65,34 @@ fn varies(a: f32, b: f32) -> bool {
     (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0)
 }
 
+/// The pixels of a row from the first whose centre hit something to the
+/// last; empty where none did.
+fn occupied(hits: &[u32]) -> Range<usize> {
+    let Some(start) = hits.iter().position(|&hit| hit != MISS) else {
+        return 0..0;
+    };
+    let end = hits.iter().rposition(|&hit| hit != MISS).unwrap_or(start);
+    start..end + 1
+}
+
+/// The smallest range that holds both `a` and `b`; empty where both are.
+fn hull(a: Range<usize>, b: Range<usize>) -> Range<usize> {
+    match (a.is_empty(), b.is_empty()) {
+        (true, _) => b,
+        (_, true) => a,
+        _ => a.start.min(b.start)..a.end.max(b.end),
+    }
+}
+
+/// The pairs (x, x + 1) of a row `width` wide with either pixel in
+/// `span`, by x; empty where `span` is.
+fn pairs_of(span: &Range<usize>, width: usize) -> Range<usize> {
+    if span.is_empty() {
+        return 0..0;
+    }
+    span.start.saturating_sub(1)..span.end.min(width.saturating_sub(1))
+}
+
 /// The rows `rows` of a frame being decided, with a mark per pixel.
 struct Chunk<'f, 'r> {
     frame: &'f [FirstRow<'r>],
@@ -69,20 +101,30 @@ struct Chunk<'f, 'r> {
     width: usize,
     /// `marks[(y − rows.start) · width + x]`: pixel (x, y) is refined.
     marks: Vec<bool>,
+    /// `spans[y − rows.start + 1]`: row y's [`occupied`] pixels, for the
+    /// chunk's rows and the one each side of them.
+    spans: Vec<Range<usize>>,
     /// Each pair's outcome along a row: pixel x against x + 1.
     pairs: Vec<bool>,
     /// Each pair's outcome between a row and the next: pixel x against the
     /// one below, against x + 1 below, and x + 1 against x below.
     across: [Vec<bool>; 3],
-    /// For each value of a row, whether it varies from its pair's.
+    /// For each value of a row's pairs in a span, from the span's start,
+    /// whether it varies from its pair's.
     values: Vec<bool>,
 }
 
 impl<'f, 'r> Chunk<'f, 'r> {
     fn new(frame: &'f [FirstRow<'r>], rows: std::ops::Range<usize>, models: usize) -> Self {
         let width = frame[0].1.len();
+        let around = rows.start.saturating_sub(1)..(rows.end + 1).min(frame.len());
+        let mut spans = vec![0..0; rows.len() + 2];
+        for y in around {
+            spans[y + 1 - rows.start] = occupied(frame[y].1);
+        }
         Chunk {
             marks: vec![false; rows.len() * width],
+            spans,
             pairs: vec![false; width.saturating_sub(1)],
             across: [width, width.saturating_sub(1), width.saturating_sub(1)]
                 .map(|len| vec![false; len]),
@@ -114,6 +156,11 @@ impl<'f, 'r> Chunk<'f, 'r> {
         })
     }
 
+    /// Row `y`'s [`occupied`] pixels: `y` is in the chunk or next to it.
+    fn span(&self, y: usize) -> Range<usize> {
+        self.spans[y + 1 - self.rows.start].clone()
+    }
+
     /// Row `y`'s marks, if the chunk holds it.
     fn marks(&mut self, y: usize) -> Option<&mut [bool]> {
         let row = y
@@ -124,8 +171,9 @@ impl<'f, 'r> Chunk<'f, 'r> {
 
     /// Mark row `y`'s pixels flagged [`PARTIAL`].
     fn partial(&mut self, y: usize) {
-        let hits = self.frame[y].1;
-        let marks = self.marks(y).expect("a row of the chunk");
+        let span = self.span(y);
+        let hits = &self.frame[y].1[span.clone()];
+        let marks = &mut self.marks(y).expect("a row of the chunk")[span];
         for (mark, &hit) in marks.iter_mut().zip(hits) {
             *mark |= hit & PARTIAL != 0;
         }
@@ -136,22 +184,34 @@ impl<'f, 'r> Chunk<'f, 'r> {
     fn along(&mut self, y: usize, exact: bool) {
         let (sums, hits) = self.frame[y];
         let (width, models) = (self.width, self.models);
-        if width < 2 {
+        let pairs = pairs_of(&self.span(y), width);
+        if pairs.is_empty() {
             return;
         }
-        let values = &mut self.values[..(width - 1) * models];
-        for ((out, &a), &b) in values.iter_mut().zip(sums).zip(&sums[models..]) {
+        let values = &mut self.values[..pairs.len() * models];
+        let (sums, next) = (
+            &sums[pairs.start * models..],
+            &sums[(pairs.start + 1) * models..],
+        );
+        for ((out, &a), &b) in values.iter_mut().zip(sums).zip(next) {
             *out = varies(a, b);
         }
-        let pixels = hits.iter().zip(&hits[1..]).zip(values.chunks_exact(models));
-        for (pair, ((&a, &b), varied)) in self.pairs.iter_mut().zip(pixels) {
+        let pixels = hits[pairs.start..].iter().zip(&hits[pairs.start + 1..]);
+        let outcomes = &mut self.pairs[pairs.clone()];
+        for (pair, ((&a, &b), varied)) in outcomes
+            .iter_mut()
+            .zip(pixels.zip(values.chunks_exact(models)))
+        {
             *pair = differ(a, b, varied, exact);
         }
         let marks = &mut self.marks[(y - self.rows.start) * width..][..width];
-        for (mark, &pair) in marks.iter_mut().zip(&self.pairs) {
+        for (mark, &pair) in marks[pairs.clone()]
+            .iter_mut()
+            .zip(&self.pairs[pairs.clone()])
+        {
             *mark |= pair;
         }
-        for (mark, &pair) in marks[1..].iter_mut().zip(&self.pairs) {
+        for (mark, &pair) in marks[pairs.start + 1..].iter_mut().zip(&self.pairs[pairs]) {
             *mark |= pair;
         }
     }
@@ -163,19 +223,31 @@ impl<'f, 'r> Chunk<'f, 'r> {
     fn across(&mut self, y: usize, exact: bool) {
         let ((sums, hits), (sums_below, below)) = (self.frame[y], self.frame[y + 1]);
         let (width, models) = (self.width, self.models);
-        let values = &mut self.values[..width * models];
+        let span = hull(self.span(y), self.span(y + 1));
+        let diagonals = pairs_of(&span, width);
+        if span.is_empty() {
+            return;
+        }
+        let values = &mut self.values[..span.len() * models];
+        let (sums, sums_below) = (
+            &sums[span.start * models..],
+            &sums_below[span.start * models..],
+        );
         for ((out, &a), &b) in values.iter_mut().zip(sums).zip(sums_below) {
             *out = varies(a, b);
         }
         let [vertical, down_right, down_left] = &mut self.across;
-        let pixels = hits.iter().zip(below).zip(values.chunks_exact(models));
-        for (pair, ((&a, &b), varied)) in vertical.iter_mut().zip(pixels) {
+        let pixels = hits[span.clone()].iter().zip(&below[span.clone()]);
+        for (pair, ((&a, &b), varied)) in vertical[span.clone()]
+            .iter_mut()
+            .zip(pixels.zip(values.chunks_exact(models)))
+        {
             *pair = differ(a, b, varied, exact);
         }
         // (x, y) against (x + 1, y + 1), and (x + 1, y) against (x, y + 1).
-        for (x, (right, left)) in down_right.iter_mut().zip(down_left.iter_mut()).enumerate() {
-            *right = disagree(hits[x], below[x + 1], exact);
-            *left = disagree(hits[x + 1], below[x], exact);
+        for x in diagonals.clone() {
+            down_right[x] = disagree(hits[x], below[x + 1], exact);
+            down_left[x] = disagree(hits[x + 1], below[x], exact);
         }
         let [vertical, down_right, down_left] = std::mem::take(&mut self.across);
         // Row y's pixel x meets x + 1 below through down_right[x], and its
@@ -188,13 +260,17 @@ impl<'f, 'r> Chunk<'f, 'r> {
             let Some(marks) = self.marks(row) else {
                 continue;
             };
-            for (mark, &pair) in marks.iter_mut().zip(&vertical) {
+            for (mark, &pair) in marks[span.clone()].iter_mut().zip(&vertical[span.clone()]) {
                 *mark |= pair;
             }
-            for (mark, &pair) in marks.iter_mut().zip(to_next.iter()) {
+            for (mark, &pair) in marks[diagonals.clone()]
+                .iter_mut()
+                .zip(&to_next[diagonals.clone()])
+            {
                 *mark |= pair;
             }
-            for (mark, &pair) in marks[1..].iter_mut().zip(from_next.iter()) {
+            let from = &from_next[diagonals.clone()];
+            for (mark, &pair) in marks[diagonals.start + 1..].iter_mut().zip(from) {
                 *mark |= pair;
             }
         }
@@ -260,10 +336,16 @@ mod tests {
             for exact in [false, true] {
                 // Few distinct hits and values, mostly the same, so that
                 // every case occurs and most pixels are not refined.
+                // Background runs at each end of half the rows, as around
+                // a disc: up to a quarter of the row, or all of a row 1 or
+                // 2 pixels wide.
                 let hits: Vec<Vec<u32>> = (0..height)
                     .map(|_| {
+                        let run = |n: u64| (n % 2) as usize * (n / 2) as usize % (width / 4 + 2);
+                        let (left, right) = (run(next()), run(next()));
                         (0..width)
-                            .map(|_| match next() % 100 {
+                            .map(|x| match next() % 100 {
+                                _ if x < left || x + right >= width => MISS,
                                 0 => MISS,
                                 1 => 1 | PARTIAL,
                                 2 => 2,
@@ -288,8 +370,8 @@ mod tests {
                 let expected = one_by_one(&frame, models, exact);
                 let refined: usize = expected.iter().map(Vec::len).sum();
                 assert!(
-                    refined * 5 < width * height * 3 + 5,
-                    "{refined} of {width}×{height}"
+                    refined < width * height || width * height == 1,
+                    "every pixel of {width}×{height} refined: the test would prove little"
                 );
                 assert_eq!(
                     refined_pixels(&frame, models, exact),
