@@ -77,18 +77,25 @@ HILIGHT="$ROOT/target/release/hilight"
 "$ROOT/target/release/examples/tessellate" "$ROOT/assets/teapot.bpt" "$TEAPOT_CELLS" "$WORK/teapot.obj"
 
 # ------------------------------------------------------------------ hilight
-# The timeline as given (4 models) and with Torrance-Sparrow only, for a
-# per-model-frame figure measured directly as well as divided out.
+# The timeline's models (4) and Torrance-Sparrow only, for a
+# per-model-frame figure measured directly as well as divided out. Both
+# write the frames only, EXR and PNG, as the peers write theirs and as
+# bench-orbit.json does: the teapot's timeline also makes its movies, a
+# contact sheet and the viewer, which no peer makes (ffmpeg's encoding alone
+# is 0.4 of that render's time; docs/speed.md).
 hilight_runs() {
     local name=$1 timeline=$2
-    local one="$WORK/$name-one-model.json"
-    python3 - "$timeline" "$one" <<'EOF'
+    local all="$WORK/$name-frames.json" one="$WORK/$name-one-model.json"
+    python3 - "$timeline" "$all" "$one" <<'EOF'
 import json, sys
 t = json.load(open(sys.argv[1]))
+t["output"].update(movie=False, viewer=False)
+json.dump(t, open(sys.argv[2], "w"))
 t["models"] = ["torrance-sparrow"]
 t["name"] += "-one-model"
-json.dump(t, open(sys.argv[2], "w"))
+json.dump(t, open(sys.argv[3], "w"))
 EOF
+    timeline=$all
     local models
     models=$(python3 -c "import json, sys; print(len(json.load(open(sys.argv[1]))['models']))" "$timeline")
     say "== hilight, $name: $models models, EXR + PNG"
