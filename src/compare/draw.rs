@@ -3,7 +3,7 @@
 
 use super::grid::{GAP, GridLayout, Rect};
 use super::plan::{Cell, CellSource, ComparePlan};
-use crate::film::{Framebuffers, ToneMap};
+use crate::film::{Encoder, Framebuffers};
 use crate::output::text::{self, Align};
 use crate::scene::Difference;
 use ab_glyph::FontRef;
@@ -20,20 +20,29 @@ const SECOND_INK: [u8; 3] = [170, 170, 170];
 impl ComparePlan {
     /// Every cell's image from `films[variant]`, row by row.
     pub fn cell_images(&self, films: &[Framebuffers]) -> Vec<Vec<RgbImage>> {
+        // The tone map as a table, built once for every cell: a frame's
+        // grid holds each model's picture, and the formula per pixel took
+        // a tenth of the teapot orbit's render.
+        let encoder = self.tone.encoder();
         self.cells
             .iter()
             .map(|row| {
                 row.iter()
-                    .map(|cell| self.cell_image(cell.source, films))
+                    .map(|cell| self.cell_image(cell.source, films, &encoder))
                     .collect()
             })
             .collect()
     }
 
-    fn cell_image(&self, source: CellSource, films: &[Framebuffers]) -> RgbImage {
+    fn cell_image(
+        &self,
+        source: CellSource,
+        films: &[Framebuffers],
+        encoder: &Encoder,
+    ) -> RgbImage {
         match (source, self.difference) {
             (CellSource::Model { variant, model }, _) => {
-                model_image(&films[variant], model, self.tone)
+                model_image(&films[variant], model, encoder)
             }
             (CellSource::Difference { variant }, Some(d)) => difference_image(&films[variant], d),
             (CellSource::Difference { variant }, None) => {
@@ -189,11 +198,11 @@ fn fill(canvas: &mut RgbImage, rect: Rect, colour: [u8; 3]) {
     }
 }
 
-/// The tone-mapped image of one model.
-pub fn model_image(film: &Framebuffers, model: usize, tone: ToneMap) -> RgbImage {
+/// The image of one model, tone-mapped by `encoder`.
+pub fn model_image(film: &Framebuffers, model: usize, encoder: &Encoder) -> RgbImage {
     let mut image = RgbImage::new(film.width, film.height);
     for (index, pixel) in image.pixels_mut().enumerate() {
-        *pixel = Rgb(tone.apply(film.color[index * film.models + model]));
+        *pixel = Rgb(encoder.apply(film.color[index * film.models + model]));
     }
     image
 }
