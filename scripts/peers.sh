@@ -80,9 +80,9 @@ HILIGHT="$ROOT/target/release/hilight"
 # The timeline's models (4) and Torrance-Sparrow only, for a
 # per-model-frame figure measured directly as well as divided out. Both
 # write the frames only, EXR and PNG, as the peers write theirs and as
-# bench-orbit.json does: the teapot's timeline also makes its movies, a
-# contact sheet and the viewer, which no peer makes (ffmpeg's encoding alone
-# is 0.4 of that render's time; docs/speed.md).
+# bench-orbit.json does: the teapot's timeline also makes a comparison grid
+# a frame, their movie, the differences plot and the viewer, which no peer
+# makes (together 0.4 of that render's wall time; docs/speed.md).
 hilight_runs() {
     local name=$1 timeline=$2
     local all="$WORK/$name-frames.json" one="$WORK/$name-one-model.json"
