@@ -3,6 +3,7 @@
 
 use super::configuration::{Configuration, KernelChoice, configurations};
 use super::flicker::FlickerSum;
+use super::front::{Judged, mark_pareto};
 use super::metrics::{self, ImageError};
 use super::progress::Progress;
 use super::relative::{RelativeError, relative_error};
@@ -91,7 +92,7 @@ fn measure_model(
     for row in &mut rows {
         row.speedup = default_ms / row.ms;
     }
-    mark_pareto(&mut rows);
+    mark_pareto(&mut rows, Judged::on(frames.len()));
     Ok(rows)
 }
 
@@ -247,46 +248,4 @@ pub fn render(scene: &Scene, configuration: &Configuration, frame: u32) -> Resul
         film = Some(f.film);
     })?;
     film.ok_or_else(|| Error::Internal("a frame rendered no film".into()))
-}
-
-/// Set `pareto` on the rows no other row dominates in (time, ꟻLIP).
-fn mark_pareto(rows: &mut [Row]) {
-    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.ms, r.error.flip)).collect();
-    for (row, &(ms, flip)) in rows.iter_mut().zip(&points) {
-        row.pareto = !points
-            .iter()
-            .any(|&(m, f)| m <= ms && f <= flip && (m < ms || f < flip));
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::tradeoff::configuration::reference;
-
-    fn row(ms: f64, flip: f64) -> Row {
-        Row {
-            configuration: reference(ModelKind::Phong),
-            kernel: Kernel::General,
-            ms,
-            speedup: 1.0,
-            error: ImageError {
-                psnr_db: 0.0,
-                max_abs: 0,
-                flip,
-            },
-            relative: RelativeError::default(),
-            flicker: None,
-            pareto: false,
-        }
-    }
-
-    #[test]
-    fn pareto_front_keeps_only_undominated_points() {
-        let mut rows = vec![row(10.0, 0.0), row(1.0, 0.2), row(2.0, 0.1), row(3.0, 0.15)];
-        rows.push(row(1.0, 0.2)); // a tie dominates neither copy
-        mark_pareto(&mut rows);
-        let front: Vec<bool> = rows.iter().map(|r| r.pareto).collect();
-        assert_eq!(front, [true, true, true, false, true]);
-    }
 }

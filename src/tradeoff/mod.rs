@@ -22,6 +22,7 @@
 mod configuration;
 mod flicker;
 mod frames;
+mod front;
 mod measure;
 pub mod metrics;
 pub mod plot;
@@ -34,6 +35,7 @@ pub use configuration::{
 };
 pub use flicker::{Flicker, FlickerSum, flicker};
 pub use frames::{FrameRun, Frames};
+pub use front::Judged;
 pub use measure::{measure, render};
 pub use relative::{RelativeError, relative_error};
 pub use table::{csv, markdown};
@@ -88,8 +90,9 @@ pub struct Row {
     /// Over a run of frames, the frame-to-frame changes against the
     /// reference's; None for one frame.
     pub flicker: Option<Flicker>,
-    /// On the model's Pareto front of time against ꟻLIP error: no other
-    /// row of the model is at least as fast and at least as accurate, and
+    /// On the model's Pareto front of time against the error it is judged
+    /// on ([`Judged`]: ꟻLIP for a frame, flicker over a run): no other row
+    /// of the model is at least as fast and at least as accurate, and
     /// better in one.
     pub pareto: bool,
 }
@@ -116,6 +119,11 @@ impl Tradeoff {
     /// The rows of `kind`.
     pub fn rows_of(&self, kind: ModelKind) -> impl Iterator<Item = &Row> {
         (self.rows.iter()).filter(move |row| row.configuration.spec.kind == kind)
+    }
+
+    /// The error the rows are judged on: flicker over a run of frames.
+    pub fn judged(&self) -> Judged {
+        Judged::on(self.frames.len())
     }
 
     /// "frame 24" or "frames 1–24".

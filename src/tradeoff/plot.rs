@@ -1,8 +1,9 @@
-//! The trade as a picture: a panel for each model, ꟻLIP error against
-//! milliseconds per frame (log scale), every configuration a labelled
-//! point, the model's Pareto front joined and drawn in the model's colour.
+//! The trade as a picture: a panel for each model, the error it is judged
+//! on (ꟻLIP for a frame, flicker over a run) against milliseconds per frame
+//! (log scale), every configuration a labelled point, the model's Pareto
+//! front joined and drawn in the model's colour.
 
-use super::{Row, Tradeoff};
+use super::{Judged, Row, Tradeoff};
 use crate::output::chart::{COLOURS, DrawError, FONT, SUPERSAMPLING, register_font};
 use image::RgbImage;
 use image::imageops::{self, FilterType};
@@ -43,7 +44,8 @@ pub fn render(tradeoff: &Tradeoff) -> Result<RgbImage, DrawError> {
         let panels = body.split_evenly((rows, columns));
         for (index, (&kind, panel)) in tradeoff.models.iter().zip(&panels).enumerate() {
             let rows: Vec<&Row> = tradeoff.rows_of(kind).collect();
-            draw(panel, kind.name(), &rows, COLOURS[index % COLOURS.len()])?;
+            let colour = COLOURS[index % COLOURS.len()];
+            draw(panel, kind.name(), &rows, tradeoff.judged(), colour)?;
         }
         root.present()?;
     }
@@ -52,7 +54,7 @@ pub fn render(tradeoff: &Tradeoff) -> Result<RgbImage, DrawError> {
     Ok(imageops::resize(&big, SIZE.0, SIZE.1, FilterType::Triangle))
 }
 
-/// The x range (ms, log scale) and y range (ꟻLIP) holding every point with
+/// The x range (ms, log scale) and y range (the error) holding every point with
 /// room for the labels: half a decade either side, 15 % above.
 fn ranges(points: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
     let fold = |f: fn(&(f64, f64)) -> f64, start: f64, pick: fn(f64, f64) -> f64| {
@@ -64,14 +66,15 @@ fn ranges(points: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
     ((low / 2.0, high * 2.0), (0.0, top * 1.15))
 }
 
-/// One model's panel: its rows, its front in `colour`.
+/// One model's panel: its rows' `judged` error, its front in `colour`.
 fn draw(
     area: &DrawingArea<BitMapBackend<'_>, Shift>,
     model: &str,
     rows: &[&Row],
+    judged: Judged,
     colour: RGBColor,
 ) -> Result<(), DrawError> {
-    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.ms, r.error.flip)).collect();
+    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.ms, judged.error(r))).collect();
     let ((x0, x1), (y0, y1)) = ranges(&points);
     let mut chart = ChartBuilder::on(area)
         .caption(model, (FONT, px(22)).into_font().color(&colour))
@@ -82,7 +85,7 @@ fn draw(
     chart
         .configure_mesh()
         .x_desc("milliseconds per frame (log scale, median)")
-        .y_desc("mean ꟻLIP error")
+        .y_desc(judged.name())
         .label_style((FONT, px(14)))
         .axis_desc_style((FONT, px(15)))
         .x_label_formatter(&|v| format!("{v}"))

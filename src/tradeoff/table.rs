@@ -86,12 +86,13 @@ pub fn markdown(tradeoff: &Tradeoff) -> String {
         "{} {} ({}×{}), median of {}; error against each model's reference (256 \
          samples, f64) on the tone-mapped 8-bit image, and as a fraction of max(1, value) on \
          the linear one{over_frames} **bold**: on the model's Pareto front of time against \
-         ꟻLIP.\n",
+         {}.\n",
         tradeoff.scene,
         tradeoff.frames_label(),
         tradeoff.size.0,
         tradeoff.size.1,
         count(tradeoff.runs as u64, "run"),
+        tradeoff.judged().name(),
     );
     for &kind in &tradeoff.models {
         // Writing into a String cannot fail.
