@@ -111,6 +111,45 @@ fn adaptive_frames_are_within_a_tenth_of_the_supersampled_reference() {
     }
 }
 
+#[test]
+fn no_sliver_of_the_rim_is_left_black() {
+    // Frame 3 of docs/tradeoff/mgo-edge-160.json: the light near the eye
+    // makes the rim the terminator. Pixel (37, 31) is 4.8 % covered, its
+    // centre off the disc; the rim point nearest it faces away from the
+    // light, the rest of its sliver towards it. Judged by the rim point
+    // alone it got the 16 samples of an unlit pixel, which all missed the
+    // sliver, and was black where the reference is lit; one frame earlier
+    // it was lit, so the rim flickered.
+    let scene = sphere(
+        MGO,
+        (13.312_238, 9.786_307),
+        160,
+        r#", "models": ["lambert"]"#,
+    );
+    let adaptive = render(&scene, SequencePlan::new(&scene).unwrap());
+    let reference = reference(&scene);
+    let pixel = 31 * 160 + 37;
+    let (value, expected) = (adaptive.color[pixel].x, reference.color[pixel].x);
+    assert!(
+        expected > 0.002,
+        "the reference's sliver is lit: {expected}"
+    );
+    assert!(
+        (value - expected).abs() < 0.5 * expected,
+        "the sliver: {value}, the reference {expected}"
+    );
+    // Nor is any other pixel the reference shows lit left black: slivers
+    // along a pixel's edge (one of 13 %, at the bottom, unlit but for the
+    // ambient term) fell between all 16 samples.
+    let black: Vec<usize> = (0..adaptive.color.len())
+        .filter(|&i| reference.color[i].x > 0.002 && adaptive.color[i].x == 0.0)
+        .collect();
+    assert!(
+        black.is_empty(),
+        "black where the reference is lit: {black:?}"
+    );
+}
+
 /// The pixels an adaptive render changed from the 1-sample render: the
 /// refined ones (the rest are the 1-sample render's pixels to the bit).
 fn refined_pixels(scene: &Scene) -> Vec<(u32, u32)> {

@@ -23,9 +23,10 @@
 //!    sphere, 8 samples of a pixel per SIMD packet). With the exact
 //!    coverage, the samples give only the shading: the mean over the
 //!    samples that hit, times the exact area. A pixel the silhouette
-//!    crosses that faces a light gets [`PARTIAL_SAMPLES`]: only its
-//!    samples inside the disc count, and a grazing highlight there varies
-//!    fastest.
+//!    crosses that faces a light (at its centre's normal or at any of its
+//!    corners', [`Disc::normals_across`]) gets [`PARTIAL_SAMPLES`]: only
+//!    its samples inside the disc count, and a grazing highlight there
+//!    varies fastest.
 //!
 //! Every first-pass value is a function of its pixel alone, so the decision
 //! and the refined values are too: a frame has the same bits for any
@@ -120,7 +121,7 @@ impl Renderer<'_> {
         bands.par_iter_mut().for_each(|band| {
             for (y, color, coverage) in band.rows() {
                 let pixels = &refine[y as usize];
-                if let Some(sphere) = &sphere {
+                if let (Some(sphere), Some(disc)) = (&sphere, &disc) {
                     // A lit pixel the silhouette crosses: the grazing
                     // highlight varies fastest there, and only its samples
                     // inside the disc count.
@@ -139,6 +140,7 @@ impl Renderer<'_> {
                             color: &mut *color,
                             coverage,
                             ring: cached.and_then(|cached| cached.ring_row(frame, y)),
+                            disc,
                         };
                         self.level.run(row);
                     }
@@ -190,6 +192,12 @@ impl Renderer<'_> {
         // The sphere's lights are at infinity.
         let towards: Vec<Vec3> = frame.lights.iter().map(|light| light.direction).collect();
         let hit = |x: usize, y| hit_of(0, towards.iter().copied(), disc.normal(x as u32, y));
+        // A partly covered pixel faces a light where any of its part of
+        // the disc does.
+        let partial_hit = |x: u32, y| {
+            (disc.normals_across(x, y).into_iter())
+                .fold(0, |bits, n| bits | hit_of(0, towards.iter().copied(), n))
+        };
         let rows = band.coverage.chunks_mut(width).zip(hits.chunks_mut(width));
         for (dy, (coverage, hits)) in rows.enumerate() {
             let y = band.first_row + dy as u32;
@@ -204,7 +212,7 @@ impl Renderer<'_> {
                     .collect(),
             };
             for (x, exact) in partial {
-                hits[x as usize] = hit(x as usize, y) | PARTIAL;
+                hits[x as usize] = partial_hit(x, y) | PARTIAL;
                 coverage[x as usize] = exact;
             }
         }

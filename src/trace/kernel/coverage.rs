@@ -42,8 +42,36 @@ impl Disc {
     /// The sphere's normal seen at pixel (x, y)'s centre, or, for a centre
     /// off the disc, at the nearest point of its rim (unit up to rounding).
     pub fn normal(&self, x: u32, y: u32) -> Vec3 {
-        let u = (f64::from(x) + 0.5 - self.cx) / self.radius;
-        let v = (self.cy - f64::from(y) - 0.5) / self.radius;
+        self.normal_at(f64::from(x) + 0.5, f64::from(y) + 0.5)
+    }
+
+    /// The normals at pixel (x, y)'s centre and its four corners, each
+    /// taken as [`Disc::normal`] takes the centre's. Where a light faces
+    /// none of them it faces none of the pixel's part of the disc, as far
+    /// as a partly covered pixel goes: that part is a sliver between the
+    /// rim and the corners inside it. The rim point alone is not enough:
+    /// with the light near the eye the rim is the terminator, so its normal
+    /// can face away while the rest of the sliver, turned towards the eye,
+    /// is lit.
+    pub fn normals_across(&self, x: u32, y: u32) -> [Vec3; 5] {
+        let (x, y) = (f64::from(x), f64::from(y));
+        [(0.5, 0.5), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+            .map(|(dx, dy)| self.normal_at(x + dx, y + dy))
+    }
+
+    /// One normal of pixel (x, y)'s part of the disc, for a sliver no
+    /// sample hit: the mean of [`Disc::normals_across`], which lie on the
+    /// sliver's rim and at its corners inside the disc.
+    pub fn sliver_normal(&self, x: u32, y: u32) -> Vec3 {
+        let sum: Vec3 = self.normals_across(x, y).into_iter().sum();
+        sum.normalize_or(self.normal(x, y))
+    }
+
+    /// The normal seen at the image point (px, py), in pixels, or at the
+    /// nearest point of the rim for a point off the disc.
+    fn normal_at(&self, px: f64, py: f64) -> Vec3 {
+        let u = (px - self.cx) / self.radius;
+        let v = (self.cy - py) / self.radius;
         let squared = u * u + v * v;
         let (u, v, w) = if squared > 1.0 {
             let scale = squared.sqrt().recip();
@@ -140,6 +168,24 @@ mod tests {
         assert!((d.normal(10, 10) - Vec3::Z).length() < 1e-6);
         assert!((d.normal(30, 10) - Vec3::X).length() < 1e-6);
         assert!((d.normal(10, 0) - Vec3::Y).length() < 1e-3);
+    }
+
+    #[test]
+    fn a_sliver_whose_rim_faces_away_from_a_front_light_faces_it_inside() {
+        // A disc of radius 64 px centred in a 160² frame, and the pixel
+        // whose upper-left sliver it covers: its centre is 0.49 px off the
+        // rim, its lower-right corner 0.22 px inside, where the normal
+        // leans 4.7° towards the eye.
+        let d = disc(80.0, 80.0, 64.0);
+        let light = Vec3::new(0.226_907, 0.169_974, 0.958_969);
+        let rim = d.normal(37, 31);
+        assert!(rim.z.abs() < 1e-6 && rim.dot(light) < 0.0, "{rim}");
+        let across = d.normals_across(37, 31);
+        assert_eq!(across[0], rim);
+        let inner = across[4];
+        assert!(inner.z > 0.08 && inner.dot(light) > 0.05, "{inner}");
+        // Inside the disc every point is the centre's own.
+        assert!(d.normals_across(80, 80).iter().all(|n| n.z > 0.99));
     }
 
     /// The fraction of an n×n grid of points in pixel (x, y) inside the disc.

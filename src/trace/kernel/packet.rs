@@ -3,6 +3,7 @@
 //! object list, the shadow test, the (u, v) or a per-pixel F, each lane the
 //! general kernel's arithmetic so that each pixel is the same to the bit.
 
+use super::coverage::Disc;
 use super::general::filtered_reflected;
 use super::visibility::RingRow;
 use super::{Renderer, reflected};
@@ -28,6 +29,19 @@ pub(super) struct PacketSample {
 }
 
 impl PacketSample {
+    /// A sample whose first lane alone hit, at the unit `normal`.
+    #[inline(always)]
+    fn one(normal: Vec3) -> PacketSample {
+        let mut normals = [[0.0; LANES]; 3];
+        for (axis, value) in normals.iter_mut().zip(normal.to_array()) {
+            axis[0] = value;
+        }
+        PacketSample {
+            normal: normals,
+            hit: 1,
+        }
+    }
+
     /// 1 in each lane that hit, 0 elsewhere.
     #[inline(always)]
     fn hits(&self) -> F32x8 {
@@ -209,28 +223,39 @@ impl OrthographicSphere<'_> {
     /// (an adaptive render's refinement), traced or taken from `cached`
     /// (the same packets traced earlier): each model's radiance summed over
     /// the samples that hit written into `out`, the number that hit
-    /// returned.
+    /// returned. Where none hit, the one sample at the unit normal
+    /// `sliver()` gives, if any, is shaded instead, as one of `n`.
     #[inline(always)]
     fn supersampled(
         &self,
         (x, y): (u32, u32),
         (hash, n): (u64, u32),
         cached: Option<&[PacketSample]>,
+        sliver: impl FnOnce() -> Option<Vec3>,
         out: &mut [Vec3],
     ) -> u32 {
         let mut sums = vec![Vector3::splat(Vec3::ZERO); out.len()];
         let mut hits = 0;
-        for k0 in (0..n).step_by(LANES) {
-            let traced;
-            let sample = match cached {
-                Some(samples) => &samples[k0 as usize / LANES],
-                None => {
-                    traced = self.sphere.trace_samples((x, y), (hash, k0, n));
-                    &traced
+        let mut sliver = Some(sliver);
+        let mut k0 = 0;
+        // One loop and one call of `shade` for both, so that the shading,
+        // inlined into every SIMD level's copy, is compiled once a level.
+        loop {
+            let sample = if k0 < n {
+                let sample = match cached {
+                    Some(samples) => samples[k0 as usize / LANES],
+                    None => self.sphere.trace_samples((x, y), (hash, k0, n)),
+                };
+                k0 += LANES as u32;
+                sample
+            } else {
+                match (hits, sliver.take().and_then(|sliver| sliver())) {
+                    (0, Some(normal)) => PacketSample::one(normal),
+                    _ => break,
                 }
             };
             hits += sample.hit.count_ones();
-            self.shade(sample, n, &mut sums);
+            self.shade(&sample, n, &mut sums);
         }
         for (out, sum) in out.iter_mut().zip(sums.iter()) {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(|lanes| lanes.to_array().iter().sum());
@@ -254,6 +279,8 @@ pub(super) struct RefinedRow<'a, 'r> {
     pub coverage: &'a [f32],
     /// The row's silhouette ring from the trace-once cache.
     pub ring: Option<&'a RingRow>,
+    /// The sphere's silhouette, for a sliver no sample hits.
+    pub disc: &'a Disc,
 }
 
 impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
@@ -267,10 +294,13 @@ impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
             let out = &mut self.color[x as usize * models..][..models];
             let hash = pixel_hash(seed, x, self.y);
             let cached = self.ring.and_then(|ring| ring.samples(x, self.samples));
-            let hits = (self.sphere).supersampled((x, self.y), (hash, self.samples), cached, out);
-            // A sliver no sample hit is left black: it covers less than a
-            // sample's cell.
             let exact = self.coverage[x as usize];
+            // A sliver between the samples, along an edge of the pixel as
+            // much as in a corner (one 13 % covered was missed by all 16),
+            // is shaded at one normal of it rather than left black.
+            let sliver = || (exact > 0.0).then(|| self.disc.sliver_normal(x, self.y));
+            let samples = (hash, self.samples);
+            let hits = (self.sphere).supersampled((x, self.y), samples, cached, sliver, out);
             let weight = if hits > 0 { exact / hits as f32 } else { 0.0 };
             out.iter_mut().for_each(|v| *v *= weight);
         }
