@@ -8,6 +8,7 @@ use crate::output::text::{self, Align};
 use crate::scene::Difference;
 use ab_glyph::FontRef;
 use image::{Rgb, RgbImage, imageops};
+use std::cell::OnceCell;
 
 const BACKGROUND: [u8; 3] = [24, 24, 24];
 /// Background of the label strips.
@@ -18,17 +19,18 @@ const INK: [u8; 3] = [235, 235, 235];
 const SECOND_INK: [u8; 3] = [170, 170, 170];
 
 impl ComparePlan {
-    /// Every cell's image from `films[variant]`, row by row.
-    pub fn cell_images(&self, films: &[Framebuffers]) -> Vec<Vec<RgbImage>> {
-        // The tone map as a table, built once for every cell: a frame's
-        // grid holds each model's picture, and the formula per pixel took
-        // a tenth of the teapot orbit's render.
-        let encoder = self.tone.encoder();
+    /// Every cell's image from `films[variant]`, row by row. A model's
+    /// cell is `shown[variant][model]` (RGB8, in this plan's tone map) where
+    /// the variant has it, and is tone-mapped from the film where not.
+    pub fn cell_images(&self, films: &[Framebuffers], shown: &[&[Vec<u8>]]) -> Vec<Vec<RgbImage>> {
+        // The tone map as a table, built at most once a grid: the formula
+        // per pixel took a tenth of the teapot orbit's render.
+        let encoder = OnceCell::new();
         self.cells
             .iter()
             .map(|row| {
                 row.iter()
-                    .map(|cell| self.cell_image(cell.source, films, &encoder))
+                    .map(|cell| self.cell_image(cell.source, films, shown, &encoder))
                     .collect()
             })
             .collect()
@@ -38,11 +40,17 @@ impl ComparePlan {
         &self,
         source: CellSource,
         films: &[Framebuffers],
-        encoder: &Encoder,
+        shown: &[&[Vec<u8>]],
+        encoder: &OnceCell<Encoder>,
     ) -> RgbImage {
         match (source, self.difference) {
             (CellSource::Model { variant, model }, _) => {
-                model_image(&films[variant], model, encoder)
+                let film = &films[variant];
+                let image = (shown.get(variant).and_then(|images| images.get(model)))
+                    .and_then(|rgb| RgbImage::from_raw(film.width, film.height, rgb.clone()));
+                image.unwrap_or_else(|| {
+                    model_image(film, model, encoder.get_or_init(|| self.tone.encoder()))
+                })
             }
             (CellSource::Difference { variant }, Some(d)) => difference_image(&films[variant], d),
             (CellSource::Difference { variant }, None) => {
@@ -375,6 +383,44 @@ mod tests {
             .collect();
         let frame = plan.compose(&images, "title");
         assert_eq!(plan.cells_of(&frame, 7, 5), images);
+    }
+
+    #[test]
+    fn a_variants_shown_images_are_its_cells_and_the_rest_are_tone_mapped() {
+        let json = r#"{"name": "c", "frames": 1, "resolution": [3, 2],
+          "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}],
+          "lights": [{"keys": [{"frame": 1, "azimuth": 30}]}],
+          "models": ["lambert", "phong"],
+          "variants": [{"name": "a", "override": {}}, {"name": "b", "override": {}}]}"#;
+        let plan = ComparePlan::new(&crate::scene::parse(json, "c.json").unwrap()).unwrap();
+        let mut film = Framebuffers::new(3, 2, 2);
+        film.color = (0..12).map(|i| Vec3::splat(i as f32 / 8.0)).collect();
+        let films = [film.clone(), film];
+        let encoder = plan.tone.encoder();
+        let mapped: Vec<RgbImage> = (0..2)
+            .map(|m| model_image(&films[0], m, &encoder))
+            .collect();
+        // Variant b's images, marked so that a copy shows: model m is m + 1.
+        let shown: Vec<Vec<u8>> = (1..=2u8).map(|m| vec![m; 3 * 2 * 3]).collect();
+        let cells = plan.cell_images(&films, &[&[], &shown]);
+        let b_row = (plan.cells.iter())
+            .position(|row| matches!(row[0].source, CellSource::Model { variant: 1, .. }))
+            .unwrap();
+        for (r, row) in plan.cells.iter().enumerate() {
+            for (cell, image) in row.iter().zip(&cells[r]) {
+                let CellSource::Model { variant, model } = cell.source else {
+                    continue;
+                };
+                match variant {
+                    1 => assert_eq!(image.as_raw(), &shown[model], "row {r}"),
+                    _ => assert_eq!(image, &mapped[model], "row {r}"),
+                }
+            }
+        }
+        assert_ne!(b_row, 0, "variant b has a row of its own");
+        // Without images every cell is tone-mapped from its film.
+        let plain = plan.cell_images(&films, &[]);
+        assert!(plain.iter().flatten().all(|image| mapped.contains(image)));
     }
 
     #[test]

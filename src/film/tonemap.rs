@@ -89,6 +89,11 @@ pub struct Encoder {
 }
 
 impl Encoder {
+    /// The tone map it applies.
+    pub fn tone(&self) -> ToneMap {
+        self.tone
+    }
+
     /// The same as [`ToneMap::apply`].
     #[inline(always)]
     pub fn apply(&self, linear: Vec3) -> [u8; 3] {

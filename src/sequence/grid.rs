@@ -18,7 +18,7 @@ use image::RgbImage;
 use std::path::Path;
 
 /// Write the grid of frame `frame` of `scene` (`grid`), made from every
-/// track's framebuffers `films`, into `top`.
+/// track's framebuffers `films` and display images `images`, into `top`.
 pub(super) fn write_frame(
     scene: &Scene,
     grid: &ComparePlan,
@@ -26,6 +26,7 @@ pub(super) fn write_frame(
     top: &Layout,
     frame: u32,
     films: &[Framebuffers],
+    images: &[Vec<Vec<u8>>],
 ) -> Result<()> {
     let mut lights = Vec::with_capacity(tracks.len());
     for track in tracks {
@@ -35,7 +36,16 @@ pub(super) fn write_frame(
             lights.push((track.part.name.clone(), degrees.0, degrees.1));
         }
     }
-    let mut images = grid.cell_images(films);
+    // A track's images are the grid's cells when its tone map is the
+    // grid's, as a sequence makes it: the grid then copies them rather
+    // than tone-mapping every model again.
+    let shown: Vec<&[Vec<u8>]> = (tracks.iter().zip(images))
+        .map(|(track, images)| match track.encoder.tone() == grid.tone {
+            true => images.as_slice(),
+            false => &[],
+        })
+        .collect();
+    let mut images = grid.cell_images(films, &shown);
     if scene.compare.as_ref().is_some_and(|c| c.lobe_inset) {
         add_lobe_insets(tracks, grid, frame, &mut images)?;
     }

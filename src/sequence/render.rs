@@ -34,17 +34,31 @@ impl Render<'_, '_> {
     /// Render frame `frame` of every part over `films` and write its files,
     /// then its grid.
     pub fn frame(&self, frame: u32, films: &mut [Framebuffers]) -> Result<Frame> {
-        let parts = (self.tracks.iter().zip(films.iter_mut()))
+        let rendered = (self.tracks.iter().zip(films.iter_mut()))
             .map(|(track, film)| track.render_frame(frame, film))
             .collect::<Result<Vec<_>>>()?;
+        let (parts, images): (Vec<_>, Vec<_>) =
+            rendered.into_iter().map(|r| (r.record, r.images)).unzip();
         let grid_ms = match self.grid {
             None => 0.0,
             Some(plan) => {
                 let started = Instant::now();
-                grid::write_frame(self.scene, plan, self.tracks, self.top, frame, films)?;
+                let written = grid::write_frame(
+                    self.scene,
+                    plan,
+                    self.tracks,
+                    self.top,
+                    frame,
+                    films,
+                    &images,
+                );
+                written?;
                 started.elapsed().as_secs_f64() * 1e3
             }
         };
+        for (track, images) in self.tracks.iter().zip(images) {
+            track.images.give(images);
+        }
         Ok(Frame {
             top: self.top_record(frame, &parts, grid_ms),
             parts,

@@ -63,9 +63,19 @@ pub(super) fn tracks<'a, 's>(
         .collect()
 }
 
+/// A part's frame, rendered and written.
+pub(super) struct Rendered {
+    pub record: FrameRecord,
+    /// Its display images, a model each, in the part's tone map ([`Track::encoder`]);
+    /// none when it writes no PNG and measures no ꟻLIP. Give them back to
+    /// [`Track::images`] when done with them.
+    pub images: Vec<Vec<u8>>,
+}
+
 /// What writing a frame left.
 struct Written {
     files: Vec<PathBuf>,
+    images: Vec<Vec<u8>>,
     /// Half-float samples clamped.
     saturated: usize,
     /// Colour values clamped to finite ones ([`film::clamp_to_finite`]).
@@ -76,13 +86,13 @@ struct Written {
 
 impl Track<'_, '_> {
     /// Render `frame` over `film` and write its files.
-    pub fn render_frame(&self, frame: u32, film: &mut Framebuffers) -> Result<FrameRecord> {
+    pub fn render_frame(&self, frame: u32, film: &mut Framebuffers) -> Result<Rendered> {
         let started = Instant::now();
         let plan = self.renderer.plan().frame(self.part.scene, frame);
         film.render(&self.renderer, &plan);
         let rendered = Instant::now();
         let written = self.write_frame(&plan, film)?;
-        Ok(FrameRecord {
+        let record = FrameRecord {
             frame,
             lights: FrameLights::One(metadata::lights(&plan)),
             files: (written.files.iter())
@@ -94,6 +104,10 @@ impl Track<'_, '_> {
             clamped: written.clamped,
             differences: written.differences,
             resumed: false,
+        };
+        Ok(Rendered {
+            record,
+            images: written.images,
         })
     }
 
@@ -190,9 +204,9 @@ impl Track<'_, '_> {
                 })?;
             files.push(path);
         }
-        self.images.give(images);
         Ok(Written {
             files,
+            images,
             saturated,
             clamped: encoded.clamped,
             differences,
