@@ -126,12 +126,135 @@ fn panel(
                 PathElement::new([(x, y), (x + px(20) as i32, y)], colour.stroke_width(px(2)))
             });
     }
+    let font = (FONT, px(15)).into_text_style(area);
+    let mut text = (0, 0);
+    for (name, _) in curves {
+        let (w, h) = area.estimate_text_size(name, &font)?;
+        text = (text.0.max(w), text.1.max(h));
+    }
+    let legend = Legend {
+        width: text.0 + SWATCH + 3 * LEGEND_MARGIN,
+        height: curves.len() as u32 * (text.1 + px(6)) + 2 * LEGEND_MARGIN,
+    };
+    let plot = chart.plotting_area().dim_in_pixel();
     chart
         .configure_series_labels()
-        .label_font((FONT, px(15)))
+        .label_font(font.clone())
+        .legend_area_size(SWATCH + px(6))
+        .margin(LEGEND_MARGIN)
         .border_style(RGBColor(150, 150, 150))
         .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(legend.least_in_the_way(curves, (frames, high), plot))
         .draw()?;
     Ok(())
+}
+
+/// The legend's line sample, and its box's margin, in drawing pixels.
+const SWATCH: u32 = px(20);
+const LEGEND_MARGIN: u32 = px(8);
+
+/// The legend's box, in drawing pixels.
+struct Legend {
+    width: u32,
+    height: u32,
+}
+
+impl Legend {
+    /// Where the legend hides least of the curves, in a plotting area of
+    /// `plot` pixels spanning frames 1 to `frames` and values 0 to `high`:
+    /// the top corners and middle, then the bottom corners, counted by the
+    /// points of the curves (16 along each segment) inside each box; the
+    /// first of those places on a tie.
+    fn least_in_the_way(
+        &self,
+        curves: &[(&str, &[Option<f64>])],
+        (frames, high): (f64, f64),
+        (width, height): (u32, u32),
+    ) -> SeriesLabelPosition {
+        let (w, h) = (f64::from(width), f64::from(height));
+        let to_pixel = |frame: f64, value: f64| {
+            let x = (frame - 1.0) / (frames - 1.0).max(1e-9) * w;
+            (x, (1.0 - value / high) * h)
+        };
+        let mut points = Vec::new();
+        for (_, values) in curves {
+            let defined = values
+                .iter()
+                .enumerate()
+                .map(|(f, v)| v.map(|v| ((f + 1) as f64, v)));
+            let defined: Vec<Option<(f64, f64)>> = defined.collect();
+            for pair in defined.windows(2) {
+                if let [Some(a), Some(b)] = pair {
+                    points.extend((0..16).map(|k| {
+                        let t = f64::from(k) / 16.0;
+                        to_pixel(a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+                    }));
+                }
+            }
+        }
+        let (m, lw, lh) = (
+            f64::from(LEGEND_MARGIN),
+            f64::from(self.width),
+            f64::from(self.height),
+        );
+        let places = [
+            (SeriesLabelPosition::UpperLeft, (m, m)),
+            (SeriesLabelPosition::UpperMiddle, ((w - lw) / 2.0, m)),
+            (SeriesLabelPosition::UpperRight, (w - m - lw, m)),
+            (SeriesLabelPosition::LowerLeft, (m, h - m - lh)),
+            (SeriesLabelPosition::LowerRight, (w - m - lw, h - m - lh)),
+        ];
+        let hidden = |&(x0, y0): &(f64, f64)| {
+            (points.iter())
+                .filter(|&&(x, y)| (x0..=x0 + lw).contains(&x) && (y0..=y0 + lh).contains(&y))
+                .count()
+        };
+        let mut best = (usize::MAX, SeriesLabelPosition::UpperLeft);
+        for (place, corner) in places {
+            let count = hidden(&corner);
+            if count < best.0 {
+                best = (count, place);
+            }
+        }
+        best.1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn place(values: &[f64]) -> SeriesLabelPosition {
+        let values: Vec<Option<f64>> = values.iter().copied().map(Some).collect();
+        let legend = Legend {
+            width: 200,
+            height: 60,
+        };
+        legend.least_in_the_way(&[("a", &values)], (values.len() as f64, 1.0), (1000, 300))
+    }
+
+    fn name(place: SeriesLabelPosition) -> &'static str {
+        match place {
+            SeriesLabelPosition::UpperLeft => "upper left",
+            SeriesLabelPosition::UpperMiddle => "upper middle",
+            SeriesLabelPosition::UpperRight => "upper right",
+            SeriesLabelPosition::LowerLeft => "lower left",
+            SeriesLabelPosition::LowerRight => "lower right",
+            _ => "elsewhere",
+        }
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_curves_are_not() {
+        // Lambert against Torrance-Sparrow over an orbit: high at both
+        // ends, low when the light is behind.
+        let valley = [0.95, 0.9, 0.6, 0.2, 0.1, 0.2, 0.6, 0.9, 0.95];
+        assert_eq!(name(place(&valley)), "upper middle");
+        // The largest difference: a peak in the middle.
+        let peak = [0.05, 0.1, 0.3, 0.9, 0.95, 0.9, 0.3, 0.1, 0.05];
+        assert_eq!(name(place(&peak)), "upper left");
+        // High on the left only.
+        let falling = [0.95, 0.9, 0.85, 0.8, 0.5, 0.3, 0.2, 0.1, 0.1];
+        assert_eq!(name(place(&falling)), "upper right");
+    }
 }
