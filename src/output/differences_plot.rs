@@ -253,8 +253,10 @@ mod tests {
         // The largest difference: a peak in the middle.
         let peak = [0.05, 0.1, 0.3, 0.9, 0.95, 0.9, 0.3, 0.1, 0.05];
         assert_eq!(name(place(&peak)), "upper left");
-        // High on the left only.
-        let falling = [0.95, 0.9, 0.85, 0.8, 0.5, 0.3, 0.2, 0.1, 0.1];
+        // High but on the right.
+        let falling = [0.95, 0.9, 0.9, 0.9, 0.9, 0.9, 0.5, 0.1, 0.1];
         assert_eq!(name(place(&falling)), "upper right");
+        // High everywhere: below it.
+        assert_eq!(name(place(&[0.9; 9])), "lower left");
     }
 }
