@@ -360,15 +360,24 @@ mod tests {
         assert_eq!(false_colour(5.0, 1.0), false_colour(1.0, 1.0));
     }
 
+    /// The grid of two variants, "a" and "b", of lambert and phong on
+    /// `width` × `height` frames, with `compare` (a `"compare"` key after a
+    /// comma, or nothing).
+    fn two_variants(width: u32, height: u32, compare: &str) -> ComparePlan {
+        let json = format!(
+            r#"{{"name": "c", "frames": 1, "resolution": [{width}, {height}],
+          "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}],
+          "lights": [{{"keys": [{{"frame": 1, "azimuth": 30}}]}}],
+          "models": ["lambert", "phong"],
+          "variants": [{{"name": "a", "override": {{}}}}, {{"name": "b", "override": {{}}}}]
+          {compare}}}"#
+        );
+        ComparePlan::new(&crate::scene::parse(&json, "c.json").unwrap()).unwrap()
+    }
+
     #[test]
     fn cells_cut_out_of_a_composed_frame_are_the_cells() {
-        let json = r#"{"name": "c", "frames": 1, "resolution": [7, 5],
-          "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}],
-          "lights": [{"keys": [{"frame": 1, "azimuth": 30}]}],
-          "models": ["lambert", "phong"],
-          "variants": [{"name": "a", "override": {}}, {"name": "b", "override": {}}],
-          "compare": {"difference": ["lambert", "phong"]}}"#;
-        let plan = ComparePlan::new(&crate::scene::parse(json, "c.json").unwrap()).unwrap();
+        let plan = two_variants(7, 5, r#", "compare": {"difference": ["lambert", "phong"]}"#);
         // Every cell a different colour and pattern, so a shifted cut differs.
         let images: Vec<Vec<RgbImage>> = (0..2u8)
             .map(|r| {
@@ -387,12 +396,7 @@ mod tests {
 
     #[test]
     fn a_variants_shown_images_are_its_cells_and_the_rest_are_tone_mapped() {
-        let json = r#"{"name": "c", "frames": 1, "resolution": [3, 2],
-          "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}],
-          "lights": [{"keys": [{"frame": 1, "azimuth": 30}]}],
-          "models": ["lambert", "phong"],
-          "variants": [{"name": "a", "override": {}}, {"name": "b", "override": {}}]}"#;
-        let plan = ComparePlan::new(&crate::scene::parse(json, "c.json").unwrap()).unwrap();
+        let plan = two_variants(3, 2, "");
         let mut film = Framebuffers::new(3, 2, 2);
         film.color = (0..12).map(|i| Vec3::splat(i as f32 / 8.0)).collect();
         let films = [film.clone(), film];

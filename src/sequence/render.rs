@@ -43,16 +43,8 @@ impl Render<'_, '_> {
             None => 0.0,
             Some(plan) => {
                 let started = Instant::now();
-                let written = grid::write_frame(
-                    self.scene,
-                    plan,
-                    self.tracks,
-                    self.top,
-                    frame,
-                    films,
-                    &images,
-                );
-                written?;
+                let (tracks, top) = (self.tracks, self.top);
+                grid::write_frame(self.scene, plan, tracks, top, frame, films, &images)?;
                 started.elapsed().as_secs_f64() * 1e3
             }
         };
