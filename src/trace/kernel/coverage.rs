@@ -172,10 +172,10 @@ mod tests {
 
     #[test]
     fn a_sliver_whose_rim_faces_away_from_a_front_light_faces_it_inside() {
-        // A disc of radius 64 px centred in a 160² frame, and the pixel
-        // whose upper-left sliver it covers: its centre is 0.49 px off the
-        // rim, its lower-right corner 0.22 px inside, where the normal
-        // leans 4.7° towards the eye.
+        // A disc of radius 64 px centred in a 160² frame, and a pixel at
+        // its upper left whose lower-right corner it covers: the pixel's
+        // centre is 0.49 px off the rim, that corner 0.22 px inside, where
+        // the normal leans 4.7° towards the eye.
         let d = disc(80.0, 80.0, 64.0);
         let light = Vec3::new(0.226_907, 0.169_974, 0.958_969);
         let rim = d.normal(37, 31);
