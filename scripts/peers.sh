@@ -86,11 +86,18 @@ HILIGHT="$ROOT/target/release/hilight"
 hilight_runs() {
     local name=$1 timeline=$2
     local all="$WORK/$name-frames.json" one="$WORK/$name-one-model.json"
-    python3 - "$timeline" "$all" "$one" <<'EOF'
+    local adaptive="$WORK/$name-adaptive.json"
+    python3 - "$timeline" "$all" "$one" "$adaptive" <<'EOF'
 import json, sys
 t = json.load(open(sys.argv[1]))
 t["output"].update(movie=False, viewer=False)
 json.dump(t, open(sys.argv[2], "w"))
+# A timeline that names its samples, as it would be without them: the
+# adaptive default (issue 15), whose speed is held to the same targets.
+if "samples" in t and t["samples"] != 1:
+    a = dict(t, name=t["name"] + "-adaptive")
+    del a["samples"]
+    json.dump(a, open(sys.argv[4], "w"))
 t["models"] = ["torrance-sparrow"]
 t["name"] += "-one-model"
 json.dump(t, open(sys.argv[3], "w"))
@@ -105,6 +112,11 @@ EOF
     say "== hilight, $name: one model"
     printf '%s\thilight\t1\t%s\n' "$name" \
         "$(seconds "$HILIGHT" render "$one" --out "$WORK/hilight-$name-one" --force --quiet)" >>"$RESULTS"
+    if [[ -f "$adaptive" ]]; then
+        say "== hilight, $name: $models models, adaptive sampling (the timeline without samples)"
+        printf '%s\thilight, adaptive\t%s\t%s\n' "$name" "$models" \
+            "$(seconds "$HILIGHT" render "$adaptive" --out "$WORK/hilight-$name-adaptive" --force --quiet)" >>"$RESULTS"
+    fi
 }
 
 # ------------------------------------------------------------------ Mitsuba
@@ -293,9 +305,17 @@ print("\n| workload | renderer | models | wall s | ms per model-frame | hilight 
 print("|---|---|---|---|---|---|")
 for workload in dict.fromkeys(r[0] for r in rows):
     mine = [r for r in rows if r[0] == workload]
-    hilight = next(float(r[3]) / (FRAMES * int(r[2])) for r in mine if r[1] == "hilight" and r[2] != "1")
+    per = {(r[1], r[2]): float(r[3]) / (FRAMES * int(r[2])) * 1e3 for r in mine}
+    hilight = next(ms for (renderer, models), ms in per.items() if renderer == "hilight" and models != "1")
+    peers = {renderer: ms for (renderer, _), ms in per.items() if not renderer.startswith("hilight")}
     for _, renderer, models, s in mine:
-        per = float(s) / (FRAMES * int(models)) * 1e3
-        ratio = "" if renderer == "hilight" else f"{per / (hilight * 1e3):.1f}× faster"
-        print(f"| {workload} | {renderer} | {models} | {float(s):.3f} | {per:.2f} | {ratio} |")
+        ms = per[(renderer, models)]
+        if renderer == "hilight, adaptive":
+            # The adaptive render against each peer's own time.
+            ratio = ", ".join(f"{peer}: {p / ms:.1f}× faster" for peer, p in peers.items())
+        elif renderer.startswith("hilight"):
+            ratio = ""
+        else:
+            ratio = f"{ms / hilight:.1f}× faster"
+        print(f"| {workload} | {renderer} | {models} | {float(s):.3f} | {ms:.2f} | {ratio} |")
 EOF

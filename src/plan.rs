@@ -280,13 +280,22 @@ impl SequencePlan {
         let mib = |bytes: u64| bytes as f64 / f64::from(1 << 20);
         let budget = mib(VISIBILITY_BUDGET_BYTES);
         match self.visibility {
-            Visibility::Cached { bytes } => format!(
-                "visibility: traced once, each frame only shades it (the camera and the objects \
-                 are static, as in every timeline, which keys only lights; the samples fall in \
-                 the same places every frame; the cache takes at most {:.1} MiB of the {budget} \
-                 MiB budget)",
-                mib(bytes)
-            ),
+            Visibility::Cached { bytes } => {
+                let refined = match (self.kernel, self.sampling) {
+                    (Kernel::General | Kernel::GeneralF64, Sampling::Adaptive) => {
+                        "; each refined pixel's samples are kept, in the rest of the budget, as \
+                         the first frame that refines it traces them"
+                    }
+                    _ => "",
+                };
+                format!(
+                    "visibility: traced once, each frame only shades it (the camera and the \
+                     objects are static, as in every timeline, which keys only lights; the \
+                     samples fall in the same places every frame; the cache takes at most {:.1} \
+                     MiB of the {budget} MiB budget{refined})",
+                    mib(bytes)
+                )
+            }
             Visibility::PerFrame(PerFrame::MovingSamples) => "visibility: traced every frame \
                 (seed_per_frame moves the samples every frame)"
                 .to_string(),

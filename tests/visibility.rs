@@ -105,6 +105,62 @@ fn cached_frames_are_the_traced_frames_with_shadows_textures_and_samples() {
     assert_cached_equals_traced(&scene, "cache.json");
 }
 
+/// An adaptive render in the general kernel keeps each refined pixel's
+/// hits as the first frame that refines it traces them: frames shaded from
+/// them, in any order and again, are the frames traced every time.
+#[test]
+fn kept_refined_samples_give_the_traced_frames_in_any_order() {
+    let json = r#"{
+        "name": "kept", "frames": 5, "resolution": [43, 31],
+        "camera": {"type": "orthographic", "eye": [0, 3, 5], "target": [0, 0, 0], "up": [0, 1, 0], "height": 2.6},
+        "objects": [
+          {"type": "torus", "center": [0, 0, 0], "axis": [0, 1, 0], "major_radius": 0.8, "minor_radius": 0.35, "material": "aluminum"}
+        ],
+        "lights": [
+          {"type": "directional", "keys": [{"frame": 1, "azimuth": -70, "elevation": 20}, {"frame": 5, "azimuth": 80, "elevation": 40}]}
+        ],
+        "models": ["lambert", "blinn-phong", "torrance-sparrow"],
+        "output": {"dir": "out/kept", "exr": "half", "png": false}
+    }"#;
+    let scene = scene::parse(json, "kept.json").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.samples, Sampling::Adaptive);
+    let plan = SequencePlan::new(&scene).unwrap();
+    assert!(plan.shadows.is_some(), "a torus shadows itself");
+    assert!(
+        (plan.explain().iter()).any(|line| line.contains("each refined pixel's samples are kept")),
+        "{:?}",
+        plan.explain()
+    );
+    let built = build(&scene).unwrap();
+    let cached = Renderer::new(&scene, &built, plan.clone());
+    let traced = Renderer::new(&scene, &built, plan.traced_per_frame());
+    let mut kept = Vec::new();
+    for frame in [3, 1, 5, 3, 2] {
+        let film = Framebuffers::rendered(&cached, &cached.plan().frame(&scene, frame));
+        let expected = Framebuffers::rendered(&traced, &traced.plan().frame(&scene, frame));
+        assert!(bits(&film) == bits(&expected), "frame {frame} differs");
+        kept.push(cached.refined_pixels_kept());
+    }
+    assert_eq!(
+        traced.refined_pixels_kept(),
+        0,
+        "the uncached path keeps none"
+    );
+    // The first frame keeps every pixel it refines; the next keep those the
+    // earlier did not refine (frame 1, with the light elsewhere, some), and
+    // frame 3 again keeps none.
+    assert!(kept[0] > 0 && kept[0] < kept[1], "{kept:?}");
+    assert!(kept.windows(2).all(|k| k[0] <= k[1]), "{kept:?}");
+    assert_eq!(kept[3], kept[2], "{kept:?}");
+    // Each pixel kept was traced once, where every frame that refined it
+    // would have traced it again.
+    assert!(
+        2 * kept[4] < cached.refined_pixels(),
+        "refined {} over the frames, {kept:?} kept",
+        cached.refined_pixels()
+    );
+}
+
 #[test]
 fn the_plan_traces_every_frame_where_samples_move_or_the_cache_is_too_large() {
     let orbit = scene::load("sequences/bench-orbit.json".as_ref()).unwrap();

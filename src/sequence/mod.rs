@@ -169,6 +169,10 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
             let refined: u64 = tracks.iter().map(|t| t.renderer.refined_pixels()).sum();
             refined as f64 / traced
         }),
+        refined_kept: tracks
+            .iter()
+            .map(|t| t.renderer.refined_pixels_kept())
+            .sum(),
         saturated: records.iter().map(|r| r.saturated).sum(),
         clamped: records.iter().map(|r| r.clamped).sum(),
         exposure,

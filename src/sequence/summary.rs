@@ -29,6 +29,10 @@ pub struct RenderSummary {
     /// The fraction of the frames' pixels that adaptive sampling refined
     /// in every part (None without adaptive sampling).
     pub refined: Option<f64>,
+    /// The pixels whose refined samples were traced once and kept for
+    /// every frame that refines them (the general kernel's trace-once
+    /// cache).
+    pub refined_kept: u64,
     /// Half-float samples clamped at 65504.
     pub saturated: usize,
     /// Non-finite or huge values clamped in the framebuffers
@@ -104,11 +108,21 @@ impl fmt::Display for RenderSummary {
             self.dir.display()
         )?;
         match self.refined {
-            Some(fraction) => writeln!(
-                f,
-                "adaptive sampling refined {:.2}% of the pixels",
-                100.0 * fraction
-            ),
+            Some(fraction) => {
+                write!(
+                    f,
+                    "adaptive sampling refined {:.2}% of the pixels",
+                    100.0 * fraction
+                )?;
+                if self.refined_kept > 0 {
+                    write!(
+                        f,
+                        "; the samples of {} traced once for every frame that refines them",
+                        count(self.refined_kept, "pixel")
+                    )?;
+                }
+                writeln!(f)
+            }
             None => Ok(()),
         }
     }
@@ -130,6 +144,7 @@ mod tests {
             wall: Duration::from_millis(1500),
             mpixels_per_s: 2.3,
             refined: None,
+            refined_kept: 0,
             saturated: 0,
             clamped: 0,
             exposure: 0.0,
@@ -152,5 +167,10 @@ mod tests {
         );
         summary.refined = Some(0.0123);
         assert!((summary.to_string()).ends_with("adaptive sampling refined 1.23% of the pixels\n"));
+        summary.refined_kept = 2;
+        assert!(summary.to_string().ends_with(
+            "adaptive sampling refined 1.23% of the pixels; the samples of 2 pixels traced once \
+             for every frame that refines them\n"
+        ));
     }
 }

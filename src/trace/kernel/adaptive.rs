@@ -35,8 +35,9 @@
 
 use super::coverage::Disc;
 use super::decision::refined_pixels;
+use super::general::Surface;
 use super::packet::{OrthographicSphere, RefinedRow};
-use super::visibility::Visibility;
+use super::visibility::{RefinedHits, Visibility};
 use super::{Renderer, average};
 use crate::brdf::Scalar;
 use crate::plan::{FramePlan, Kernel, PARTIAL_SAMPLES, REFINED_SAMPLES};
@@ -45,6 +46,7 @@ use crate::trace::band::Band;
 use crate::trace::sampling::pixel_hash;
 use glam::Vec3;
 use rayon::prelude::*;
+use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
 /// What a pixel's centre hit: the background.
@@ -146,11 +148,12 @@ impl Renderer<'_> {
                     }
                     continue;
                 }
+                let kept = cached.and_then(|cached| cached.refined_hits(frame));
                 for &x in pixels {
                     let out = &mut color[x as usize * models..][..models];
                     coverage[x as usize] = match self.plan.kernel {
-                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), out),
-                        _ => self.refined::<f32>(frame, (x, y), out),
+                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), kept, out),
+                        _ => self.refined::<f32>(frame, (x, y), kept, out),
                     };
                 }
             }
@@ -252,17 +255,29 @@ impl Renderer<'_> {
 
     /// Pixel (x, y) at [`REFINED_SAMPLES`] stratified samples in the
     /// general kernel, shading in `R`: its models' radiance written into
-    /// `out`, its coverage returned.
-    fn refined<R: Scalar>(&self, frame: &FramePlan, (x, y): (u32, u32), out: &mut [Vec3]) -> f32 {
+    /// `out`, its coverage returned. The samples' hits are taken from
+    /// `kept` where an earlier frame traced them, and kept there if not.
+    fn refined<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        (x, y): (u32, u32),
+        kept: Option<&RefinedHits>,
+        out: &mut [Vec3],
+    ) -> f32 {
+        let trace = || {
+            let hash = pixel_hash(frame.seed, x, y);
+            (0..REFINED_SAMPLES)
+                .filter_map(|k| self.trace(hash, x, y, (k, REFINED_SAMPLES)))
+                .collect::<Vec<_>>()
+        };
+        let hits: Arc<[Surface]> = match kept {
+            Some(kept) => kept.get_or_trace((x, y), trace),
+            None => trace().into(),
+        };
         out.fill(Vec3::ZERO);
-        let hash = pixel_hash(frame.seed, x, y);
-        let mut hits = 0u32;
-        for k in 0..REFINED_SAMPLES {
-            if let Some(surface) = self.trace(hash, x, y, (k, REFINED_SAMPLES)) {
-                self.shade::<R>(frame, &surface, out);
-                hits += 1;
-            }
+        for surface in hits.iter() {
+            self.shade::<R>(frame, surface, out);
         }
-        average(out, hits, REFINED_SAMPLES)
+        average(out, hits.len() as u32, REFINED_SAMPLES)
     }
 }

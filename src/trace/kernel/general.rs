@@ -22,6 +22,7 @@ const SHADOW_OFFSET: f32 = 1e-4;
 /// What shading needs of one sample's hit, none of which depends on the
 /// light: what the trace-once cache keeps ([`super::visibility`]).
 #[derive(Clone, Copy, Debug)]
+#[cfg_attr(test, derive(Default, PartialEq))]
 pub(super) struct Surface {
     /// The hit point.
     pub(super) point: Vec3,

@@ -107,6 +107,13 @@ impl<'s> Renderer<'s> {
         self.refined.load(Ordering::Relaxed)
     }
 
+    /// The pixels whose refined samples' hits the trace-once cache keeps
+    /// (the general kernel's adaptive render), each traced once for every
+    /// frame that refines it.
+    pub fn refined_pixels_kept(&self) -> u64 {
+        (self.visibility.as_ref()).map_or(0, Visibility::refined_pixels_kept)
+    }
+
     /// Every pixel of `bands` at [`Renderer::samples`] samples, with the
     /// kernel the plan chose: a stratified render, or an adaptive one's
     /// first pass.

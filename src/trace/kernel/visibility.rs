@@ -14,16 +14,28 @@
 //! silhouette crosses, in every frame, and the silhouette does not move:
 //! the cache also keeps those pixels' refined samples ([`RingRow`]), at
 //! both of the counts a frame may give them.
+//!
+//! In the general kernel the pixels an adaptive render refines do move
+//! with the light (highlights, terminators, shadow edges), but most are
+//! refined in frame after frame (silhouettes, creases), and a pixel's
+//! refined samples hit the same surfaces in every frame. So each refined
+//! pixel's hits are kept as the first frame that refines it traces them
+//! ([`RefinedHits`]), within what the budget leaves, and every later frame
+//! shades them without tracing.
 
 use super::Renderer;
 use super::general::Surface;
 use super::packet::{LANES, PacketSample, Sphere};
 use crate::plan::{
-    FramePlan, GENERAL_SAMPLE_BYTES, Kernel, PACKET_SAMPLE_BYTES, PARTIAL_SAMPLES, REFINED_SAMPLES,
+    self, FramePlan, GENERAL_SAMPLE_BYTES, Kernel, PACKET_SAMPLE_BYTES, PARTIAL_SAMPLES,
+    REFINED_SAMPLES, VISIBILITY_BUDGET_BYTES,
 };
 use crate::scene::Sampling;
 use crate::trace::sampling::pixel_hash;
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, PoisonError, RwLock};
 
 // The plan's budget counts these sizes.
 const _: () = assert!(size_of::<Surface>() as u64 <= GENERAL_SAMPLE_BYTES);
@@ -38,6 +50,84 @@ pub(super) struct Visibility {
     /// `ring[y]`: an adaptive render's refined samples of the sphere's
     /// silhouette in row y.
     ring: Option<Vec<RingRow>>,
+    /// An adaptive render's refined pixels in the general kernel, kept as
+    /// frames trace them.
+    refined: Option<RefinedHits>,
+}
+
+/// The hits of the refined samples of each pixel an adaptive render has
+/// refined so far in the general kernel, in sample order, misses left out:
+/// what [`Renderer::trace`] gives for them, so that shading them is
+/// shading the traced samples, to the bit. Filled by whichever frame first
+/// refines a pixel, while the bytes kept stay within `free`.
+#[derive(Debug)]
+pub(super) struct RefinedHits {
+    /// `rows[y]`: the kept pixels of row y by x.
+    rows: Vec<RwLock<HashMap<u32, Arc<[Surface]>>>>,
+    /// The bytes that may still be kept.
+    free: AtomicU64,
+    /// The pixels kept.
+    pixels: AtomicU64,
+}
+
+impl RefinedHits {
+    /// Room for `rows` rows and at most `bytes` bytes.
+    fn new(rows: u32, bytes: u64) -> RefinedHits {
+        RefinedHits {
+            rows: (0..rows).map(|_| RwLock::default()).collect(),
+            free: AtomicU64::new(bytes),
+            pixels: AtomicU64::new(0),
+        }
+    }
+
+    /// The refined hits of pixel (x, y): those kept, or those `trace`
+    /// gives, kept if they fit.
+    pub fn get_or_trace(
+        &self,
+        (x, y): (u32, u32),
+        trace: impl FnOnce() -> Vec<Surface>,
+    ) -> Arc<[Surface]> {
+        let row = &self.rows[y as usize];
+        // A panic elsewhere leaves the map as it was: every entry whole.
+        if let Some(hits) = row.read().unwrap_or_else(PoisonError::into_inner).get(&x) {
+            return Arc::clone(hits);
+        }
+        let hits: Arc<[Surface]> = trace().into();
+        let bytes = kept_bytes(hits.len());
+        let reserved = self
+            .free
+            .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |free| {
+                free.checked_sub(bytes)
+            })
+            .is_ok();
+        if reserved {
+            let mut row = row.write().unwrap_or_else(PoisonError::into_inner);
+            match row.entry(x) {
+                // Another frame traced it meanwhile: the same hits.
+                std::collections::hash_map::Entry::Occupied(_) => {
+                    self.free.fetch_add(bytes, Ordering::Relaxed);
+                }
+                std::collections::hash_map::Entry::Vacant(entry) => {
+                    entry.insert(Arc::clone(&hits));
+                    self.pixels.fetch_add(1, Ordering::Relaxed);
+                }
+            }
+        }
+        hits
+    }
+
+    /// The pixels whose refined hits are kept.
+    pub fn pixels(&self) -> u64 {
+        self.pixels.load(Ordering::Relaxed)
+    }
+}
+
+/// The bytes a kept pixel of `hits` hits takes: the hits, the Arc's two
+/// counts and the map's entry (its key, the pointer and length, and the
+/// table's control byte, rounded up).
+fn kept_bytes(hits: usize) -> u64 {
+    let entry = size_of::<(u32, Arc<[Surface]>)>() + 2 * size_of::<usize>() + 8;
+    (hits * size_of::<Surface>() + entry) as u64
 }
 
 /// The pixels of a row that the orthographic sphere's silhouette crosses,
@@ -159,13 +249,32 @@ impl Visibility {
                 )
             }
         };
-        let ring = match (renderer.plan.kernel, renderer.plan.sampling) {
+        let (mut ring, mut refined) = (None, None);
+        match (renderer.plan.kernel, renderer.plan.sampling) {
             (Kernel::OrthographicSphere { center, radius }, Sampling::Adaptive) => {
-                Some(ring(renderer, &Sphere::new(renderer, center, radius), seed))
+                ring = Some(ring_rows(
+                    renderer,
+                    &Sphere::new(renderer, center, radius),
+                    seed,
+                ));
             }
-            _ => None,
-        };
-        Visibility { seed, hits, ring }
+            (Kernel::General | Kernel::GeneralF64, Sampling::Adaptive) => {
+                // What the budget leaves after the first samples at most.
+                let taken = match renderer.plan.visibility {
+                    plan::Visibility::Cached { bytes } => bytes,
+                    plan::Visibility::PerFrame(_) => VISIBILITY_BUDGET_BYTES,
+                };
+                let free = VISIBILITY_BUDGET_BYTES.saturating_sub(taken);
+                refined = Some(RefinedHits::new(height, free));
+            }
+            _ => {}
+        }
+        Visibility {
+            seed,
+            hits,
+            ring,
+            refined,
+        }
     }
 
     /// `frame` places its samples where the cache's were traced: one sample
@@ -183,6 +292,17 @@ impl Visibility {
     /// where the cache's were traced.
     pub fn ring_row(&self, frame: &FramePlan, y: u32) -> Option<&RingRow> {
         self.ring_pixels(y).filter(|_| frame.seed == self.seed)
+    }
+
+    /// The general kernel's kept refined hits, if `frame` places its
+    /// refined samples where they were traced.
+    pub fn refined_hits(&self, frame: &FramePlan) -> Option<&RefinedHits> {
+        self.refined.as_ref().filter(|_| frame.seed == self.seed)
+    }
+
+    /// The pixels whose refined hits the general kernel keeps.
+    pub fn refined_pixels_kept(&self) -> u64 {
+        self.refined.as_ref().map_or(0, RefinedHits::pixels)
     }
 
     /// Row `y`'s hits, traced by the general kernel.
@@ -205,7 +325,7 @@ impl Visibility {
 /// Every row's [`RingRow`] of the sphere, its samples placed by `seed`:
 /// the pixels an adaptive render's first pass flags partial
 /// ([`super::coverage::Disc::partial`]).
-fn ring(renderer: &Renderer, sphere: &Sphere, seed: u64) -> Vec<RingRow> {
+fn ring_rows(renderer: &Renderer, sphere: &Sphere, seed: u64) -> Vec<RingRow> {
     let disc = renderer
         .silhouette()
         .expect("the orthographic sphere's silhouette");
@@ -239,4 +359,41 @@ fn ring(renderer: &Renderer, sphere: &Sphere, seed: u64) -> Vec<RingRow> {
             row
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hits told apart by their object.
+    fn hits(objects: std::ops::Range<u32>) -> Vec<Surface> {
+        (objects.map(|object| {
+            let mut hit = Surface::default();
+            hit.object = object;
+            hit
+        }))
+        .collect()
+    }
+
+    #[test]
+    fn refined_hits_are_kept_while_they_fit_and_traced_once() {
+        // Room for a pixel of 3 hits and one of none, not for one more hit.
+        let room = kept_bytes(3) + kept_bytes(0);
+        let kept = RefinedHits::new(2, room + kept_bytes(1) - 1);
+        assert_eq!(&*kept.get_or_trace((4, 1), || hits(0..3)), &hits(0..3)[..]);
+        assert_eq!(&*kept.get_or_trace((4, 0), Vec::new), &[]);
+        // Not kept: traced again every time, and no other pixel's.
+        assert_eq!(&*kept.get_or_trace((5, 1), || hits(7..8)), &hits(7..8)[..]);
+        assert_eq!(&*kept.get_or_trace((5, 1), || hits(8..9)), &hits(8..9)[..]);
+        assert_eq!(kept.pixels(), 2);
+        // Kept: never traced again.
+        let never = || -> Vec<Surface> { panic!("traced again") };
+        assert_eq!(&*kept.get_or_trace((4, 1), never), &hits(0..3)[..]);
+        assert_eq!(&*kept.get_or_trace((4, 0), never), &[]);
+        // A kept pixel of no hits is no hit in every frame; with no room
+        // at all, nothing is kept.
+        let full = RefinedHits::new(1, 0);
+        assert_eq!(&*full.get_or_trace((0, 0), Vec::new), &[]);
+        assert_eq!(full.pixels(), 0);
+    }
 }
