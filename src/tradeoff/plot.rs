@@ -101,7 +101,7 @@ fn draw(
     let font = (FONT, px(13)).into_text_style(area);
     let pixels: Vec<(i32, i32)> = points.iter().map(|&p| chart.backend_coord(&p)).collect();
     let mut placed: Vec<Rect> = pixels.iter().map(|&(x, y)| dot(x, y)).collect();
-    let edges = chart.plotting_area().get_pixel_range().0;
+    let edges = chart.plotting_area().get_pixel_range();
     for ((row, &point), &(x, y)) in rows.iter().zip(&points).zip(&pixels) {
         let ink = if row.pareto { colour } else { OTHER };
         let label = format!("{} ({:.1} ms)", row.configuration.name, row.ms);
@@ -150,16 +150,17 @@ fn dot(x: i32, y: i32) -> Rect {
 
 /// Where a label of `size` goes relative to its point at `at`: the first of
 /// above-right, below-right, above-left, below-left (further out each round)
-/// that overlaps no box already `placed` and stays between the plot's left
-/// and right `edges`.
+/// that overlaps no box already `placed` and stays within the plot's `edges`
+/// (x, then y), off the axes' tick labels (a point at no error sits on the
+/// x axis, and a label below it ran into the axis's numbers).
 fn place(
     at: (i32, i32),
     size: (i32, i32),
-    edges: &std::ops::Range<i32>,
+    (xs, ys): &(std::ops::Range<i32>, std::ops::Range<i32>),
     placed: &[Rect],
 ) -> (i32, i32) {
     let gap = px(8) as i32;
-    let candidates = (0..4).flat_map(|round| {
+    let candidates = (0..5).flat_map(|round| {
         let lift = round * size.1;
         [
             (gap, -size.1 - gap - lift),
@@ -175,7 +176,11 @@ fn place(
             x1: at.0 + dx + size.0,
             y1: at.1 + dy + size.1,
         };
-        edges.start <= rect.x0 && rect.x1 <= edges.end && !placed.iter().any(|p| p.overlaps(&rect))
+        let inside = xs.start <= rect.x0 && rect.x1 <= xs.end;
+        inside
+            && ys.start <= rect.y0
+            && rect.y1 <= ys.end
+            && !placed.iter().any(|p| p.overlaps(&rect))
     };
     let candidates: Vec<(i32, i32)> = candidates.collect();
     // Where every spot is taken, above-right, overlapping.
@@ -193,7 +198,7 @@ mod tests {
     #[test]
     fn labels_avoid_each_other_and_the_edges() {
         let size = (100, 20);
-        let edges = 0..1000;
+        let edges = (0..1000, 0..1000);
         // Nothing in the way: above and to the right.
         let free = place((500, 500), size, &edges, &[]);
         assert!(free.0 > 0 && free.1 < 0);
@@ -218,5 +223,19 @@ mod tests {
         }];
         let low = place((50, 500), size, &edges, &taken);
         assert!(low.0 > 0 && low.1 > 0, "{low:?}");
+        // On the bottom edge (no error), with the spot above-right taken:
+        // above-left, not below into the x axis's tick labels.
+        let taken = [Rect {
+            x0: 500,
+            y0: 900,
+            x1: 700,
+            y1: 1000,
+        }];
+        let bottom = place((500, 1000), size, &edges, &taken);
+        assert!(bottom.0 < 0 && bottom.1 < 0, "{bottom:?}");
+        // At the top edge: below.
+        let top = place((500, 5), size, &edges, &[]);
+        assert!(top.1 > 0, "{top:?}");
+        assert!(5 + top.1 + size.1 <= 1000);
     }
 }
