@@ -195,6 +195,11 @@ fn place(
 mod tests {
     use super::*;
 
+    /// The box from (x0, y0) to (x1, y1).
+    fn rect(x0: i32, y0: i32, x1: i32, y1: i32) -> Rect {
+        Rect { x0, y0, x1, y1 }
+    }
+
     #[test]
     fn labels_avoid_each_other_and_the_edges() {
         let size = (100, 20);
@@ -203,34 +208,19 @@ mod tests {
         let free = place((500, 500), size, &edges, &[]);
         assert!(free.0 > 0 && free.1 < 0);
         // The right-hand spots taken: to the left.
-        let taken = [Rect {
-            x0: 500,
-            y0: 400,
-            x1: 700,
-            y1: 600,
-        }];
+        let taken = [rect(500, 400, 700, 600)];
         let left = place((500, 500), size, &edges, &taken);
         assert!(left.0 < 0, "{left:?}");
         // Near the right edge: to the left.
         let edge = place((950, 500), size, &edges, &[]);
         assert!(edge.0 < 0, "{edge:?}");
         // Near the left edge, with the right-hand spots taken: below, to the right.
-        let taken = [Rect {
-            x0: 50,
-            y0: 380,
-            x1: 200,
-            y1: 500,
-        }];
+        let taken = [rect(50, 380, 200, 500)];
         let low = place((50, 500), size, &edges, &taken);
         assert!(low.0 > 0 && low.1 > 0, "{low:?}");
         // On the bottom edge (no error), with the spot above-right taken:
         // above-left, not below into the x axis's tick labels.
-        let taken = [Rect {
-            x0: 500,
-            y0: 900,
-            x1: 700,
-            y1: 1000,
-        }];
+        let taken = [rect(500, 900, 700, 1000)];
         let bottom = place((500, 1000), size, &edges, &taken);
         assert!(bottom.0 < 0 && bottom.1 < 0, "{bottom:?}");
         // At the top edge: below.
