@@ -47,6 +47,16 @@ pub const PARTIAL_SAMPLES: u32 = 36;
 /// texture edges).
 pub const REFINE_TOLERANCE: f32 = 0.05;
 
+/// An adaptive render also refines a pixel whose centre's normal turns from
+/// a horizontal or vertical neighbour's on the same object by more than the
+/// angle of this cosine (about 14°): a fold, a rolled lip, a crease, one
+/// part of an object in front of another. A feature narrower than a pixel
+/// can lie between two such centres unseen by both, as the teapot's lit lip
+/// under its lid does when both centres are in shadow; 26° left it dashed,
+/// and 8° found no more of it than 14° for 1.17× the pixels
+/// (docs/sampling.md).
+pub const REFINE_TURN_COS: f32 = 0.97;
+
 /// The most memory the trace-once cache may take: 256 MiB, the size of a
 /// frame in flight's framebuffers at 2048² with 4 models (200 MB), so that
 /// caching at most doubles a render's memory (two frames are in flight on
@@ -316,18 +326,21 @@ impl SequencePlan {
             Sampling::Stratified(1) => "sampling: the pixel centre".to_string(),
             Sampling::Stratified(n) => format!("sampling: {n} stratified samples in every pixel"),
             Sampling::Adaptive => {
-                let coverage = match self.kernel {
+                let kernel = match self.kernel {
                     Kernel::OrthographicSphere { .. } => format!(
                         "; the silhouette's coverage is the disc's exact area in the pixel, \
                          and a lit pixel it crosses gets {PARTIAL_SAMPLES} samples"
                     ),
-                    _ => String::new(),
+                    _ => format!(
+                        ", or whose normal turns from a neighbour's by more than {:.0}°",
+                        REFINE_TURN_COS.acos().to_degrees()
+                    ),
                 };
                 format!(
                     "sampling: adaptive: every pixel's centre, then {REFINED_SAMPLES} stratified \
                      samples in a pixel whose centre hits another object than a neighbour's (or \
                      the background) or faces other lights, or whose value for some model \
-                     differs from a neighbour's by more than {:.0}% of max(1, value){coverage} \
+                     differs from a neighbour's by more than {:.0}% of max(1, value){kernel} \
                      (docs/sampling.md)",
                     100.0 * REFINE_TOLERANCE
                 )

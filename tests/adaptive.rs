@@ -365,3 +365,67 @@ fn samples_takes_a_count_or_adaptive() {
         );
     }
 }
+
+/// The teapot of `sequences/teapot-orbit.json` at its 20th frame (the
+/// light from behind on the left, 30° up), 512² at `samples`, Blinn-Phong.
+fn teapot_lit_from_behind(samples: &str) -> Scene {
+    let json = format!(
+        r#"{{
+        "name": "teapot", "frames": 1, "resolution": [512, 512], "ambient": 0.05 {samples},
+        "camera": {{"type": "orthographic", "eye": [0, 2.5, 5], "target": [0, 0, 0], "height": 4.4}},
+        "objects": [{{"type": "bezier", "builtin": "teapot",
+            "transform": {{"rotate": [-90, 0, 0], "scale": 0.6, "translate": [-0.16, -1.15, 0]}},
+            "material": "aluminum"}}],
+        "lights": [{{"type": "directional", "keys": [{{"frame": 1, "azimuth": 145.53, "elevation": 30}}]}}],
+        "models": ["blinn-phong"]
+    }}"#
+    );
+    scene::parse(&json, "teapot.json").unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_lit_lip_narrower_than_a_pixel_is_refined_where_the_centres_miss_it() {
+    // Rows 250 to 275 hold the body's lip under the lid: a lit line
+    // narrower than a pixel between the lid and the body, both in shadow
+    // there, so that centres either side of it have the same value. Only
+    // the turn of the normal between them tells that something lies
+    // between. Before that test, 26 of these rows' pixels whose centre is
+    // off the 64-sample mean by more than 0.02 of max(1, value) were left
+    // at their centre (the line was drawn dashed); with it, 2 are.
+    let rows = 250..276;
+    let adaptive = teapot_lit_from_behind("");
+    assert_eq!(
+        SequencePlan::new(&adaptive).unwrap().kernel,
+        Kernel::General
+    );
+    let adaptive = render(&adaptive, SequencePlan::new(&adaptive).unwrap());
+    let centre = teapot_lit_from_behind(r#", "samples": 1"#);
+    let centre = render(&centre, SequencePlan::new(&centre).unwrap());
+    let mean = teapot_lit_from_behind(r#", "samples": 64"#);
+    let renderer = Renderer::new(
+        &mean,
+        &build(&mean).unwrap(),
+        SequencePlan::new(&mean).unwrap(),
+    );
+    let mut film = Framebuffers::for_renderer(&renderer);
+    let pixels = 512 * rows.start as usize..512 * rows.end as usize;
+    let band = Band {
+        first_row: rows.start,
+        width: 512,
+        models: 1,
+        color: &mut film.color[pixels.clone()],
+        coverage: &mut film.alpha[pixels.clone()],
+    };
+    renderer.render_bands(&renderer.plan().frame(&mean, 1), rayon::iter::once(band));
+    let off = |i: usize| {
+        let (a, b) = (centre.color[i], film.color[i]);
+        ((a - b).abs() / b.abs().max(glam::Vec3::ONE)).max_element() > 0.02
+    };
+    let lit = (pixels.clone()).filter(|&i| film.color[i].max_element() > 0.07);
+    assert!(lit.count() > 100, "the lip is not in these rows");
+    let missed: Vec<(usize, usize)> = (pixels.clone())
+        .filter(|&i| off(i) && adaptive.color[i] == centre.color[i])
+        .map(|i| (i % 512, i / 512))
+        .collect();
+    assert!(missed.len() <= 8, "{} missed: {missed:?}", missed.len());
+}

@@ -17,7 +17,11 @@
 //!    lit crescent thinner than a pixel is found); and where, for some
 //!    model, its value differs from a horizontal or vertical neighbour's
 //!    with the same hit by more than [`REFINE_TOLERANCE`](crate::plan::REFINE_TOLERANCE) of max(1, either
-//!    value): narrow highlights, the grazing rim, shadow and texture edges.
+//!    value): narrow highlights, the grazing rim, shadow and texture edges;
+//!    in the general kernel, also where its normal turns from such a
+//!    neighbour's by more than [`REFINE_TURN_COS`](crate::plan::REFINE_TURN_COS)
+//!    allows, where a lit feature narrower than a pixel can hide between
+//!    two centres.
 //! 3. The refinement: those pixels traced again at [`REFINED_SAMPLES`]
 //!    stratified samples (the general kernel's per-sample path; on the
 //!    sphere, 8 samples of a pixel per SIMD packet). With the exact
@@ -74,10 +78,20 @@ fn hit_of(object: u32, towards: impl Iterator<Item = Vec3>, n: Vec3) -> u32 {
     (object + 1).min((1 << LIT_SHIFT) - 1) | lit << LIT_SHIFT
 }
 
-/// One row of the first pass: every model's r + g + b at each pixel's
-/// centre, and what each centre hit ([`hit_of`], [`MISS`], with
-/// [`PARTIAL`]).
-pub(super) type FirstRow<'a> = (&'a [f32], &'a [u32]);
+/// One row of the first pass, what the decision reads of it.
+#[derive(Clone, Copy)]
+pub(super) struct FirstRow<'a> {
+    /// Every model's r + g + b at each pixel's centre.
+    pub(super) sums: &'a [f32],
+    /// What each centre hit ([`hit_of`], [`MISS`], with [`PARTIAL`]).
+    pub(super) hits: &'a [u32],
+    /// Each centre's normal (any where it missed), in the general kernel;
+    /// the orthographic sphere's kernel has none, since off its refined
+    /// ring its normals turn by less than
+    /// [`REFINE_TURN_COS`](crate::plan::REFINE_TURN_COS) allows between
+    /// neighbours (docs/sampling.md).
+    pub(super) normals: Option<&'a [Vec3]>,
+}
 
 impl Renderer<'_> {
     /// [`Renderer::render_bands`] with adaptive sampling (the module's
@@ -96,15 +110,37 @@ impl Renderer<'_> {
             .collect();
         let mut sums: Vec<Vec<f32>> = vec![Vec::new(); bands.len()];
         let disc = self.silhouette();
-        (bands.par_iter_mut().zip(&mut hits).zip(&mut sums)).for_each(|((band, hits), sums)| {
-            self.first_pass(frame, cached, disc.as_ref(), band, hits);
+        let mut normals: Vec<Vec<Vec3>> = (bands.iter())
+            .map(|band| match disc {
+                Some(_) => Vec::new(),
+                None => vec![Vec3::ZERO; band.coverage.len()],
+            })
+            .collect();
+        (bands
+            .par_iter_mut()
+            .zip(&mut hits)
+            .zip(&mut sums)
+            .zip(&mut normals))
+        .for_each(|(((band, hits), sums), normals)| {
+            self.first_pass(frame, cached, disc.as_ref(), band, hits, normals);
             *sums = band.color.iter().map(|v| v.element_sum()).collect();
         });
 
         let mut rows: Vec<FirstRow> = Vec::with_capacity(height as usize);
-        for (sums, hits) in sums.iter().zip(&hits) {
-            let band_rows = sums.chunks(width as usize * models);
-            rows.extend(band_rows.zip(hits.chunks(width as usize)));
+        for ((sums, hits), normals) in sums.iter().zip(&hits).zip(&normals) {
+            let width = width as usize;
+            for (y, (sums, hits)) in sums
+                .chunks(width * models)
+                .zip(hits.chunks(width))
+                .enumerate()
+            {
+                let normals = disc.is_none().then(|| &normals[y * width..][..width]);
+                rows.push(FirstRow {
+                    sums,
+                    hits,
+                    normals,
+                });
+            }
         }
         assert_eq!(
             rows.len(),
@@ -127,7 +163,7 @@ impl Renderer<'_> {
                     // A lit pixel the silhouette crosses: the grazing
                     // highlight varies fastest there, and only its samples
                     // inside the disc count.
-                    let hits = rows[y as usize].1;
+                    let hits = rows[y as usize].hits;
                     let (partial, whole): (Vec<u32>, Vec<u32>) = pixels.iter().partition(|&&x| {
                         coverage[x as usize] < 1.0 && hits[x as usize] >> LIT_SHIFT & LIT_MASK != 0
                     });
@@ -175,7 +211,8 @@ impl Renderer<'_> {
     }
 
     /// The first pass over `band`: each pixel's centre, what it hit written
-    /// into `hits`; on the sphere (`disc`), the exact coverage.
+    /// into `hits`; on the sphere (`disc`), the exact coverage, elsewhere
+    /// the centres' normals into `normals`.
     fn first_pass(
         &self,
         frame: &FramePlan,
@@ -183,12 +220,15 @@ impl Renderer<'_> {
         disc: Option<&Disc>,
         band: &mut Band,
         hits: &mut [u32],
+        normals: &mut [Vec3],
     ) {
         let width = band.width as usize;
         let Some(disc) = disc else {
             return match self.plan.kernel {
-                Kernel::GeneralF64 => self.first_pass_general::<f64>(frame, cached, band, hits),
-                _ => self.first_pass_general::<f32>(frame, cached, band, hits),
+                Kernel::GeneralF64 => {
+                    self.first_pass_general::<f64>(frame, cached, band, hits, normals)
+                }
+                _ => self.first_pass_general::<f32>(frame, cached, band, hits, normals),
             };
         };
         self.render_pass(frame, cached, rayon::iter::once(band.reborrow()));
@@ -222,19 +262,28 @@ impl Renderer<'_> {
     }
 
     /// The general kernel's first pass, shading in `R`: [`Renderer::pixel_in`]
-    /// at 1 sample, keeping what each centre hit.
+    /// at 1 sample, keeping what each centre hit and its normal.
     fn first_pass_general<R: Scalar>(
         &self,
         frame: &FramePlan,
         cached: Option<&Visibility>,
         band: &mut Band,
         hits: &mut [u32],
+        normals: &mut [Vec3],
     ) {
         let (width, models) = (band.width as usize, band.models);
-        for ((y, color, coverage), hits) in band.rows().zip(hits.chunks_mut(width)) {
+        let rows = band
+            .rows()
+            .zip(hits.chunks_mut(width))
+            .zip(normals.chunks_mut(width));
+        for (((y, color, coverage), hits), normals) in rows {
             let row = cached.and_then(|cached| cached.general_row(y));
-            let pixels = color.chunks_mut(models).zip(coverage).zip(hits);
-            for (x, ((out, coverage), hit)) in pixels.enumerate() {
+            let pixels = color
+                .chunks_mut(models)
+                .zip(coverage)
+                .zip(hits)
+                .zip(normals);
+            for (x, (((out, coverage), hit), normal)) in pixels.enumerate() {
                 let surface = match row {
                     Some(row) => row.pixel(x).first().copied(),
                     None => self.trace(0, x as u32, y, (0, 1)),
@@ -244,6 +293,7 @@ impl Renderer<'_> {
                     self.shade::<R>(frame, surface, out);
                 }
                 *coverage = if surface.is_some() { 1.0 } else { 0.0 };
+                *normal = surface.map_or(Vec3::ZERO, |s| s.n);
                 *hit = surface.map_or(MISS, |s| {
                     let towards = (frame.lights.iter())
                         .map(|light| light.position.map_or(light.direction, |p| p - s.point));

@@ -14,7 +14,8 @@
 //! third of the bench orbit's frame is background.
 
 use super::adaptive::{FirstRow, MISS, PARTIAL};
-use crate::plan::REFINE_TOLERANCE;
+use crate::plan::{REFINE_TOLERANCE, REFINE_TURN_COS};
+use glam::Vec3;
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -28,7 +29,7 @@ const CHUNK_ROWS: usize = 16;
 /// A pixel is refined where its centre is flagged [`PARTIAL`]; where it
 /// and one of its 8 neighbours hit different things ([`disagree`]); or
 /// where it and a horizontal or vertical neighbour hit the same thing and
-/// differ in value ([`varies`]).
+/// differ in value ([`varies`]) or in normal ([`turns`]).
 pub(super) fn refined_pixels(rows: &[FirstRow], models: usize, exact: bool) -> Vec<Vec<u32>> {
     let height = rows.len();
     (0..height.div_ceil(CHUNK_ROWS))
@@ -50,12 +51,35 @@ fn disagree(a: u32, b: u32, exact: bool) -> bool {
 
 /// Whether a horizontal or vertical pair of neighbours that hit `a` and
 /// `b` calls for samples: they [`disagree`], or they hit the same and
-/// some model's value `varied` ([`varies`]). Without a branch, so that a
-/// row of pairs is decided in SIMD lanes.
+/// some model's value `varied` ([`varies`]) or the normal `turned`
+/// ([`turns`]). Without a branch, so that a row of pairs is decided in
+/// SIMD lanes.
 #[inline(always)]
-fn differ(a: u32, b: u32, varied: &[bool], exact: bool) -> bool {
+fn differ(a: u32, b: u32, varied: &[bool], turned: bool, exact: bool) -> bool {
     let varied = varied.iter().fold(false, |any, &v| any | v);
-    disagree(a, b, exact) | (a == b) & (a != MISS) & varied
+    disagree(a, b, exact) | (a == b) & (a != MISS) & (varied | turned)
+}
+
+/// Whether two neighbours' unit normals turn by more than the angle whose
+/// cosine is [`REFINE_TURN_COS`]: a fold, a rolled lip or a crease
+/// between their centres, where a feature narrower than a pixel (the
+/// teapot's lit lip under its lid) can lie that neither centre sees.
+#[inline(always)]
+fn turns(a: Vec3, b: Vec3) -> bool {
+    a.dot(b) < REFINE_TURN_COS
+}
+
+/// [`turns`] for each pair of `a` and `b` into `out`; where the rows have
+/// no normals (the orthographic sphere), none.
+fn turned(out: &mut [bool], a: Option<&[Vec3]>, b: Option<&[Vec3]>) {
+    match a.zip(b) {
+        Some((a, b)) => {
+            for ((out, &a), &b) in out.iter_mut().zip(a).zip(b) {
+                *out = turns(a, b);
+            }
+        }
+        None => out.fill(false),
+    }
 }
 
 /// Whether two neighbours' values of one model, r + g + b each, differ by
@@ -112,15 +136,18 @@ struct Chunk<'f, 'r> {
     /// For each value of a row's pairs in a span, from the span's start,
     /// whether it varies from its pair's.
     values: Vec<bool>,
+    /// For each of a row's pairs in a span, from the span's start, whether
+    /// the normal turns between them.
+    normals: Vec<bool>,
 }
 
 impl<'f, 'r> Chunk<'f, 'r> {
     fn new(frame: &'f [FirstRow<'r>], rows: std::ops::Range<usize>, models: usize) -> Self {
-        let width = frame[0].1.len();
+        let width = frame[0].hits.len();
         let around = rows.start.saturating_sub(1)..(rows.end + 1).min(frame.len());
         let mut spans = vec![0..0; rows.len() + 2];
         for y in around {
-            spans[y + 1 - rows.start] = occupied(frame[y].1);
+            spans[y + 1 - rows.start] = occupied(frame[y].hits);
         }
         Chunk {
             marks: vec![false; rows.len() * width],
@@ -129,6 +156,7 @@ impl<'f, 'r> Chunk<'f, 'r> {
             across: [width, width.saturating_sub(1), width.saturating_sub(1)]
                 .map(|len| vec![false; len]),
             values: vec![false; width * models],
+            normals: vec![false; width],
             frame,
             rows,
             models,
@@ -172,7 +200,7 @@ impl<'f, 'r> Chunk<'f, 'r> {
     /// Mark row `y`'s pixels flagged [`PARTIAL`].
     fn partial(&mut self, y: usize) {
         let span = self.span(y);
-        let hits = &self.frame[y].1[span.clone()];
+        let hits = &self.frame[y].hits[span.clone()];
         let marks = &mut self.marks(y).expect("a row of the chunk")[span];
         for (mark, &hit) in marks.iter_mut().zip(hits) {
             *mark |= hit & PARTIAL != 0;
@@ -182,12 +210,23 @@ impl<'f, 'r> Chunk<'f, 'r> {
     /// Compare each pixel of row `y` with the next one; mark both where
     /// they disagree or vary.
     fn along(&mut self, y: usize, exact: bool) {
-        let (sums, hits) = self.frame[y];
+        let FirstRow {
+            sums,
+            hits,
+            normals,
+        } = self.frame[y];
         let (width, models) = (self.width, self.models);
         let pairs = pairs_of(&self.span(y), width);
         if pairs.is_empty() {
             return;
         }
+        let turned_at = &mut self.normals[..pairs.len()];
+        let (a, b) = (pairs.start, pairs.start + 1);
+        turned(
+            turned_at,
+            normals.map(|n| &n[a..]),
+            normals.map(|n| &n[b..]),
+        );
         let values = &mut self.values[..pairs.len() * models];
         let (sums, next) = (
             &sums[pairs.start * models..],
@@ -198,11 +237,11 @@ impl<'f, 'r> Chunk<'f, 'r> {
         }
         let pixels = hits[pairs.start..].iter().zip(&hits[pairs.start + 1..]);
         let outcomes = &mut self.pairs[pairs.clone()];
-        for (pair, ((&a, &b), varied)) in outcomes
+        for (pair, (((&a, &b), varied), &turned)) in outcomes
             .iter_mut()
-            .zip(pixels.zip(values.chunks_exact(models)))
+            .zip(pixels.zip(values.chunks_exact(models)).zip(&*turned_at))
         {
-            *pair = differ(a, b, varied, exact);
+            *pair = differ(a, b, varied, turned, exact);
         }
         let marks = &mut self.marks[(y - self.rows.start) * width..][..width];
         for (mark, &pair) in marks[pairs.clone()]
@@ -221,7 +260,8 @@ impl<'f, 'r> Chunk<'f, 'r> {
     /// [`disagree`]); mark both pixels of each pair where the chunk holds
     /// their row.
     fn across(&mut self, y: usize, exact: bool) {
-        let ((sums, hits), (sums_below, below)) = (self.frame[y], self.frame[y + 1]);
+        let (row, next) = (self.frame[y], self.frame[y + 1]);
+        let (sums, hits, sums_below, below) = (row.sums, row.hits, next.sums, next.hits);
         let (width, models) = (self.width, self.models);
         let span = hull(self.span(y), self.span(y + 1));
         let diagonals = pairs_of(&span, width);
@@ -236,13 +276,16 @@ impl<'f, 'r> Chunk<'f, 'r> {
         for ((out, &a), &b) in values.iter_mut().zip(sums).zip(sums_below) {
             *out = varies(a, b);
         }
+        let turned_at = &mut self.normals[..span.len()];
+        let at_span = |normals: Option<&'r [Vec3]>| normals.map(|n| &n[span.start..]);
+        turned(turned_at, at_span(row.normals), at_span(next.normals));
         let [vertical, down_right, down_left] = &mut self.across;
         let pixels = hits[span.clone()].iter().zip(&below[span.clone()]);
-        for (pair, ((&a, &b), varied)) in vertical[span.clone()]
+        for (pair, (((&a, &b), varied), &turned)) in vertical[span.clone()]
             .iter_mut()
-            .zip(pixels.zip(values.chunks_exact(models)))
+            .zip(pixels.zip(values.chunks_exact(models)).zip(&*turned_at))
         {
-            *pair = differ(a, b, varied, exact);
+            *pair = differ(a, b, varied, turned, exact);
         }
         // (x, y) against (x + 1, y + 1), and (x + 1, y) against (x, y + 1).
         for x in diagonals.clone() {
@@ -284,17 +327,20 @@ mod tests {
     use crate::math::mix;
 
     /// The criterion as the docs state it, pixel by pixel: its 8
-    /// neighbours for [`disagree`], its 4 for [`varies`].
+    /// neighbours for [`disagree`], its 4 for [`varies`] and [`turns`].
     fn one_by_one(frame: &[FirstRow], models: usize, exact: bool) -> Vec<Vec<u32>> {
-        let (height, width) = (frame.len() as i64, frame[0].1.len() as i64);
+        let (height, width) = (frame.len() as i64, frame[0].hits.len() as i64);
         let at = |x: i64, y: i64| (0..width).contains(&x) && (0..height).contains(&y);
         (0..height)
             .map(|y| {
                 (0..width)
                     .filter(|&x| {
-                        let own = frame[y as usize].1[x as usize];
-                        let sums =
-                            |x: i64, y: i64| &frame[y as usize].0[x as usize * models..][..models];
+                        let own = frame[y as usize].hits[x as usize];
+                        let sums = |x: i64, y: i64| {
+                            &frame[y as usize].sums[x as usize * models..][..models]
+                        };
+                        let normal =
+                            |x: i64, y: i64| frame[y as usize].normals.map(|n| n[x as usize]);
                         let geometric = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)));
                         let shading = [(-1, 0), (1, 0), (0, -1), (0, 1)];
                         own & PARTIAL != 0
@@ -303,17 +349,20 @@ mod tests {
                                 .any(|(dx, dy)| {
                                     disagree(
                                         own,
-                                        frame[(y + dy) as usize].1[(x + dx) as usize],
+                                        frame[(y + dy) as usize].hits[(x + dx) as usize],
                                         exact,
                                     )
                                 })
                             || shading.iter().filter(|(dx, dy)| at(x + dx, y + dy)).any(
                                 |&(dx, dy)| {
-                                    let other = frame[(y + dy) as usize].1[(x + dx) as usize];
+                                    let other = frame[(y + dy) as usize].hits[(x + dx) as usize];
+                                    let turned = (normal(x, y).zip(normal(x + dx, y + dy)))
+                                        .is_some_and(|(a, b)| turns(a, b));
                                     own == other
                                         && own != MISS
-                                        && (sums(x, y).iter().zip(sums(x + dx, y + dy)))
-                                            .any(|(&a, &b)| varies(a, b))
+                                        && (turned
+                                            || (sums(x, y).iter().zip(sums(x + dx, y + dy)))
+                                                .any(|(&a, &b)| varies(a, b)))
                                 },
                             )
                     })
@@ -362,10 +411,29 @@ mod tests {
                             .collect()
                     })
                     .collect();
-                let frame: Vec<FirstRow> = sums
-                    .iter()
-                    .zip(&hits)
-                    .map(|(s, h)| (s.as_slice(), h.as_slice()))
+                // Mostly one normal; a few tilted by 5° (no turn) and by
+                // 40° (a turn). The sphere's rows (exact) have none.
+                let tilted = |degrees: f32| {
+                    let (sin, cos) = degrees.to_radians().sin_cos();
+                    Vec3::new(sin, 0.0, cos)
+                };
+                let normals: Vec<Vec<Vec3>> = (0..height)
+                    .map(|_| {
+                        (0..width)
+                            .map(|_| match next() % 60 {
+                                0 => tilted(40.0),
+                                1 | 2 => tilted(5.0),
+                                _ => Vec3::Z,
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let frame: Vec<FirstRow> = (sums.iter().zip(&hits).zip(&normals))
+                    .map(|((sums, hits), normals)| FirstRow {
+                        sums,
+                        hits,
+                        normals: (!exact).then_some(normals.as_slice()),
+                    })
                     .collect();
                 let expected = one_by_one(&frame, models, exact);
                 let refined: usize = expected.iter().map(Vec::len).sum();
