@@ -348,3 +348,55 @@ fn the_readme_s_commands_for_one_exr_layer_work_as_written() {
     let png = image::open(dir.path().join("torrance-sparrow.png")).unwrap();
     assert_eq!((png.width(), png.height()), (40, 32));
 }
+
+#[test]
+fn a_partial_render_names_only_what_its_timeline_will_make_of_every_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    // The models' key is followed by a comparison with a contact sheet.
+    let grid = r#"["lambert", "phong"], "compare": {"contact_frames": 3}"#;
+    let cases = [
+        (
+            grid,
+            r#"{"exr": false}"#,
+            Some("the movie, the contact sheet and the viewer page need"),
+        ),
+        (
+            r#"["lambert", "phong"]"#,
+            r#"{"exr": false}"#,
+            Some("the movie and the viewer page need"),
+        ),
+        (
+            grid,
+            r#"{"exr": false, "movie": false, "viewer": false}"#,
+            Some("the contact sheet needs"),
+        ),
+        (
+            r#"["phong"]"#,
+            r#"{"exr": false, "viewer": false}"#,
+            Some("the movie needs"),
+        ),
+        (
+            r#"["phong"]"#,
+            r#"{"exr": false, "movie": false, "viewer": false}"#,
+            None,
+        ),
+    ];
+    for (i, (models, output, expected)) in cases.into_iter().enumerate() {
+        let file = timeline(dir.path(), models, output);
+        let out = dir.path().join(format!("out{i}"));
+        let rendered = run(&["render", path(&file), "--out", path(&out), "--frames", "2"]);
+        let printed = stderr(&rendered);
+        assert!(rendered.status.success(), "{printed}");
+        let note = printed.lines().find(|l| l.contains("every frame"));
+        match expected {
+            Some(words) => {
+                let note = note.unwrap_or_else(|| panic!("{output}: no note in {printed}"));
+                assert!(
+                    note.contains(words) && note.contains("frames 1,3-5"),
+                    "{output}: {note}"
+                );
+            }
+            None => assert!(note.is_none(), "{output}: nothing is made, yet {printed}"),
+        }
+    }
+}

@@ -48,13 +48,37 @@ pub(super) fn if_complete(
     if missing.is_empty() {
         return write_all(scene, grid, parts, top, exposure);
     }
-    let note = format!(
-        "the movies and the viewer page need every frame, and frames {} are not on disk yet: \
-         the render that completes them makes them, or `hilight movie {}` once they are there",
-        FrameRanges::covering(&missing),
-        top.dir().display()
-    );
-    Ok((Vec::new(), Some(note)))
+    let products = products(scene, grid.is_some(), parts, top);
+    let note = (!products.is_empty()).then(|| {
+        let (last, rest) = products.split_last().expect("not empty");
+        let named = match rest {
+            [] => (*last).to_owned(),
+            _ => format!("{} and {last}", rest.join(", ")),
+        };
+        format!(
+            "{named} {} every frame, and frames {} are not on disk yet: \
+             the render that completes them makes {}, or `hilight movie {}` once they are there",
+            if rest.is_empty() { "needs" } else { "need" },
+            FrameRanges::covering(&missing),
+            if rest.is_empty() { "it" } else { "them" },
+            top.dir().display()
+        )
+    });
+    Ok((Vec::new(), note))
+}
+
+/// What the finishing step makes of `scene` once every frame is on disk,
+/// as words for a note: the movie or movies, the contact sheet, the viewer
+/// page (each only where the timeline asks for it).
+fn products(scene: &Scene, has_grid: bool, parts: &[Part<'_>], top: &Layout) -> Vec<&'static str> {
+    let movies = match movies(scene, has_grid, parts, top).len() {
+        0 => None,
+        1 => Some("the movie"),
+        _ => Some("the movies"),
+    };
+    let sheet = (has_grid && has_contact_sheet(scene)).then_some("the contact sheet");
+    let page = scene.output.viewer.then_some("the viewer page");
+    [movies, sheet, page].into_iter().flatten().collect()
 }
 
 /// Make the movies, the contact sheet and the viewer page of `scene` again
