@@ -376,6 +376,11 @@ fn a_partial_render_names_only_what_its_timeline_will_make_of_every_frame() {
             Some("the movie needs"),
         ),
         (
+            r#"["lambert", "phong"]"#,
+            r#"{"exr": false, "viewer": false, "movie_per_model": true}"#,
+            Some("the movies need every frame"),
+        ),
+        (
             r#"["phong"]"#,
             r#"{"exr": false, "movie": false, "viewer": false}"#,
             None,

@@ -55,17 +55,21 @@ pub(super) fn if_complete(
             [] => (*last).to_owned(),
             _ => format!("{} and {last}", rest.join(", ")),
         };
+        let plural = !rest.is_empty() || *last == MOVIES;
         format!(
             "{named} {} every frame, and frames {} are not on disk yet: \
              the render that completes them makes {}, or `hilight movie {}` once they are there",
-            if rest.is_empty() { "needs" } else { "need" },
+            if plural { "need" } else { "needs" },
             FrameRanges::covering(&missing),
-            if rest.is_empty() { "it" } else { "them" },
+            if plural { "them" } else { "it" },
             top.dir().display()
         )
     });
     Ok((Vec::new(), note))
 }
+
+/// [`products`]' one plural word.
+const MOVIES: &str = "the movies";
 
 /// What the finishing step makes of `scene` once every frame is on disk,
 /// as words for a note: the movie or movies, the contact sheet, the viewer
@@ -74,7 +78,7 @@ fn products(scene: &Scene, has_grid: bool, parts: &[Part<'_>], top: &Layout) -> 
     let movies = match movies(scene, has_grid, parts, top).len() {
         0 => None,
         1 => Some("the movie"),
-        _ => Some("the movies"),
+        _ => Some(MOVIES),
     };
     let sheet = (has_grid && has_contact_sheet(scene)).then_some("the contact sheet");
     let page = scene.output.viewer.then_some("the viewer page");
