@@ -12,9 +12,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-/// 64 samples a pixel: about 0.25 s a frame on one thread here, so the
-/// first task (frames 1, 5, ... 21) is still rendering after its first frame.
-const SAMPLES: u32 = 64;
+/// 1024 samples a pixel: about 0.16 s a frame on one thread here, so the
+/// first task (frames 1, 5, ... 21) is still rendering when the SIGTERM
+/// that follows its first frame lands (about 0.1 s later). At 64 samples
+/// a frame took 12 ms once the visibility was traced once, and in 1 run
+/// in 3 the task had finished all six frames by then: it exited 0, and
+/// never said it was interrupted.
+const SAMPLES: u32 = 1024;
 
 /// The frames of shard 1 of 4 (interleaved).
 const FIRST_SHARD: [u64; 6] = [1, 5, 9, 13, 17, 21];
