@@ -277,12 +277,30 @@ impl Bvh {
         ray: &Ray,
         t_min: f32,
         t_max: f32,
-        mut visit: impl FnMut(u32, f32) -> Option<f32>,
+        visit: impl FnMut(u32, f32) -> Option<f32>,
     ) -> bool {
         if self.wide.is_empty() {
             return false;
         }
         let rays = RayLanes::new(ray, t_min, t_max);
+        // Only a ray parallel to an axis can meet 0·∞ in the slab test;
+        // every other ray skips its check, with the same results.
+        if rays.inv_dir.iter().all(|lanes| lanes.is_finite()) {
+            self.walk_any::<false>(&rays, t_max, visit)
+        } else {
+            self.walk_any::<true>(&rays, t_max, visit)
+        }
+    }
+
+    /// [`Bvh::traverse_any`]'s walk, with `PARALLEL` if the ray is
+    /// parallel to an axis ([`RayLanes::enter`]).
+    #[inline]
+    fn walk_any<const PARALLEL: bool>(
+        &self,
+        rays: &RayLanes,
+        t_max: f32,
+        mut visit: impl FnMut(u32, f32) -> Option<f32>,
+    ) -> bool {
         // Each visit pops one entry and pushes at most four: 3 a level of
         // the tree, whose depth is below 64 (see `SAH_DEPTH`).
         let mut stack = [(0u32, 0u32); 3 * 64 + 1];
@@ -299,7 +317,7 @@ impl Bvh {
                 continue;
             }
             let node = &self.wide[first as usize];
-            let (near, mut entered) = rays.enter(node);
+            let (near, mut entered) = rays.enter::<PARALLEL>(node);
             let near = near.to_array();
             // Push the entered children nearest first, so the farthest pops first.
             let mut order = [0usize; 4];
@@ -346,18 +364,25 @@ impl RayLanes {
 
     /// The four children's entry distances and the mask of those the ray
     /// enters within (t_min, t_max): per lane, the operations of
-    /// [`Slabs::entry`] (maxima and minima are exact, in any order).
+    /// [`Slabs::entry`] (maxima and minima are exact, in any order). Only
+    /// with `PARALLEL` (an infinite 1/dir component) can a product be
+    /// 0·∞ = NaN, so only then is it checked for.
     #[inline]
-    fn enter(&self, node: &WideNode) -> (Vec4, u32) {
+    fn enter<const PARALLEL: bool>(&self, node: &WideNode) -> (Vec4, u32) {
         let mut near = self.t_min;
         let mut far = self.t_max;
         for axis in 0..3 {
             let t0 = (node.min[axis] - self.origin[axis]) * self.inv_dir[axis];
             let t1 = (node.max[axis] - self.origin[axis]) * self.inv_dir[axis];
-            // 0·∞ = NaN: parallel to the slab and on one of its planes, so inside it.
-            let on_plane: BVec4A = t0.is_nan_mask() | t1.is_nan_mask();
-            near = near.max(Vec4::select(on_plane, Vec4::NEG_INFINITY, t0.min(t1)));
-            far = far.min(Vec4::select(on_plane, Vec4::INFINITY, t0.max(t1)));
+            let (mut low, mut high) = (t0.min(t1), t0.max(t1));
+            if PARALLEL {
+                // 0·∞ = NaN: parallel to the slab and on one of its planes, so inside it.
+                let on_plane: BVec4A = t0.is_nan_mask() | t1.is_nan_mask();
+                low = Vec4::select(on_plane, Vec4::NEG_INFINITY, low);
+                high = Vec4::select(on_plane, Vec4::INFINITY, high);
+            }
+            near = near.max(low);
+            far = far.min(high);
         }
         (near, near.cmple(far).bitmask() & node.lanes)
     }
