@@ -113,12 +113,7 @@ fn draw(
         let label = format!("{} ({:.1} ms)", row.configuration.name, row.ms);
         let (w, h) = area.estimate_text_size(&label, &font)?;
         let offset = place((x, y), (w as i32, h as i32), &edges, &taken);
-        let rect = Rect {
-            x0: x + offset.0,
-            y0: y + offset.1,
-            x1: x + offset.0 + w as i32,
-            y1: y + offset.1 + h as i32,
-        };
+        let rect = Rect::label((x, y), offset, (w as i32, h as i32));
         taken.labels.push(rect);
         // A label pushed away from its point is tied back to it.
         let near = (x.clamp(rect.x0, rect.x1) - x, y.clamp(rect.y0, rect.y1) - y);
@@ -144,6 +139,17 @@ struct Rect {
 }
 
 impl Rect {
+    /// The box of a label of `size` drawn at `offset` from its point at `at`.
+    fn label(at: (i32, i32), offset: (i32, i32), size: (i32, i32)) -> Rect {
+        let (x0, y0) = (at.0 + offset.0, at.1 + offset.1);
+        Rect {
+            x0,
+            y0,
+            x1: x0 + size.0,
+            y1: y0 + size.1,
+        }
+    }
+
     /// The area the two share (0 if they do not overlap).
     fn overlap(&self, other: &Rect) -> i64 {
         let w = self.x1.min(other.x1) - self.x0.max(other.x0);
@@ -242,18 +248,12 @@ fn place(
             (left, -size.1 / 2),
         ]
     });
-    let rect = |(dx, dy): (i32, i32)| Rect {
-        x0: at.0 + dx,
-        y0: at.1 + dy,
-        x1: at.0 + dx + size.0,
-        y1: at.1 + dy + size.1,
-    };
     let inside =
         |r: &Rect| xs.start <= r.x0 && r.x1 <= xs.end && ys.start <= r.y0 && r.y1 <= ys.end;
     let area = i64::from(size.0) * i64::from(size.1);
     let mut best = ((gap, -size.1 - gap), i64::MAX);
     for offset in candidates {
-        let r = rect(offset);
+        let r = Rect::label(at, offset, size);
         if !inside(&r) {
             continue;
         }
