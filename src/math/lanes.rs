@@ -132,6 +132,16 @@ macro_rules! packet {
                 self.0.iter().fold(false, |any, &lane| any | (lane != 0))
             }
 
+            /// The flags as bits, lane i in bit i.
+            #[inline(always)]
+            pub fn bits(self) -> u32 {
+                let mut bits = 0;
+                for i in 0..$n {
+                    bits |= u32::from(self.0[i] != 0) << i;
+                }
+                bits
+            }
+
             /// `f` of every pair of lanes.
             #[inline(always)]
             fn zip(self, other: $mask, f: impl Fn($bits, $bits) -> $bits) -> $mask {
@@ -230,6 +240,7 @@ mod tests {
         );
         assert!(positive.any() && !positive.all() && (!positive | positive).all());
         assert!(!(positive & !positive).any());
+        assert_eq!(positive.bits(), 0b1010_0101);
         let picked = F32x8::select(positive, a, b).to_array();
         assert_eq!(picked, [1.0, 3.0, 3.5, 3.0, 3.0, 1e30, 3.0, 7.0]);
     }

@@ -28,8 +28,8 @@
 //! u, the column v). Whitespace and line breaks are free; `#` starts a
 //! comment that runs to the end of the line. `assets/teapot.bpt` is one.
 
-use super::bvh::Aabb;
-use super::ray::{Hit, Ray};
+use super::bvh::{Aabb, PACKET};
+use super::ray::{Hit, Ray, Segment};
 use super::triangle::{TriangleHit, Triangles};
 use crate::math::transform::Transform;
 use crate::scene::PatchSource;
@@ -326,13 +326,37 @@ impl PatchSurface {
     pub fn occludes(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
         let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
         self.triangles.walk(ray, t_min, t_max, true, |hit, t_max| {
-            let patch = self.facets[hit.id as usize].patch as usize;
-            if self.hull_within(patch, o, d, t_min, t_max) {
-                return Some(hit.t);
-            }
-            self.refine(ray, &hit, t_min, t_max)
-                .map(|found| found.t as f32)
+            self.blocks(ray, (o, d), &hit, t_min, t_max)
+                .then_some(hit.t)
         })
+    }
+
+    /// [`PatchSurface::occludes`] for each of `segments` whose bit is set
+    /// in `open`, the rays walking together: the mask of those blocked.
+    #[inline(always)]
+    pub fn occludes_packet(&self, segments: &[Segment], open: u32) -> u32 {
+        let mut rays = [(DVec3::ZERO, DVec3::ZERO); PACKET];
+        for (f64s, s) in rays.iter_mut().zip(segments) {
+            *f64s = (s.ray.origin.as_dvec3(), s.ray.dir.as_dvec3());
+        }
+        self.triangles.any_packet(segments, open, |k, hit, t_max| {
+            let Segment { ray, t_min, .. } = &segments[k];
+            self.blocks(ray, rays[k], &hit, *t_min, t_max)
+        })
+    }
+
+    /// Whether the patch of triangle hit `hit` lies on `ray` (o and d in
+    /// f64) within (t_min, t_max), as [`PatchSurface::occludes`] decides.
+    fn blocks(
+        &self,
+        ray: &Ray,
+        (o, d): (DVec3, DVec3),
+        hit: &TriangleHit,
+        t_min: f32,
+        t_max: f32,
+    ) -> bool {
+        let patch = self.facets[hit.id as usize].patch as usize;
+        self.hull_within(patch, o, d, t_min, t_max) || self.refine(ray, hit, t_min, t_max).is_some()
     }
 
     /// Whether every t at which the ray o + t·d could meet `patch`, as

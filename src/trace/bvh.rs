@@ -20,8 +20,11 @@
 //! keep the binary tree, whose visiting order decides ties and which
 //! candidates a patch refines.
 
+mod packet;
+
 use super::ray::Ray;
 use glam::{BVec4A, Vec3, Vec3A, Vec4};
+pub use packet::PACKET;
 
 /// Centroid bins per split search.
 pub const BINS: usize = 16;

@@ -10,7 +10,7 @@
 //! - Orientation: as the file winds its faces; the renderer shades meshes
 //!   from both sides, so open meshes and inconsistent windings are fine.
 
-use super::ray::{Hit, Ray};
+use super::ray::{Hit, Ray, Segment};
 use super::triangle::{TriangleHit, Triangles};
 use crate::math::transform::{NormalMap, Transform};
 use glam::{DVec3, Vec2, Vec3};
@@ -107,6 +107,13 @@ impl Mesh {
     pub fn occludes(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
         self.triangles
             .walk(ray, t_min, t_max, true, |hit, _| Some(hit.t))
+    }
+
+    /// [`Mesh::occludes`] for each of `segments` whose bit is set in
+    /// `open`, the rays walking together: the mask of those blocked.
+    #[inline(always)]
+    pub fn occludes_packet(&self, segments: &[Segment], open: u32) -> u32 {
+        self.triangles.any_packet(segments, open, |_, _, _| true)
     }
 
     /// Point, normal and uv of a triangle hit, interpolated from its corners.

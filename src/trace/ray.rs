@@ -14,6 +14,18 @@ pub struct Ray {
     pub dir: Vec3,
 }
 
+/// The part of a ray with t in (t_min, t_max): what a shadow query asks
+/// about.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    /// The ray.
+    pub ray: Ray,
+    /// The interval's open ends.
+    pub t_min: f32,
+    /// See `t_min`.
+    pub t_max: f32,
+}
+
 /// The nearest intersection of a ray with a shape.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {

@@ -2,7 +2,7 @@
 //! for meshes and for the tessellation of patches.
 
 use super::bvh::{Aabb, Bvh};
-use super::ray::Ray;
+use super::ray::{Ray, Segment};
 use glam::Vec3;
 
 /// How far outside a triangle (in barycentric units) a hit still counts.
@@ -93,6 +93,26 @@ impl Triangles {
                 let id = self.bvh.order[position as usize];
                 accept(TriangleHit { id, ..hit }, t_max)
             })
+    }
+
+    /// [`Triangles::walk`] with `any` for each of `segments` (at most
+    /// eight) whose bit is set in `open`, the rays walking together:
+    /// `accept(k, hit, t_max)` for segment k's hits; returns the mask of
+    /// the segments with an accepted hit.
+    #[inline(always)]
+    pub fn any_packet(
+        &self,
+        segments: &[Segment],
+        open: u32,
+        mut accept: impl FnMut(usize, TriangleHit, f32) -> bool,
+    ) -> u32 {
+        self.bvh.traverse_any_packet(segments, open, |k, position| {
+            let Segment { ray, t_min, t_max } = &segments[k];
+            intersect(&self.stored[position as usize], ray, *t_min, *t_max).is_some_and(|hit| {
+                let id = self.bvh.order[position as usize];
+                accept(k, TriangleHit { id, ..hit }, *t_max)
+            })
+        })
     }
 
     /// The nearest triangle hit within (t_min, t_max).

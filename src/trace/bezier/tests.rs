@@ -292,3 +292,49 @@ fn the_grid_written_as_obj_is_the_teapot_with_its_normals() {
     assert!(checked > 32 * 70, "only {checked} points checked");
     assert!(worst_deg < 0.5, "the mesh's normal is off by {worst_deg}°");
 }
+
+/// Shadow rays from neighbouring points of the surface towards one light,
+/// as a frame casts them, answer in packets as each alone, Newton's
+/// refinement of the triangles around their origins included.
+#[test]
+fn shadow_rays_in_packets_answer_as_each_alone() {
+    let surface = teapot();
+    let (mut blocked, mut rays) = (0, 0);
+    for (index, patch) in surface.patches().iter().enumerate() {
+        let azimuth = index as f64 * 0.9;
+        let light = DVec3::new(0.8 * azimuth.cos(), 0.8 * azimuth.sin(), 0.6);
+        let segments: Vec<Segment> = samples()
+            .filter_map(|(u, v)| {
+                let n = patch.normal(u, v)?;
+                let p = patch.eval(u, v).point;
+                let out = if n.dot(light) > 0.0 { n } else { -n };
+                let ray = Ray {
+                    origin: (p + 1e-4 * p.length().max(1.0) * out).as_vec3(),
+                    dir: light.as_vec3(),
+                };
+                let t_max = if rays % 3 == 0 { 0.8 } else { f32::INFINITY };
+                Some(Segment {
+                    ray,
+                    t_min: 0.0,
+                    t_max,
+                })
+            })
+            .collect();
+        for packet in segments.chunks(PACKET) {
+            let open = if index % 4 == 0 {
+                0b0111_1101
+            } else {
+                u32::MAX
+            };
+            let answers = surface.occludes_packet(packet, open);
+            for (k, s) in packet.iter().enumerate() {
+                let alone = open & (1 << k) != 0 && surface.occludes(&s.ray, s.t_min, s.t_max);
+                assert_eq!(answers & (1 << k) != 0, alone, "patch {index}, {s:?}");
+                blocked += usize::from(alone);
+                rays += 1;
+            }
+            assert_eq!(answers >> packet.len(), 0, "a lane with no ray");
+        }
+    }
+    assert!(blocked > 100 && blocked + 100 < rays, "{blocked} of {rays}");
+}

@@ -290,7 +290,7 @@ impl Renderer<'_> {
                 };
                 out.fill(Vec3::ZERO);
                 if let Some(surface) = &surface {
-                    self.shade::<R>(frame, surface, out);
+                    self.shade::<R>(frame, surface, &mut |ray, to| self.blocked(ray, to), out);
                 }
                 *coverage = if surface.is_some() { 1.0 } else { 0.0 };
                 *normal = surface.map_or(Vec3::ZERO, |s| s.n);
@@ -324,10 +324,8 @@ impl Renderer<'_> {
             Some(kept) => kept.get_or_trace((x, y), trace),
             None => trace().into(),
         };
-        out.fill(Vec3::ZERO);
-        for surface in hits.iter() {
-            self.shade::<R>(frame, surface, out);
-        }
+        let answers = self.shadows(frame, &hits);
+        self.shade_all::<R>(frame, &hits, &mut answers.iter(), out);
         average(out, hits.len() as u32, REFINED_SAMPLES)
     }
 }

@@ -9,7 +9,7 @@ use crate::brdf::{
 use crate::plan::{FrameLight, FramePlan};
 use crate::scene::SpecularFilter;
 use crate::trace::footprint::normal_variance;
-use crate::trace::ray::Ray;
+use crate::trace::ray::{Ray, Segment};
 use crate::trace::sampling::sample_offset;
 use crate::trace::texture::textured_lobe;
 use crate::trace::world::WorldHit;
@@ -18,6 +18,10 @@ use glam::Vec3;
 /// Shadow rays start this far (relative to the hit's distance from the
 /// origin, at least 1) along the normal, off the surface they leave.
 const SHADOW_OFFSET: f32 = 1e-4;
+
+/// The answers of [`Renderer::shadows`], taken in order as shading casts
+/// the same rays.
+pub(super) type Answers<'a> = std::slice::Iter<'a, bool>;
 
 /// What shading needs of one sample's hit, none of which depends on the
 /// light: what the trace-once cache keeps ([`super::visibility`]).
@@ -62,7 +66,7 @@ impl Renderer<'_> {
         let mut hits = 0u32;
         for k in 0..samples {
             if let Some(surface) = self.trace(hash, x, y, (k, samples)) {
-                self.shade::<R>(frame, &surface, out);
+                self.shade::<R>(frame, &surface, &mut |ray, to| self.blocked(ray, to), out);
                 hits += 1;
             }
         }
@@ -71,18 +75,64 @@ impl Renderer<'_> {
 
     /// [`Renderer::pixel_in`] from the pixel's hits traced earlier (those of
     /// its samples that hit, in sample order): the same sums in the same
-    /// order.
+    /// order, the shadow rays answered by `answers` ([`Renderer::shadows`]).
     pub(super) fn shade_pixel<R: Scalar>(
         &self,
         frame: &FramePlan,
         surfaces: &[Surface],
+        answers: &mut Answers,
         out: &mut [Vec3],
     ) -> f32 {
-        out.fill(Vec3::ZERO);
-        for surface in surfaces {
-            self.shade::<R>(frame, surface, out);
-        }
+        self.shade_all::<R>(frame, surfaces, answers, out);
         average(out, surfaces.len() as u32, self.samples())
+    }
+
+    /// `out` set to the sum of [`Renderer::shade`] over `surfaces`, in
+    /// order, the shadow rays answered by `answers`.
+    pub(super) fn shade_all<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        surfaces: &[Surface],
+        answers: &mut Answers,
+        out: &mut [Vec3],
+    ) {
+        out.fill(Vec3::ZERO);
+        let mut answered =
+            |_: &Ray, _: f32| *answers.next().expect("an answer for each shadow ray");
+        for surface in surfaces {
+            self.shade::<R>(frame, surface, &mut answered, out);
+        }
+    }
+
+    /// Whether the shadow rays that shading `surfaces` in order casts
+    /// (surface by surface, light by light) are blocked, in that order:
+    /// [`Renderer::blocked`]'s answers, the rays walking the scene's trees
+    /// in packets. Only the sequence of rays is shading's: [`Renderer::incident`]
+    /// makes them, here as when it traces them one by one.
+    pub(super) fn shadows(&self, frame: &FramePlan, surfaces: &[Surface]) -> Vec<bool> {
+        let mut segments = Vec::new();
+        if self.plan.shadows.is_some() {
+            for surface in surfaces {
+                for light in &frame.lights {
+                    self.incident(light, surface.point, surface.n, &mut |&ray, t_max| {
+                        segments.push(Segment {
+                            ray,
+                            t_min: 0.0,
+                            t_max,
+                        });
+                        false
+                    });
+                }
+            }
+        }
+        let mut answers = Vec::with_capacity(segments.len());
+        (self.world).occluded_each(self.level, &segments, &mut answers);
+        answers
+    }
+
+    /// Whether anything lies on the shadow ray `ray` before `distance`.
+    pub(super) fn blocked(&self, ray: &Ray, distance: f32) -> bool {
+        self.world.occluded(ray, 0.0, distance)
     }
 
     /// The hit of sample `k` of `n` of pixel (x, y), whose [`pixel_hash`]
@@ -122,15 +172,23 @@ impl Renderer<'_> {
         }
     }
 
-    /// Add every model's radiance at `surface` into `out`, shading in `R`.
-    pub(super) fn shade<R: Scalar>(&self, frame: &FramePlan, surface: &Surface, out: &mut [Vec3]) {
+    /// Add every model's radiance at `surface` into `out`, shading in `R`;
+    /// `occluded(ray, distance)` says whether a shadow ray is blocked.
+    pub(super) fn shade<R: Scalar>(
+        &self,
+        frame: &FramePlan,
+        surface: &Surface,
+        occluded: &mut impl FnMut(&Ray, f32) -> bool,
+        out: &mut [Vec3],
+    ) {
         let object = surface.object as usize;
         let shaders = &self.plan.shaders[object];
         let filter = self.plan.specular_filter == SpecularFilter::Footprint;
         let sigma2 = filter.then_some(surface.normal_variance);
         add_ambient(shaders, out);
         for light in &frame.lights {
-            let Some((l, radiance)) = self.incident(light, surface.point, surface.n) else {
+            let Some((l, radiance)) = self.incident(light, surface.point, surface.n, occluded)
+            else {
                 continue;
             };
             let fresnel = light.fresnel.as_ref().map(|table| table[object].as_slice());
@@ -146,9 +204,16 @@ impl Renderer<'_> {
     }
 
     /// The direction to `light` from `point` and the radiance arriving there,
-    /// or None when the light is below the surface or shadowed.
+    /// or None when the light is below the surface or, where the plan casts
+    /// shadows, `occluded` says the shadow ray is blocked.
     #[inline]
-    fn incident(&self, light: &FrameLight, point: Vec3, n: Vec3) -> Option<(Vec3, Vec3)> {
+    fn incident(
+        &self,
+        light: &FrameLight,
+        point: Vec3,
+        n: Vec3,
+        occluded: &mut impl FnMut(&Ray, f32) -> bool,
+    ) -> Option<(Vec3, Vec3)> {
         let (l, distance, radiance) = match light.position {
             None => (light.direction, f32::INFINITY, light.radiance),
             Some(position) => {
@@ -168,7 +233,7 @@ impl Renderer<'_> {
                 origin: point + offset * n,
                 dir: l,
             };
-            if self.world.occluded(&shadow, 0.0, distance) {
+            if occluded(&shadow, distance) {
                 return None;
             }
         }

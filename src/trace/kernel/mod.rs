@@ -155,8 +155,10 @@ impl<'s> Renderer<'s> {
             let pixels = color.chunks_mut(models).zip(coverage).enumerate();
             match cached.and_then(|cached| cached.general_row(y)) {
                 Some(row) => {
+                    let answers = self.shadows(frame, row.surfaces());
+                    let mut answers = answers.iter();
                     for (x, (out, coverage)) in pixels {
-                        *coverage = self.shade_pixel::<R>(frame, row.pixel(x), out);
+                        *coverage = self.shade_pixel::<R>(frame, row.pixel(x), &mut answers, out);
                     }
                 }
                 None => {

@@ -194,6 +194,11 @@ pub(super) struct RowHits {
 }
 
 impl RowHits {
+    /// Every pixel's hits, pixel after pixel.
+    pub fn surfaces(&self) -> &[Surface] {
+        &self.surfaces
+    }
+
     /// The hits of pixel `x`.
     pub fn pixel(&self, x: usize) -> &[Surface] {
         let start = x.checked_sub(1).map_or(0, |before| self.ends[before]);

@@ -26,7 +26,7 @@ use torus::{TorusFrame, intersect_torus, torus_candidate};
 
 use super::bezier::PatchSurface;
 use super::mesh::Mesh;
-use super::ray::{Hit, Ray};
+use super::ray::{Hit, Ray, Segment};
 
 /// A surface.
 #[derive(Clone, Debug, PartialEq)]
@@ -138,6 +138,21 @@ impl Shape {
                 .is_some(),
             Shape::Mesh { ref mesh, .. } => mesh.occludes(ray, t_min, t_max),
             Shape::Bezier { ref surface, .. } => surface.occludes(ray, t_min, t_max),
+        }
+    }
+
+    /// [`Shape::occludes`] for each of `segments` (at most eight)
+    /// whose bit is set in `open`: the mask of those blocked. Meshes and
+    /// patches walk their tree with the rays together; other shapes take
+    /// them one by one.
+    #[inline(always)]
+    pub fn occludes_packet(&self, segments: &[Segment], open: u32) -> u32 {
+        match *self {
+            Shape::Mesh { ref mesh, .. } => mesh.occludes_packet(segments, open),
+            Shape::Bezier { ref surface, .. } => surface.occludes_packet(segments, open),
+            _ => (segments.iter().enumerate())
+                .filter(|&(k, s)| open & (1 << k) != 0 && self.occludes(&s.ray, s.t_min, s.t_max))
+                .fold(0, |blocked, (k, _)| blocked | 1 << k),
         }
     }
 }
