@@ -34,7 +34,7 @@ pub(super) struct Surface {
     /// from either side.
     pub(super) n: Vec3,
     /// The unit direction to the eye.
-    e: Vec3,
+    pub(super) e: Vec3,
     /// The texel of a roughness texture at the hit's (u, v), if any.
     texel: Option<f32>,
     /// The object hit.
@@ -207,7 +207,7 @@ impl Renderer<'_> {
     /// or None when the light is below the surface or, where the plan casts
     /// shadows, `occluded` says the shadow ray is blocked.
     #[inline]
-    fn incident(
+    pub(super) fn incident(
         &self,
         light: &FrameLight,
         point: Vec3,
@@ -243,7 +243,7 @@ impl Renderer<'_> {
 
 /// Add every model's ambient part into `out`.
 #[inline]
-fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
+pub(super) fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
     for (out, shader) in out.iter_mut().zip(shaders) {
         *out += shader.ambient();
     }

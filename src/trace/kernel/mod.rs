@@ -11,6 +11,7 @@ mod adaptive;
 mod coverage;
 mod decision;
 mod general;
+mod lit;
 mod packet;
 mod visibility;
 
@@ -124,8 +125,11 @@ impl<'s> Renderer<'s> {
         bands: impl ParallelIterator<Item = Band<'b>>,
     ) {
         match self.plan.kernel {
-            Kernel::General => self.render_general::<f32>(frame, cached, bands),
-            Kernel::GeneralF64 => self.render_general::<f64>(frame, cached, bands),
+            Kernel::General => {
+                let lanes = self.shades_in_lanes();
+                self.render_general::<f32>(frame, cached, lanes, bands)
+            }
+            Kernel::GeneralF64 => self.render_general::<f64>(frame, cached, false, bands),
             Kernel::OrthographicSphere { center, radius } => {
                 let sphere = OrthographicSphere::new(self, frame, center, radius);
                 self.render_with(bands, |y, color, coverage| {
@@ -143,17 +147,23 @@ impl<'s> Renderer<'s> {
     }
 
     /// [`Renderer::render_bands`] in the general kernel shading in `R`,
-    /// each pixel traced, or shaded from its hits in `cached`.
+    /// each pixel traced, or shaded from its hits in `cached` (in SIMD
+    /// lanes with `lanes`, [`Renderer::shade_row_in_lanes`]).
     fn render_general<'b, R: Scalar>(
         &self,
         frame: &FramePlan,
         cached: Option<&Visibility>,
+        lanes: bool,
         bands: impl ParallelIterator<Item = Band<'b>>,
     ) {
         let models = self.plan.labels.len();
         self.render_with(bands, |y, color, coverage| {
+            let row = cached.and_then(|cached| cached.general_row(y));
+            if let (Some(row), true) = (row, lanes) {
+                return self.shade_row_in_lanes(frame, row, color, coverage);
+            }
             let pixels = color.chunks_mut(models).zip(coverage).enumerate();
-            match cached.and_then(|cached| cached.general_row(y)) {
+            match row {
                 Some(row) => {
                     let answers = self.shadows(frame, row.surfaces());
                     let mut answers = answers.iter();

@@ -518,6 +518,6 @@ fn masked(mask: M32x8, v: Vector3<F32x8>) -> Vector3<F32x8> {
 
 /// The componentwise product.
 #[inline(always)]
-fn times(a: Vector3<F32x8>, b: Vector3<F32x8>) -> Vector3<F32x8> {
+pub(super) fn times(a: Vector3<F32x8>, b: Vector3<F32x8>) -> Vector3<F32x8> {
     Vector3::new(a.x * b.x, a.y * b.y, a.z * b.z)
 }

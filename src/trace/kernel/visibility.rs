@@ -201,8 +201,13 @@ impl RowHits {
 
     /// The hits of pixel `x`.
     pub fn pixel(&self, x: usize) -> &[Surface] {
+        &self.surfaces[self.range(x)]
+    }
+
+    /// Where the hits of pixel `x` are in [`RowHits::surfaces`].
+    pub fn range(&self, x: usize) -> std::ops::Range<usize> {
         let start = x.checked_sub(1).map_or(0, |before| self.ends[before]);
-        &self.surfaces[start as usize..self.ends[x] as usize]
+        start as usize..self.ends[x] as usize
     }
 }
 
