@@ -185,11 +185,15 @@ impl Renderer<'_> {
                     continue;
                 }
                 let kept = cached.and_then(|cached| cached.refined_hits(frame));
+                // Shaded in lanes from the cache only, as the stratified
+                // rows are: the frames traced every time, shaded one sample
+                // at a time, are what the cached frames are tested against.
+                let lanes = kept.is_some() && self.shades_in_lanes();
                 for &x in pixels {
                     let out = &mut color[x as usize * models..][..models];
                     coverage[x as usize] = match self.plan.kernel {
-                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), kept, out),
-                        _ => self.refined::<f32>(frame, (x, y), kept, out),
+                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), kept, false, out),
+                        _ => self.refined::<f32>(frame, (x, y), kept, lanes, out),
                     };
                 }
             }
@@ -226,9 +230,12 @@ impl Renderer<'_> {
         let Some(disc) = disc else {
             return match self.plan.kernel {
                 Kernel::GeneralF64 => {
-                    self.first_pass_general::<f64>(frame, cached, band, hits, normals)
+                    self.first_pass_general::<f64>(frame, cached, false, band, hits, normals)
                 }
-                _ => self.first_pass_general::<f32>(frame, cached, band, hits, normals),
+                _ => {
+                    let lanes = self.shades_in_lanes();
+                    self.first_pass_general::<f32>(frame, cached, lanes, band, hits, normals)
+                }
             };
         };
         self.render_pass(frame, cached, rayon::iter::once(band.reborrow()));
@@ -262,11 +269,13 @@ impl Renderer<'_> {
     }
 
     /// The general kernel's first pass, shading in `R`: [`Renderer::pixel_in`]
-    /// at 1 sample, keeping what each centre hit and its normal.
+    /// at 1 sample, keeping what each centre hit and its normal; the rows
+    /// in `cached` shaded in lanes with `lanes` ([`Renderer::shade_in_lanes`]).
     fn first_pass_general<R: Scalar>(
         &self,
         frame: &FramePlan,
         cached: Option<&Visibility>,
+        lanes: bool,
         band: &mut Band,
         hits: &mut [u32],
         normals: &mut [Vec3],
@@ -278,6 +287,17 @@ impl Renderer<'_> {
             .zip(normals.chunks_mut(width));
         for (((y, color, coverage), hits), normals) in rows {
             let row = cached.and_then(|cached| cached.general_row(y));
+            let centre = |x: usize| row.and_then(|row| row.pixel(x).first().copied());
+            if let (Some(_), true) = (row, lanes) {
+                // The centres that hit, and where each pixel's is among them.
+                let centres: Vec<Surface> = (0..width).filter_map(centre).collect();
+                let mut ends = Vec::with_capacity(width);
+                for x in 0..width {
+                    ends.push(ends.last().copied().unwrap_or(0) + usize::from(centre(x).is_some()));
+                }
+                let pixels = |x: usize| x.checked_sub(1).map_or(0, |before| ends[before])..ends[x];
+                self.shade_in_lanes(frame, &centres, pixels, 1, (color, coverage));
+            }
             let pixels = color
                 .chunks_mut(models)
                 .zip(coverage)
@@ -285,14 +305,16 @@ impl Renderer<'_> {
                 .zip(normals);
             for (x, (((out, coverage), hit), normal)) in pixels.enumerate() {
                 let surface = match row {
-                    Some(row) => row.pixel(x).first().copied(),
+                    Some(_) => centre(x),
                     None => self.trace(0, x as u32, y, (0, 1)),
                 };
-                out.fill(Vec3::ZERO);
-                if let Some(surface) = &surface {
-                    self.shade::<R>(frame, surface, &mut |ray, to| self.blocked(ray, to), out);
+                if row.is_none() || !lanes {
+                    out.fill(Vec3::ZERO);
+                    if let Some(surface) = &surface {
+                        self.shade::<R>(frame, surface, &mut |ray, to| self.blocked(ray, to), out);
+                    }
+                    *coverage = if surface.is_some() { 1.0 } else { 0.0 };
                 }
-                *coverage = if surface.is_some() { 1.0 } else { 0.0 };
                 *normal = surface.map_or(Vec3::ZERO, |s| s.n);
                 *hit = surface.map_or(MISS, |s| {
                     let towards = (frame.lights.iter())
@@ -306,12 +328,14 @@ impl Renderer<'_> {
     /// Pixel (x, y) at [`REFINED_SAMPLES`] stratified samples in the
     /// general kernel, shading in `R`: its models' radiance written into
     /// `out`, its coverage returned. The samples' hits are taken from
-    /// `kept` where an earlier frame traced them, and kept there if not.
+    /// `kept` where an earlier frame traced them, and kept there if not;
+    /// they are shaded in lanes with `lanes` ([`Renderer::shade_in_lanes`]).
     fn refined<R: Scalar>(
         &self,
         frame: &FramePlan,
         (x, y): (u32, u32),
         kept: Option<&RefinedHits>,
+        lanes: bool,
         out: &mut [Vec3],
     ) -> f32 {
         let trace = || {
@@ -324,6 +348,18 @@ impl Renderer<'_> {
             Some(kept) => kept.get_or_trace((x, y), trace),
             None => trace().into(),
         };
+        if lanes {
+            let mut coverage = [0.0];
+            let one_pixel = |_| 0..hits.len();
+            self.shade_in_lanes(
+                frame,
+                &hits,
+                one_pixel,
+                REFINED_SAMPLES,
+                (out, &mut coverage),
+            );
+            return coverage[0];
+        }
         let answers = self.shadows(frame, &hits);
         self.shade_all::<R>(frame, &hits, &mut answers.iter(), out);
         average(out, hits.len() as u32, REFINED_SAMPLES)

@@ -26,6 +26,7 @@ use crate::plan::FramePlan;
 use crate::scene::SpecularFilter;
 use crate::trace::ray::Ray;
 use glam::Vec3;
+use std::ops::Range;
 
 /// Pairs shaded together.
 const LANES: usize = 8;
@@ -58,7 +59,28 @@ impl Renderer<'_> {
         color: &mut [Vec3],
         coverage: &mut [f32],
     ) {
-        let surfaces = row.surfaces();
+        let pixels = |x| row.range(x);
+        self.shade_in_lanes(
+            frame,
+            row.surfaces(),
+            pixels,
+            self.samples(),
+            (color, coverage),
+        );
+    }
+
+    /// Pixels of `samples` samples each into `color` (their models'
+    /// radiance) and `coverage`, pixel x's hits being `surfaces[pixels(x)]`
+    /// in sample order: what [`Renderer::shade_all`] and [`average`] give
+    /// each, shaded in lanes.
+    pub(super) fn shade_in_lanes(
+        &self,
+        frame: &FramePlan,
+        surfaces: &[Surface],
+        pixels: impl Fn(usize) -> Range<usize>,
+        samples: u32,
+        (color, coverage): (&mut [Vec3], &mut [f32]),
+    ) {
         let answers = self.shadows(frame, surfaces);
         let mut answers = answers.iter();
         let mut lit = Vec::new();
@@ -94,7 +116,7 @@ impl Renderer<'_> {
         let mut next = 0;
         for (x, (out, coverage)) in color.chunks_mut(models).zip(coverage).enumerate() {
             out.fill(Vec3::ZERO);
-            let range = row.range(x);
+            let range = pixels(x);
             for s in range.clone() {
                 add_ambient(&self.plan.shaders[surfaces[s].object as usize], out);
                 while lit.get(next).is_some_and(|pair| pair.surface as usize == s) {
@@ -104,7 +126,7 @@ impl Renderer<'_> {
                     next += 1;
                 }
             }
-            *coverage = average(out, range.len() as u32, self.samples());
+            *coverage = average(out, range.len() as u32, samples);
         }
     }
 }
