@@ -16,10 +16,13 @@ const FRAMES: u32 = 12;
 
 /// Two variants of two models and their difference, 12 frames of about
 /// 40 ms each on this machine: long enough to be interrupted, short
-/// enough for the suite.
+/// enough for the suite. (At 64×48 and 8 samples the trace-once cache
+/// made them about 10 ms, and in 1 CI run the frames still to render were
+/// all in flight when the SIGTERM came: the render finished them, rightly,
+/// and exited 0.)
 fn timeline(dir: &Path, frames: u32) -> PathBuf {
     let json = format!(
-        r#"{{"name": "duo", "frames": {frames}, "fps": 12, "resolution": [64, 48], "samples": 8,
+        r#"{{"name": "duo", "frames": {frames}, "fps": 12, "resolution": [256, 192], "samples": 64,
  "ambient": 0.05,
  "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}],
  "lights": [{{"keys": [{{"frame": 1, "azimuth": 150}}, {{"frame": {frames}, "azimuth": 170}}]}}],
