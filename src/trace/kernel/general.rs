@@ -110,18 +110,39 @@ impl Renderer<'_> {
     /// in packets. Only the sequence of rays is shading's: [`Renderer::incident`]
     /// makes them, here as when it traces them one by one.
     pub(super) fn shadows(&self, frame: &FramePlan, surfaces: &[Surface]) -> Vec<bool> {
+        if self.plan.shadows.is_none() {
+            return Vec::new();
+        }
+        self.facing(frame, surfaces, |_, _, _, _| {})
+    }
+
+    /// `facing(sample, light, l, radiance)` for each (sample, light) pair of
+    /// `surfaces` whose sample faces the light, in shading's order, with the
+    /// direction to the light and the radiance arriving; returns whether
+    /// the shadow ray each of them casts is blocked, in the same order
+    /// (none where the plan casts no shadows): [`Renderer::shadows`]'s
+    /// answers, from one call of [`Renderer::incident`] a pair.
+    pub(super) fn facing(
+        &self,
+        frame: &FramePlan,
+        surfaces: &[Surface],
+        mut facing: impl FnMut(usize, usize, Vec3, Vec3),
+    ) -> Vec<bool> {
         let mut segments = Vec::new();
-        if self.plan.shadows.is_some() {
-            for surface in surfaces {
-                for light in &frame.lights {
-                    self.incident(light, surface.point, surface.n, &mut |&ray, t_max| {
-                        segments.push(Segment {
-                            ray,
-                            t_min: 0.0,
-                            t_max,
-                        });
-                        false
+        for (s, surface) in surfaces.iter().enumerate() {
+            for (j, light) in frame.lights.iter().enumerate() {
+                let mut cast = |&ray: &Ray, t_max: f32| {
+                    segments.push(Segment {
+                        ray,
+                        t_min: 0.0,
+                        t_max,
                     });
+                    false
+                };
+                if let Some((l, radiance)) =
+                    self.incident(light, surface.point, surface.n, &mut cast)
+                {
+                    facing(s, j, l, radiance);
                 }
             }
         }

@@ -3,7 +3,8 @@
 //!
 //! A row whose hits were traced once ([`super::visibility`]) is shaded in
 //! three steps:
-//! 1. its shadow rays are answered in packets ([`Renderer::shadows`]);
+//! 1. the pairs of a sample and a light it faces are found, and their
+//!    shadow rays answered in packets ([`Renderer::facing`]);
 //! 2. each (sample, light) pair the light reaches is shaded with every
 //!    model, eight pairs of one object to a packet of [`F32x8`] lanes, at
 //!    the CPU's SIMD level;
@@ -24,7 +25,6 @@ use crate::brdf::{Geometry, HalfVector, SpecularLobe, Vector3};
 use crate::math::F32x8;
 use crate::plan::FramePlan;
 use crate::scene::SpecularFilter;
-use crate::trace::ray::Ray;
 use glam::Vec3;
 use std::ops::Range;
 
@@ -81,26 +81,24 @@ impl Renderer<'_> {
         samples: u32,
         (color, coverage): (&mut [Vec3], &mut [f32]),
     ) {
-        let answers = self.shadows(frame, surfaces);
-        let mut answers = answers.iter();
-        let mut lit = Vec::new();
-        for (s, surface) in surfaces.iter().enumerate() {
-            for (j, light) in frame.lights.iter().enumerate() {
-                let mut answered =
-                    |_: &Ray, _: f32| *answers.next().expect("an answer for each shadow ray");
-                if let Some((l, radiance)) =
-                    self.incident(light, surface.point, surface.n, &mut answered)
-                {
-                    let (surface, light) = (s as u32, j as u32);
-                    lit.push(Lit {
-                        surface,
-                        light,
-                        l,
-                        radiance,
-                    });
-                }
-            }
-        }
+        let mut facing = Vec::new();
+        let blocked = self.facing(frame, surfaces, |s, j, l, radiance| {
+            let (surface, light) = (s as u32, j as u32);
+            facing.push(Lit {
+                surface,
+                light,
+                l,
+                radiance,
+            });
+        });
+        // With shadows, each facing pair cast one shadow ray, in order.
+        let lit: Vec<Lit> = if blocked.is_empty() {
+            facing
+        } else {
+            (facing.into_iter().zip(blocked))
+                .filter_map(|(pair, blocked)| (!blocked).then_some(pair))
+                .collect()
+        };
         let models = self.plan.labels.len();
         let mut values = vec![Vec3::ZERO; lit.len() * models];
         let pairs = Pairs {
