@@ -82,6 +82,21 @@ impl CoreSpeed {
     }
 }
 
+/// The sum of a frame's coverage, the bench's own work inside the timed
+/// runs: in eight running sums, so that each add does not wait for the one
+/// before (one add at a time, it was 5 % of a cached sphere frame).
+fn total(coverage: &[f32]) -> f64 {
+    let mut sums = [0.0; 8];
+    let chunks = coverage.chunks_exact(sums.len());
+    let rest: f64 = chunks.remainder().iter().map(|&a| f64::from(a)).sum();
+    for chunk in chunks {
+        for (sum, &a) in sums.iter_mut().zip(chunk) {
+            *sum += f64::from(a);
+        }
+    }
+    sums.iter().sum::<f64>() + rest
+}
+
 /// Time `runs` renders of every frame of `scene`, writing nothing.
 pub fn core_speed(scene: &Scene, runs: usize) -> Result<CoreSpeed> {
     let frames: Vec<u32> = (1..=scene.frames).collect();
@@ -120,7 +135,7 @@ pub fn core_speed_of(
                 let mut film =
                     (pool.take()).unwrap_or_else(|| Framebuffers::for_renderer(&renderer));
                 film.render(&renderer, &renderer.plan().frame(scene, frame));
-                let coverage = film.alpha.iter().map(|&a| f64::from(a)).sum::<f64>();
+                let coverage = total(&film.alpha);
                 pool.give(film);
                 coverage
             })

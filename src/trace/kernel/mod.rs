@@ -27,7 +27,7 @@ use crate::math::simd::Level;
 use crate::plan::{self, FramePlan, Kernel, SequencePlan};
 use crate::scene::{Sampling, Scene};
 use glam::Vec3;
-use packet::{OrthographicSphere, PacketRow};
+use packet::{OrthographicSphere, PacketRow, RowBuffer};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 use visibility::Visibility;
@@ -132,13 +132,14 @@ impl<'s> Renderer<'s> {
             Kernel::GeneralF64 => self.render_general::<f64>(frame, cached, false, bands),
             Kernel::OrthographicSphere { center, radius } => {
                 let sphere = OrthographicSphere::new(self, frame, center, radius);
-                self.render_with(bands, |y, color, coverage| {
+                self.render_with(bands, RowBuffer::default, |buffer, y, color, coverage| {
                     let row = PacketRow {
                         sphere: &sphere,
                         y,
                         color,
                         coverage,
                         cached: cached.and_then(|cached| cached.packet_row(y)),
+                        buffer,
                     };
                     self.level.run(row)
                 })
@@ -157,38 +158,45 @@ impl<'s> Renderer<'s> {
         bands: impl ParallelIterator<Item = Band<'b>>,
     ) {
         let models = self.plan.labels.len();
-        self.render_with(bands, |y, color, coverage| {
-            let row = cached.and_then(|cached| cached.general_row(y));
-            if let (Some(row), true) = (row, lanes) {
-                return self.shade_row_in_lanes(frame, row, color, coverage);
-            }
-            let pixels = color.chunks_mut(models).zip(coverage).enumerate();
-            match row {
-                Some(row) => {
-                    let answers = self.shadows(frame, row.surfaces());
-                    let mut answers = answers.iter();
-                    for (x, (out, coverage)) in pixels {
-                        *coverage = self.shade_pixel::<R>(frame, row.pixel(x), &mut answers, out);
+        self.render_with(
+            bands,
+            || (),
+            |_, y, color, coverage| {
+                let row = cached.and_then(|cached| cached.general_row(y));
+                if let (Some(row), true) = (row, lanes) {
+                    return self.shade_row_in_lanes(frame, row, color, coverage);
+                }
+                let pixels = color.chunks_mut(models).zip(coverage).enumerate();
+                match row {
+                    Some(row) => {
+                        let answers = self.shadows(frame, row.surfaces());
+                        let mut answers = answers.iter();
+                        for (x, (out, coverage)) in pixels {
+                            *coverage =
+                                self.shade_pixel::<R>(frame, row.pixel(x), &mut answers, out);
+                        }
+                    }
+                    None => {
+                        for (x, (out, coverage)) in pixels {
+                            *coverage = self.pixel_in::<R>(frame, x as u32, y, out);
+                        }
                     }
                 }
-                None => {
-                    for (x, (out, coverage)) in pixels {
-                        *coverage = self.pixel_in::<R>(frame, x as u32, y, out);
-                    }
-                }
-            }
-        });
+            },
+        );
     }
 
-    /// Call `row(y, models' radiance, coverage)` for every row of `bands`,
-    /// which overwrites the row's values, bands in parallel.
-    fn render_with<'b>(
+    /// Call `row(state, y, models' radiance, coverage)` for every row of
+    /// `bands`, which overwrites the row's values, bands in parallel; each
+    /// worker's `state` (made by `init`) is reused from row to row.
+    fn render_with<'b, S>(
         &self,
         bands: impl ParallelIterator<Item = Band<'b>>,
-        row: impl Fn(u32, &mut [Vec3], &mut [f32]) + Sync,
+        init: impl Fn() -> S + Sync + Send,
+        row: impl Fn(&mut S, u32, &mut [Vec3], &mut [f32]) + Sync,
     ) {
         let (width, height, models) = self.size();
-        bands.for_each(|mut band| {
+        bands.for_each_init(init, |state, mut band| {
             let rows = band.coverage.len() / width as usize;
             assert!(
                 band.width == width
@@ -197,7 +205,7 @@ impl<'s> Renderer<'s> {
                 "a band of another scene's frame"
             );
             for (y, color, coverage) in band.rows() {
-                row(y, color, coverage);
+                row(state, y, color, coverage);
             }
         });
     }

@@ -125,7 +125,7 @@ impl<'r> OrthographicSphere<'r> {
     }
 
     /// Pixels (x0, y) to (x0 + 7, y), or as many as `coverage` holds, into
-    /// `out` and `coverage`, which are black and transparent on entry: each lane
+    /// `out` and `coverage`, whatever they held overwritten: each lane
     /// the same hit as the general kernel's (the same f32 ray, the same f64
     /// sphere solution) and the same arithmetic, so the same pixel to the
     /// bit, without the object list, the shadow test, the (u, v) or a
@@ -155,9 +155,11 @@ impl<'r> OrthographicSphere<'r> {
                 traced.as_slice()
             }
         };
-        // A packet no sample hits (a third of the paper's frame) stays
-        // black and transparent, as shading it would leave it.
+        // A packet no sample hits (a third of the paper's frame) is black
+        // and transparent, as shading it would leave it, without shading.
         if packet.iter().all(|sample| sample.hit == 0) {
+            out.fill(Vec3::ZERO);
+            coverage.fill(0.0);
             return;
         }
         sums.clear();
@@ -318,6 +320,18 @@ pub(super) struct PacketRow<'a, 'r> {
     pub coverage: &'a mut [f32],
     /// The row's packets traced earlier, `samples` a packet.
     pub cached: Option<&'a [PacketSample]>,
+    /// The worker's buffers.
+    pub buffer: &'a mut RowBuffer,
+}
+
+/// What a worker of the packet kernel reuses from row to row: a row laid
+/// out in L1 before its copy into the framebuffer, and a packet's sums
+/// and traced samples.
+#[derive(Default)]
+pub(super) struct RowBuffer {
+    color: Vec<Vec3>,
+    coverage: Vec<f32>,
+    scratch: Scratch,
 }
 
 impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
@@ -328,21 +342,32 @@ impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
         let renderer = self.sphere.sphere.renderer;
         let models = renderer.plan.labels.len();
         let samples = renderer.samples() as usize;
-        let mut scratch = Scratch::default();
-        // The row is laid out black in L1 first, and the framebuffer takes
-        // it in one copy: written a packet at a time, its stores stalled
-        // the row (each line fetched before it was overwritten), and a
-        // row's copy is long enough for the CPU to write whole lines.
-        let mut color = vec![Vec3::ZERO; self.color.len()];
-        let mut coverage = vec![0.0; self.coverage.len()];
+        // The row is laid out in L1 first, and the framebuffer takes it in
+        // one copy: written a packet at a time, its stores stalled the row
+        // (each line fetched before it was overwritten), and a row's copy
+        // is long enough for the CPU to write whole lines. Every packet
+        // overwrites its part, so the buffer, the worker's from row to
+        // row, is not cleared (clearing and allocating it for every row
+        // was 15 % of a cached frame).
+        let RowBuffer {
+            color,
+            coverage,
+            scratch,
+        } = self.buffer;
+        color.resize(self.color.len(), Vec3::ZERO);
+        coverage.resize(self.coverage.len(), 0.0);
+        let (color, coverage) = (
+            &mut color[..self.color.len()],
+            &mut coverage[..self.coverage.len()],
+        );
         let packets = (color.chunks_mut(LANES * models)).zip(coverage.chunks_mut(LANES));
         for (p, (out, coverage)) in packets.enumerate() {
             let cached = (self.cached).map(|row| &row[p * samples..(p + 1) * samples]);
             let x0 = (p * LANES) as u32;
-            (self.sphere).packet((x0, self.y), out, coverage, cached, &mut scratch);
+            (self.sphere).packet((x0, self.y), out, coverage, cached, scratch);
         }
-        self.color.copy_from_slice(&color);
-        self.coverage.copy_from_slice(&coverage);
+        self.color.copy_from_slice(color);
+        self.coverage.copy_from_slice(coverage);
     }
 }
 
