@@ -288,15 +288,10 @@ impl Renderer<'_> {
         for (((y, color, coverage), hits), normals) in rows {
             let row = cached.and_then(|cached| cached.general_row(y));
             let centre = |x: usize| row.and_then(|row| row.pixel(x).first().copied());
-            if let (Some(_), true) = (row, lanes) {
-                // The centres that hit, and where each pixel's is among them.
-                let centres: Vec<Surface> = (0..width).filter_map(centre).collect();
-                let mut ends = Vec::with_capacity(width);
-                for x in 0..width {
-                    ends.push(ends.last().copied().unwrap_or(0) + usize::from(centre(x).is_some()));
-                }
-                let pixels = |x: usize| x.checked_sub(1).map_or(0, |before| ends[before])..ends[x];
-                self.shade_in_lanes(frame, &centres, pixels, 1, (color, coverage));
+            if let (Some(row), true) = (row, lanes) {
+                // At one sample a pixel, the first pass's, a cached row
+                // holds each pixel's centre alone.
+                self.shade_row_in_lanes(frame, row, color, coverage);
             }
             let pixels = color
                 .chunks_mut(models)
