@@ -356,10 +356,6 @@ impl pulp::NullaryFnOnce for PacketRow<'_, '_> {
         } = self.buffer;
         color.resize(self.color.len(), Vec3::ZERO);
         coverage.resize(self.coverage.len(), 0.0);
-        let (color, coverage) = (
-            &mut color[..self.color.len()],
-            &mut coverage[..self.coverage.len()],
-        );
         let packets = (color.chunks_mut(LANES * models)).zip(coverage.chunks_mut(LANES));
         for (p, (out, coverage)) in packets.enumerate() {
             let cached = (self.cached).map(|row| &row[p * samples..(p + 1) * samples]);
