@@ -287,7 +287,6 @@ impl Renderer<'_> {
             .zip(normals.chunks_mut(width));
         for (((y, color, coverage), hits), normals) in rows {
             let row = cached.and_then(|cached| cached.general_row(y));
-            let centre = |x: usize| row.and_then(|row| row.pixel(x).first().copied());
             if let (Some(row), true) = (row, lanes) {
                 // At one sample a pixel, the first pass's, a cached row
                 // holds each pixel's centre alone.
@@ -300,7 +299,7 @@ impl Renderer<'_> {
                 .zip(normals);
             for (x, (((out, coverage), hit), normal)) in pixels.enumerate() {
                 let surface = match row {
-                    Some(_) => centre(x),
+                    Some(row) => row.pixel(x).first().copied(),
                     None => self.trace(0, x as u32, y, (0, 1)),
                 };
                 if row.is_none() || !lanes {
