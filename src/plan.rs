@@ -2,7 +2,7 @@
 //! for every material once per sequence, and per frame an owned snapshot of
 //! the lights with the quantities that are constant over the frame hoisted.
 
-use crate::brdf::{Geometry, HalfVector, ModelSpec, ParameterError, Shader};
+use crate::brdf::{Geometry, HalfVector, ModelSpec, ParameterError, Shader, TermsUsed};
 use crate::scene::{Basis, LightKind, Projection, Sampling, Scene, Shape, SpecularFilter};
 use glam::Vec3;
 
@@ -13,6 +13,9 @@ pub struct SequencePlan {
     pub basis: Basis,
     /// `shaders[object][model]`: each model resolved for each object's material.
     pub shaders: Vec<Vec<Shader>>,
+    /// `terms[object]`: the lobe terms of the geometry its models use, which
+    /// the kernels compute once a light and sample for all of them.
+    pub terms: Vec<TermsUsed>,
     /// The model labels, in the scene's order (EXR layer and folder names).
     pub labels: Vec<String>,
     /// Why shadow rays are cast, if they are: spheres and planes alone cast
@@ -175,6 +178,9 @@ impl SequencePlan {
                     .collect::<Result<Vec<_>, _>>()
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let terms = (shaders.iter())
+            .map(|models| TermsUsed::of(models.iter().map(|shader| &shader.lobe)))
+            .collect();
         let eye_at_infinity = matches!(scene.camera.projection, Projection::Orthographic { .. });
         let lights_at_infinity = scene
             .lights
@@ -195,6 +201,7 @@ impl SequencePlan {
         Ok(SequencePlan {
             basis: scene.camera.basis(),
             shaders,
+            terms,
             labels: scene.models.iter().map(ModelSpec::label).collect(),
             shadows: ShadowCause::of(scene),
             eye_at_infinity,
@@ -282,6 +289,15 @@ impl SequencePlan {
             self.labels.len(),
             self.labels.join(", ")
         ));
+        // The terms depend on the models alone, so every object has the same.
+        let terms = TermsUsed::of(self.shaders.iter().flatten().map(|shader| &shader.lobe));
+        lines.push(match terms.names().as_slice() {
+            [] => "lobe terms: none (no model has a specular lobe)".to_string(),
+            names => format!(
+                "lobe terms: {}, each once a light and sample for all the models, and only these",
+                names.join(", ")
+            ),
+        });
         lines
     }
 

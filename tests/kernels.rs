@@ -107,3 +107,76 @@ fn packets_match_the_general_kernel_at_the_edges() {
         }
     }
 }
+
+/// A scene's plan computes the lobe terms of its models and no others, and
+/// each model's pixels are the same to the bit whatever models share the
+/// render (the terms computed once for all of them are each model's own),
+/// in the packet kernel and the general one, with and without the footprint
+/// filter.
+#[test]
+fn each_model_renders_the_same_bits_whatever_models_share_its_terms() {
+    use hilight::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec, TermsUsed};
+    let spec = |label: &str| ModelSpec::from_label(label, Distribution::D3, FresnelKind::Exact);
+    let all: Vec<ModelSpec> = [
+        "lambert",
+        "phong",
+        "blinn-phong",
+        "torrance-sparrow",
+        "torrance-sparrow-d1",
+        "torrance-sparrow-d2-schlick",
+    ]
+    .map(|label| spec(label).unwrap())
+    .to_vec();
+    let mut scene = scene::load(std::path::Path::new("sequences/bench-orbit.json")).unwrap();
+    (scene.width, scene.height) = (96, 96);
+    for filter in [
+        scene::SpecularFilter::None,
+        scene::SpecularFilter::Footprint,
+    ] {
+        scene.specular_filter = filter;
+        for general in [false, true] {
+            let render = |models: &[ModelSpec]| {
+                let scene = scene::Scene {
+                    models: models.to_vec(),
+                    ..scene.clone()
+                };
+                let plan = match general {
+                    false => SequencePlan::new(&scene).unwrap(),
+                    true => SequencePlan::general(&scene).unwrap(),
+                };
+                let terms = plan.terms.clone();
+                let lines = plan.explain();
+                let renderer = Renderer::new(&scene, &build(&scene).unwrap(), plan);
+                let frame = Framebuffers::rendered(&renderer, &renderer.plan().frame(&scene, 7));
+                (frame, terms, lines)
+            };
+            let (together, terms, _) = render(&all);
+            assert_eq!(
+                terms[0].names(),
+                ["ln cos α", "ln R·E", "α", "G/(N·E)"],
+                "every term, for the six models"
+            );
+            for (m, model) in all.iter().enumerate() {
+                let (alone, terms, lines) = render(std::slice::from_ref(model));
+                assert_eq!(
+                    terms,
+                    [TermsUsed::of([&model
+                        .lobe(&scene.objects[0].material)
+                        .unwrap()])]
+                );
+                if model.kind == ModelKind::Lambert {
+                    let line = "lobe terms: none (no model has a specular lobe)";
+                    assert!(lines.iter().any(|l| l == line), "{lines:?}");
+                }
+                let differing = (alone.color.iter())
+                    .zip(together.color.iter().skip(m).step_by(all.len()))
+                    .filter(|(a, b)| {
+                        a.to_array().map(f32::to_bits) != b.to_array().map(f32::to_bits)
+                    })
+                    .count();
+                assert_eq!(differing, 0, "{model} ({filter:?}, general {general})");
+                assert!(alone.color.iter().all(|v| v.is_finite()));
+            }
+        }
+    }
+}

@@ -5,18 +5,25 @@
 //! |---|---|---|
 //! | `c1` | exponent: shininess | (0, ∞), paper: 50–60 |
 
-use super::{Geometry, Real, phong_distribution};
+use super::{Geometry, Real, ln_cos_alpha, phong_distribution_with};
 
 /// s = (N·H)^c1 (docs/models.md (5)): Phong's idea with H in place of R, which
 /// is the distribution D1 on its own, without G, F or 1/(N·E). 0 when the
 /// light or the eye is below the surface.
 #[inline(always)]
 pub fn blinn_phong<R: Real>(geometry: &Geometry<R>, c1: R) -> R {
+    let ln_cos = ln_cos_alpha(geometry.n_dot_h, geometry.sin2_alpha);
+    blinn_phong_with(geometry, ln_cos, c1)
+}
+
+/// [`blinn_phong`] given its ln cos α ([`crate::brdf::LobeTerms`]).
+#[inline(always)]
+pub fn blinn_phong_with<R: Real>(geometry: &Geometry<R>, ln_cos_alpha: R, c1: R) -> R {
     let g = geometry;
     R::when(
         g.lit_and_seen(),
         #[inline(always)]
-        || phong_distribution(g.n_dot_h, g.sin2_alpha, c1),
+        || phong_distribution_with(g.n_dot_h, ln_cos_alpha, c1),
         #[inline(always)]
         || R::splat(0.0),
     )

@@ -14,33 +14,35 @@
 //! roughness α_g = c3.
 
 use super::shininess::{ParameterError, Shininess};
-use super::{Real, pow_one_minus};
+use super::{LobeTerms, Real, TermsUsed, alpha, ln_cos_alpha};
 use std::fmt;
 
-/// D1 = cos(α)^c1 (8), computed as (1 − sin²α)^(c1/2) (8a) so that a large c1 does
-/// not amplify the rounding of cos α near 1. 0 for α ≥ 90°.
+/// D1 = cos(α)^c1 (8), computed as exp(c1·ln cos α) with ln cos α by the
+/// stable form (8a) ([`ln_cos_alpha`]), so that a large c1 does not amplify
+/// the rounding of cos α near 1. 0 for α ≥ 90°.
 #[inline(always)]
 pub fn phong_distribution<R: Real>(n_dot_h: R, sin2_alpha: R, c1: R) -> R {
+    phong_distribution_with(n_dot_h, ln_cos_alpha(n_dot_h, sin2_alpha), c1)
+}
+
+/// [`phong_distribution`] given its ln cos α ([`crate::brdf::LobeTerms`]).
+#[inline(always)]
+pub fn phong_distribution_with<R: Real>(n_dot_h: R, ln_cos_alpha: R, c1: R) -> R {
     let zero = R::splat(0.0);
-    // Far from the peak the stable form is the unstable one: 1 − sin²α = cos²α
-    // cancels as α → 90° (at α = 89.999°, sin²α rounds to 1 and D1 came out 0
-    // instead of 0.33 for c1 = 0.1), while N·H itself keeps its digits there.
-    let power = R::when(
-        sin2_alpha.gt(R::splat(0.5)),
-        #[inline(always)]
-        || n_dot_h.max(R::splat(f32::MIN_POSITIVE)).powf(c1),
-        #[inline(always)]
-        || pow_one_minus(sin2_alpha, R::splat(0.5) * c1),
-    );
-    R::select(n_dot_h.le(zero), zero, power)
+    R::select(n_dot_h.le(zero), zero, (c1 * ln_cos_alpha).exp())
 }
 
 /// D2 = exp(−(c2·α)²) (9), with α = atan2(sin α, cos α) (9a), which unlike acos(N·H)
 /// keeps its digits near α = 0. 0 for α ≥ 90°.
 #[inline(always)]
 pub fn gaussian<R: Real>(n_dot_h: R, sin2_alpha: R, c2: R) -> R {
+    gaussian_with(n_dot_h, alpha(n_dot_h, sin2_alpha), c2)
+}
+
+/// [`gaussian`] given its α ([`crate::brdf::LobeTerms`]).
+#[inline(always)]
+pub fn gaussian_with<R: Real>(n_dot_h: R, alpha: R, c2: R) -> R {
     let zero = R::splat(0.0);
-    let alpha = sin2_alpha.sqrt().atan2(n_dot_h);
     let c2_alpha = c2 * alpha;
     R::select(n_dot_h.le(zero), zero, (-c2_alpha * c2_alpha).exp())
 }
@@ -178,6 +180,28 @@ impl Facets {
             Facets::D3Textured { c3, c_min } => {
                 trowbridge_reitz_textured(n_dot_h, sin2_alpha, R::splat(c3), R::splat(c_min))
             }
+        }
+    }
+
+    /// [`Facets::eval`] with the ln cos α of D1 and the α of D2 given
+    /// ([`LobeTerms`]).
+    #[inline(always)]
+    pub fn eval_with<R: Real>(self, n_dot_h: R, sin2_alpha: R, terms: &LobeTerms<R>) -> R {
+        match self {
+            Facets::D1 { c1 } => phong_distribution_with(n_dot_h, terms.ln_cos_alpha, R::splat(c1)),
+            Facets::D2 { c2 } => gaussian_with(n_dot_h, terms.alpha, R::splat(c2)),
+            Facets::D3 { .. } | Facets::D3Textured { .. } => self.eval(n_dot_h, sin2_alpha),
+        }
+    }
+
+    /// The [`LobeTerms`] a Torrance-Sparrow lobe with this D uses: G/(N·E),
+    /// and ln cos α for D1 or α for D2.
+    pub fn terms_used(self) -> TermsUsed {
+        TermsUsed {
+            ln_cos_alpha: matches!(self, Facets::D1 { .. }),
+            alpha: matches!(self, Facets::D2 { .. }),
+            attenuation: true,
+            ..TermsUsed::default()
         }
     }
 

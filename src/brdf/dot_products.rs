@@ -156,6 +156,14 @@ impl<R: Real> Geometry<R> {
         let zero = R::splat(0.0);
         self.n_dot_l.gt(zero) & self.n_dot_e.gt(zero) & !self.opposite
     }
+
+    /// Both the light and the eye are above the surface and R·E > 0: where
+    /// Phong's highlight can exist.
+    #[inline(always)]
+    pub fn mirror_seen(&self) -> R::Mask {
+        let zero = R::splat(0.0);
+        self.n_dot_l.gt(zero) & self.n_dot_e.gt(zero) & self.r_dot_e.gt(zero)
+    }
 }
 
 #[cfg(test)]

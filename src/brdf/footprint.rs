@@ -33,10 +33,10 @@
 //! Where σ² = 0 the parameter and the scale are the lobe's own (the scale
 //! exactly 1), so the filtered result is the unfiltered one to the bit.
 
-use super::torrance_sparrow::torrance_sparrow_with;
 use super::{
-    Facets, Geometry, Real, SpecularLobe, blinn_phong, gaussian, phong, phong_distribution,
-    trowbridge_reitz, trowbridge_reitz_textured,
+    Facets, Geometry, LobeTerms, Real, SpecularLobe, blinn_phong_with, gaussian,
+    phong_distribution, phong_with, torrance_sparrow_with, trowbridge_reitz,
+    trowbridge_reitz_textured,
 };
 
 /// The largest variance the footprint adds to α² (Tokuyoshi and Kaplanyan
@@ -137,28 +137,32 @@ pub fn widened_distribution<R: Real>(facets: Facets, n_dot_h: R, sin2_alpha: R, 
 }
 
 /// The specular term s of `lobe` widened by the footprint's variance
-/// `sigma2`, given F ([`SpecularLobe::fresnel`]).
+/// `sigma2`, given the geometry's [`LobeTerms`] and F
+/// ([`SpecularLobe::fresnel`]).
 #[inline(always)]
 pub fn filtered_specular<R: Real>(
     lobe: &SpecularLobe,
     geometry: &Geometry<R>,
+    terms: &LobeTerms<R>,
     fresnel: R,
     sigma2: R,
 ) -> R {
+    let g = geometry;
     match *lobe {
         SpecularLobe::None => R::splat(0.0),
         SpecularLobe::Phong { c1 } => {
             let w = widen(LobeParameter::PhongC1, c1, sigma2);
-            w.scale * phong(geometry, w.parameter)
+            w.scale * phong_with(g, terms.ln_r_dot_e, w.parameter)
         }
         SpecularLobe::BlinnPhong { c1 } => {
             let w = widen(LobeParameter::CosinePowerC1, c1, sigma2);
-            w.scale * blinn_phong(geometry, w.parameter)
+            w.scale * blinn_phong_with(g, terms.ln_cos_alpha, w.parameter)
         }
         SpecularLobe::TorranceSparrow { facets, .. } => torrance_sparrow_with(
-            geometry,
+            g,
+            terms.attenuation,
             #[inline(always)]
-            |g: &Geometry<R>| widened_distribution(facets, g.n_dot_h, g.sin2_alpha, sigma2),
+            || widened_distribution(facets, g.n_dot_h, g.sin2_alpha, sigma2),
             fresnel,
         ),
     }
@@ -240,6 +244,11 @@ mod tests {
         lobes
     }
 
+    /// The terms `lobe` uses at `g`.
+    fn terms<R: Real>(lobe: &SpecularLobe, g: &Geometry<R>) -> LobeTerms<R> {
+        LobeTerms::new(g, lobe.terms_used())
+    }
+
     fn geometry(alpha_deg: f32, incidence_deg: f32) -> Geometry {
         let dir = |deg: f32| Vec3::new(deg.to_radians().sin(), 0.0, deg.to_radians().cos());
         let n = dir(alpha_deg);
@@ -253,7 +262,7 @@ mod tests {
                 let g = geometry(alpha, incidence);
                 let f = lobe.fresnel(&g);
                 let plain = lobe.specular(&g, f);
-                let filtered = filtered_specular(&lobe, &g, f, 0.0);
+                let filtered = filtered_specular(&lobe, &g, &terms(&lobe, &g), f, 0.0);
                 assert_eq!(plain.to_bits(), filtered.to_bits(), "{lobe:?} {alpha}");
             }
         }
@@ -287,7 +296,9 @@ mod tests {
         for lobe in lobes() {
             let tail_deg = (2.0 * roughness2(&lobe).sqrt()).atan().to_degrees();
             let (peak, tail) = (geometry(0.0, 30.0), geometry(tail_deg, 30.0));
-            let at = |g: &Geometry, s2: f32| filtered_specular(&lobe, g, lobe.fresnel(g), s2);
+            let at = |g: &Geometry, s2: f32| {
+                filtered_specular(&lobe, g, &terms(&lobe, g), lobe.fresnel(g), s2)
+            };
             assert!(
                 at(&tail, 0.0) > 0.0,
                 "{lobe:?}: the tail at {tail_deg}° is lit"
@@ -346,10 +357,11 @@ mod tests {
                 opposite: F32x8::splat(0.0).gt(F32x8::splat(1.0)),
             };
             let f = lane(|g| g.e_dot_h);
-            let lanes = filtered_specular(&lobe, &g, f, F32x8::new(sigma2)).to_array();
+            let lanes = filtered_specular(&lobe, &g, &terms(&lobe, &g), f, F32x8::new(sigma2));
             for (i, point) in points.iter().enumerate() {
-                let one = filtered_specular(&lobe, point, point.e_dot_h, sigma2[i]);
-                assert_eq!(one.to_bits(), lanes[i].to_bits(), "{lobe:?} lane {i}");
+                let one =
+                    filtered_specular(&lobe, point, &terms(&lobe, point), point.e_dot_h, sigma2[i]);
+                assert_eq!(one.to_bits(), lanes.0[i].to_bits(), "{lobe:?} lane {i}");
             }
         }
     }

@@ -24,17 +24,18 @@ mod fresnel;
 mod geometrical_attenuation;
 mod lambert;
 pub mod lobe;
+mod lobe_terms;
 mod material;
 mod model;
 mod phong;
 mod shininess;
 mod torrance_sparrow;
 
-pub use blinn_phong::blinn_phong;
+pub use blinn_phong::{blinn_phong, blinn_phong_with};
 pub use combine::{Shader, intensity};
 pub use distribution::{
-    C3_FLOOR, Distribution, Facets, gaussian, phong_distribution, textured_c3, trowbridge_reitz,
-    trowbridge_reitz_textured,
+    C3_FLOOR, Distribution, Facets, gaussian, gaussian_with, phong_distribution,
+    phong_distribution_with, textured_c3, trowbridge_reitz, trowbridge_reitz_textured,
 };
 pub use dot_products::{Geometry, GeometryError, HalfVector};
 pub use footprint::{
@@ -45,26 +46,14 @@ pub use fresnel::{
 };
 pub use geometrical_attenuation::{attenuation, attenuation_over_n_dot_e};
 pub use lambert::lambert;
+pub use lobe_terms::{LobeTerms, TermsUsed, alpha, ln_cos_alpha, ln_r_dot_e};
 pub use material::{Material, PRESETS};
 pub use model::{ModelKind, ModelSpec, SpecularLobe, SpecularTerms};
-pub use phong::phong;
+pub use phong::{phong, phong_with};
 pub use shininess::{
     C3_WITH_HALF_FALLOFF, ParameterError, Shininess, beta_from_c1, beta_from_c2, beta_from_c3,
     c1_from_beta, c2_from_beta, c3_from_beta,
 };
-pub use torrance_sparrow::{facet_fresnel, torrance_sparrow};
+pub use torrance_sparrow::{facet_fresnel, torrance_sparrow, torrance_sparrow_with};
 // The models' signatures are written over these; they live in `math`.
 pub use crate::math::{F32x8, F64x4, M32x8, M64x4, Real, Scalar, Vector3};
-
-/// (1 − x)^p for x in [0, 1], as exp(p·ln_1p(−x)) (the form (8a)): exact when 1 − x rounds
-/// to 1 in f32, which `powf(1.0 - x, p)` is not (its error grows as p·ε).
-#[inline(always)]
-pub(crate) fn pow_one_minus<R: Real>(x: R, p: R) -> R {
-    R::when(
-        x.ge(R::splat(1.0)),
-        #[inline(always)]
-        || R::splat(0.0),
-        #[inline(always)]
-        || (p * (-x.max(R::splat(0.0))).ln_1p()).exp(),
-    )
-}

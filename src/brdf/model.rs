@@ -3,8 +3,8 @@
 use super::Real;
 use super::torrance_sparrow::facet_fresnel;
 use super::{
-    Distribution, Facets, Fresnel, FresnelKind, Geometry, Material, ParameterError, attenuation,
-    blinn_phong, phong, torrance_sparrow,
+    Distribution, Facets, Fresnel, FresnelKind, Geometry, LobeTerms, Material, ParameterError,
+    TermsUsed, attenuation, blinn_phong_with, phong_with, torrance_sparrow_with,
 };
 use std::fmt;
 
@@ -197,13 +197,50 @@ impl SpecularLobe {
     /// The specular term s, given F from [`SpecularLobe::fresnel`].
     #[inline(always)]
     pub fn specular<R: Real>(&self, geometry: &Geometry<R>, fresnel: R) -> R {
+        let terms = LobeTerms::new(geometry, self.terms_used());
+        self.specular_with(geometry, &terms, fresnel)
+    }
+
+    /// [`SpecularLobe::specular`] given the geometry's [`LobeTerms`], which
+    /// must hold this lobe's ([`SpecularLobe::terms_used`]): a renderer
+    /// computes them once for all its models.
+    #[inline(always)]
+    pub fn specular_with<R: Real>(
+        &self,
+        geometry: &Geometry<R>,
+        terms: &LobeTerms<R>,
+        fresnel: R,
+    ) -> R {
+        let g = geometry;
         match *self {
             SpecularLobe::None => R::splat(0.0),
-            SpecularLobe::Phong { c1 } => phong(geometry, R::splat(c1)),
-            SpecularLobe::BlinnPhong { c1 } => blinn_phong(geometry, R::splat(c1)),
-            SpecularLobe::TorranceSparrow { facets, .. } => {
-                torrance_sparrow(geometry, facets, fresnel)
+            SpecularLobe::Phong { c1 } => phong_with(g, terms.ln_r_dot_e, R::splat(c1)),
+            SpecularLobe::BlinnPhong { c1 } => {
+                blinn_phong_with(g, terms.ln_cos_alpha, R::splat(c1))
             }
+            SpecularLobe::TorranceSparrow { facets, .. } => torrance_sparrow_with(
+                g,
+                terms.attenuation,
+                #[inline(always)]
+                || facets.eval_with(g.n_dot_h, g.sin2_alpha, terms),
+                fresnel,
+            ),
+        }
+    }
+
+    /// The terms of the geometry this lobe takes ([`LobeTerms`]).
+    pub fn terms_used(&self) -> TermsUsed {
+        match *self {
+            SpecularLobe::None => TermsUsed::default(),
+            SpecularLobe::Phong { .. } => TermsUsed {
+                ln_r_dot_e: true,
+                ..TermsUsed::default()
+            },
+            SpecularLobe::BlinnPhong { .. } => TermsUsed {
+                ln_cos_alpha: true,
+                ..TermsUsed::default()
+            },
+            SpecularLobe::TorranceSparrow { facets, .. } => facets.terms_used(),
         }
     }
 

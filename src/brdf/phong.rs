@@ -9,22 +9,25 @@
 //! and E is about twice the angle between N and H, so the highlight is then
 //! the same size as the N·H models'.
 
-use super::{Geometry, Real, pow_one_minus};
+use super::{Geometry, Real, ln_r_dot_e};
 
 /// s = max(0, R·E)^c1, R = 2(N·L)N − L (docs/models.md (6)), computed as
-/// (1 − (1 − R·E))^c1 with 1 − R·E = |R − E|²/2 (4c) so that a shiny peak keeps
-/// its digits. 0 when the light or the eye is below the surface.
+/// exp(c1·ln(1 − (1 − R·E))) with 1 − R·E = |R − E|²/2 (4c) so that a shiny
+/// peak keeps its digits. 0 when the light or the eye is below the surface.
 #[inline(always)]
 pub fn phong<R: Real>(geometry: &Geometry<R>, c1: R) -> R {
-    let zero = R::splat(0.0);
-    let g = geometry;
-    let lit = g.n_dot_l.gt(zero) & g.n_dot_e.gt(zero) & g.r_dot_e.gt(zero);
+    phong_with(geometry, ln_r_dot_e(geometry.one_minus_r_dot_e), c1)
+}
+
+/// [`phong`] given its ln R·E ([`crate::brdf::LobeTerms`]).
+#[inline(always)]
+pub fn phong_with<R: Real>(geometry: &Geometry<R>, ln_r_dot_e: R, c1: R) -> R {
     R::when(
-        lit,
+        geometry.mirror_seen(),
         #[inline(always)]
-        || pow_one_minus(g.one_minus_r_dot_e, c1),
+        || (c1 * ln_r_dot_e).exp(),
         #[inline(always)]
-        || zero,
+        || R::splat(0.0),
     )
 }
 

@@ -6,7 +6,7 @@
 //! | shininess | c1, c2, c3 or β for the chosen D | material's |
 //! | fresnel | exact (index n), Schlick, or one | exact |
 
-use super::{Facets, Fresnel, Geometry, Real, attenuation_over_n_dot_e};
+use super::{Facets, Fresnel, Geometry, LobeTerms, Real};
 
 /// s = D·G·F/(N·E) (docs/models.md (7)), with G/(N·E) combined before the
 /// division (16) and F passed in, since with light and eye at infinity it is a
@@ -14,30 +14,31 @@ use super::{Facets, Fresnel, Geometry, Real, attenuation_over_n_dot_e};
 /// H is undefined.
 #[inline(always)]
 pub fn torrance_sparrow<R: Real>(geometry: &Geometry<R>, facets: Facets, fresnel: R) -> R {
+    let g = geometry;
+    let terms = LobeTerms::new(g, facets.terms_used());
     torrance_sparrow_with(
-        geometry,
+        g,
+        terms.attenuation,
         #[inline(always)]
-        |g: &Geometry<R>| facets.eval(g.n_dot_h, g.sin2_alpha),
+        || facets.eval_with(g.n_dot_h, g.sin2_alpha, &terms),
         fresnel,
     )
 }
 
-/// [`torrance_sparrow`] with the distribution D given as a function of the
-/// geometry (a widened lobe's, [`crate::brdf::filtered_specular`]).
+/// [`torrance_sparrow`] given G/(N·E) ([`crate::brdf::LobeTerms`]), with the
+/// distribution D a function run only where some lane is lit and seen (a
+/// widened lobe's, [`crate::brdf::filtered_specular`]).
 #[inline(always)]
 pub fn torrance_sparrow_with<R: Real>(
     geometry: &Geometry<R>,
-    distribution: impl FnOnce(&Geometry<R>) -> R,
+    attenuation: R,
+    distribution: impl FnOnce() -> R,
     fresnel: R,
 ) -> R {
-    let g = geometry;
     R::when(
-        g.lit_and_seen(),
+        geometry.lit_and_seen(),
         #[inline(always)]
-        || {
-            let d = distribution(g);
-            d * attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h) * fresnel
-        },
+        || distribution() * attenuation * fresnel,
         #[inline(always)]
         || R::splat(0.0),
     )

@@ -4,7 +4,8 @@
 
 use super::{Renderer, average, reflected};
 use crate::brdf::{
-    Geometry, HalfVector, Real, Scalar, Shader, SpecularLobe, Vector3, filtered_specular, lambert,
+    Geometry, HalfVector, LobeTerms, Real, Scalar, Shader, SpecularLobe, Vector3,
+    filtered_specular, lambert,
 };
 use crate::plan::{FrameLight, FramePlan};
 use crate::scene::SpecularFilter;
@@ -219,8 +220,9 @@ impl Renderer<'_> {
                 Vector3::splat(surface.e),
             );
             let geometry = Geometry::<R>::from_unit(n, l, e, &HalfVector::new(l, e));
+            let terms = LobeTerms::new(&geometry, self.plan.terms[object]);
             let at = (surface.texel, sigma2);
-            add_light(&geometry, shaders, fresnel, at, radiance, out);
+            add_light((&geometry, &terms), shaders, fresnel, at, radiance, out);
         }
     }
 
@@ -276,7 +278,7 @@ pub(super) fn add_ambient(shaders: &[Shader], out: &mut [Vec3]) {
 /// widened over the sample's footprint.
 #[inline]
 fn add_light<R: Scalar>(
-    geometry: &Geometry<R>,
+    (geometry, terms): (&Geometry<R>, &LobeTerms<R>),
     shaders: &[Shader],
     fresnel: Option<&[f32]>,
     (texel, sigma2): (Option<f32>, Option<f32>),
@@ -290,8 +292,8 @@ fn add_light<R: Scalar>(
         };
         let lobe = texel.map_or(shader.lobe, |t| textured_lobe(shader.lobe, t));
         let v = match sigma2 {
-            None => reflected(geometry, shader, lobe, f),
-            Some(sigma2) => filtered_reflected(geometry, shader, lobe, f, R::splat(sigma2)),
+            None => reflected(geometry, terms, shader, lobe, f),
+            Some(sigma2) => filtered_reflected(geometry, terms, shader, lobe, f, R::splat(sigma2)),
         };
         *out += radiance * Vec3::new(v.x.to_f32(), v.y.to_f32(), v.z.to_f32());
     }
@@ -302,11 +304,12 @@ fn add_light<R: Scalar>(
 #[inline(always)]
 pub(super) fn filtered_reflected<R: Real>(
     geometry: &Geometry<R>,
+    terms: &LobeTerms<R>,
     shader: &Shader,
     lobe: SpecularLobe,
     f: R,
     sigma2: R,
 ) -> Vector3<R> {
-    let s = filtered_specular(&lobe, geometry, f, sigma2);
+    let s = filtered_specular(&lobe, geometry, terms, f, sigma2);
     shader.reflected(lambert(geometry.n_dot_l), s)
 }

@@ -21,7 +21,7 @@ use super::general::{Surface, add_ambient};
 use super::packet::times;
 use super::visibility::RowHits;
 use super::{Renderer, average, reflected};
-use crate::brdf::{Geometry, HalfVector, SpecularLobe, Vector3};
+use crate::brdf::{Geometry, HalfVector, LobeTerms, SpecularLobe, Vector3};
 use crate::math::F32x8;
 use crate::plan::FramePlan;
 use crate::scene::SpecularFilter;
@@ -194,10 +194,12 @@ impl Pairs<'_> {
             let light = &self.frame.lights[pair(i).light as usize];
             light.fresnel.as_ref().map(|table| table[object].as_slice())
         });
+        let terms = LobeTerms::new(&geometry, self.renderer.plan.terms[object]);
         let models = values.len() / pairs.len();
         for (m, shader) in self.renderer.plan.shaders[object].iter().enumerate() {
             let f = fresnel(shader.lobe, &geometry, &tables, m);
-            let value = times(radiance, reflected(&geometry, shader, shader.lobe, f));
+            let value = reflected(&geometry, &terms, shader, shader.lobe, f);
+            let value = times(radiance, value);
             for (i, out) in values.chunks_exact_mut(models).enumerate() {
                 out[m] = Vec3::new(value.x.0[i], value.y.0[i], value.z.0[i]);
             }

@@ -22,7 +22,7 @@ use super::ray::Ray;
 use super::sampling::{pixel_hash, sample_offset};
 use super::texture::Texture;
 use super::world::World;
-use crate::brdf::{Geometry, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
+use crate::brdf::{Geometry, LobeTerms, Real, Scalar, Shader, SpecularLobe, Vector3, lambert};
 use crate::math::simd::Level;
 use crate::plan::{self, FramePlan, Kernel, SequencePlan};
 use crate::scene::{Sampling, Scene};
@@ -251,13 +251,16 @@ fn average(out: &mut [Vec3], hits: u32, samples: u32) -> f32 {
 }
 
 /// One model's diffuse and specular parts for a white light of intensity 1
-/// at `geometry` (one point or a packet), with F given.
+/// at `geometry` (one point or a packet), with its lobe terms (computed
+/// once for every model) and F given.
 #[inline(always)]
 fn reflected<R: Real>(
     geometry: &Geometry<R>,
+    terms: &LobeTerms<R>,
     shader: &Shader,
     lobe: SpecularLobe,
     f: R,
 ) -> Vector3<R> {
-    shader.reflected(lambert(geometry.n_dot_l), lobe.specular(geometry, f))
+    let s = lobe.specular_with(geometry, terms, f);
+    shader.reflected(lambert(geometry.n_dot_l), s)
 }

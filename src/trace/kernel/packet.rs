@@ -7,7 +7,7 @@ use super::coverage::Disc;
 use super::general::filtered_reflected;
 use super::visibility::RingRow;
 use super::{Renderer, reflected};
-use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, M32x8, Real, Vector3};
+use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, LobeTerms, M32x8, Real, TermsUsed, Vector3};
 use crate::plan::FramePlan;
 use crate::scene::SpecularFilter;
 use crate::trace::footprint::{sphere_normal_variance, sphere_variance_scale};
@@ -76,6 +76,8 @@ pub(super) struct OrthographicSphere<'r> {
     eye: Vector3<F32x8>,
     ambient: Vec<Vector3<F32x8>>,
     lights: Vec<PacketLight<'r>>,
+    /// The lobe terms the sphere's models use.
+    terms: TermsUsed,
     /// Where the lobes are filtered over the footprint: the ray direction
     /// and the hit point's change per pixel, the same in every pixel.
     footprint: Option<(Vector3<F32x8>, [Vector3<F32x8>; 2])>,
@@ -120,6 +122,7 @@ impl<'r> OrthographicSphere<'r> {
             eye,
             ambient,
             lights,
+            terms: renderer.plan.terms[0],
             footprint,
         }
     }
@@ -210,11 +213,13 @@ impl OrthographicSphere<'_> {
                 continue;
             }
             let geometry = Geometry::from_unit(n, light.l, self.eye, &light.half);
+            let terms = LobeTerms::new(&geometry, self.terms);
             for ((shader, sum), &f) in shaders.iter().zip(sums.iter_mut()).zip(light.fresnel) {
                 let f = F32x8::splat(f);
+                let (g, lobe) = (&geometry, shader.lobe);
                 let contribution = match sigma2 {
-                    None => reflected(&geometry, shader, shader.lobe, f),
-                    Some(sigma2) => filtered_reflected(&geometry, shader, shader.lobe, f, sigma2),
+                    None => reflected(g, &terms, shader, lobe, f),
+                    Some(sigma2) => filtered_reflected(g, &terms, shader, lobe, f, sigma2),
                 };
                 *sum = *sum + masked(lit, times(light.radiance, contribution));
             }
