@@ -51,13 +51,38 @@ fn disagree(a: u32, b: u32, exact: bool) -> bool {
 
 /// Whether a horizontal or vertical pair of neighbours that hit `a` and
 /// `b` calls for samples: they [`disagree`], or they hit the same and
-/// some model's value `varied` ([`varies`]) or the normal `turned`
-/// ([`turns`]). Without a branch, so that a row of pairs is decided in
-/// SIMD lanes.
+/// some model's value `varied` ([`varies`], [`any_model`]) or the normal
+/// `turned` ([`turns`]). Without a branch, so that a row of pairs is
+/// decided in SIMD lanes.
 #[inline(always)]
-fn differ(a: u32, b: u32, varied: &[bool], turned: bool, exact: bool) -> bool {
-    let varied = varied.iter().fold(false, |any, &v| any | v);
+fn differ(a: u32, b: u32, varied: bool, turned: bool, exact: bool) -> bool {
     disagree(a, b, exact) | (a == b) & (a != MISS) & (varied | turned)
+}
+
+/// For each pair, whether some model's value varies: `values` holds the
+/// `models` flags of each pair in turn. The usual model counts have their
+/// own loop, whose groups the compiler unrolls and vectorises; with the
+/// count known only at run time, this pass was most of the decision's
+/// time.
+fn any_model(values: &[bool], models: usize, out: &mut [bool]) {
+    fn groups<const M: usize>(values: &[bool], out: &mut [bool]) {
+        for (out, group) in out.iter_mut().zip(values.chunks_exact(M)) {
+            *out = group.iter().fold(false, |any, &v| any | v);
+        }
+    }
+    match models {
+        1 => out.copy_from_slice(&values[..out.len()]),
+        2 => groups::<2>(values, out),
+        3 => groups::<3>(values, out),
+        4 => groups::<4>(values, out),
+        5 => groups::<5>(values, out),
+        6 => groups::<6>(values, out),
+        _ => {
+            for (out, group) in out.iter_mut().zip(values.chunks_exact(models)) {
+                *out = group.iter().any(|&v| v);
+            }
+        }
+    }
 }
 
 /// Whether two neighbours' unit normals turn by more than the angle whose
@@ -137,6 +162,9 @@ struct Chunk<'f, 'r> {
     /// whether it varies from its pair's.
     values: Vec<bool>,
     /// For each of a row's pairs in a span, from the span's start, whether
+    /// some model's value varies ([`any_model`] of `values`).
+    varied: Vec<bool>,
+    /// For each of a row's pairs in a span, from the span's start, whether
     /// the normal turns between them.
     normals: Vec<bool>,
 }
@@ -156,6 +184,7 @@ impl<'f, 'r> Chunk<'f, 'r> {
             across: [width, width.saturating_sub(1), width.saturating_sub(1)]
                 .map(|len| vec![false; len]),
             values: vec![false; width * models],
+            varied: vec![false; width],
             normals: vec![false; width],
             frame,
             rows,
@@ -235,11 +264,13 @@ impl<'f, 'r> Chunk<'f, 'r> {
         for ((out, &a), &b) in values.iter_mut().zip(sums).zip(next) {
             *out = varies(a, b);
         }
+        let varied = &mut self.varied[..pairs.len()];
+        any_model(values, models, varied);
         let pixels = hits[pairs.start..].iter().zip(&hits[pairs.start + 1..]);
         let outcomes = &mut self.pairs[pairs.clone()];
-        for (pair, (((&a, &b), varied), &turned)) in outcomes
+        for (pair, (((&a, &b), &varied), &turned)) in outcomes
             .iter_mut()
-            .zip(pixels.zip(values.chunks_exact(models)).zip(&*turned_at))
+            .zip(pixels.zip(&*varied).zip(&*turned_at))
         {
             *pair = differ(a, b, varied, turned, exact);
         }
@@ -280,10 +311,12 @@ impl<'f, 'r> Chunk<'f, 'r> {
         let at_span = |normals: Option<&'r [Vec3]>| normals.map(|n| &n[span.start..]);
         turned(turned_at, at_span(row.normals), at_span(next.normals));
         let [vertical, down_right, down_left] = &mut self.across;
+        let varied = &mut self.varied[..span.len()];
+        any_model(values, models, varied);
         let pixels = hits[span.clone()].iter().zip(&below[span.clone()]);
-        for (pair, (((&a, &b), varied), &turned)) in vertical[span.clone()]
+        for (pair, (((&a, &b), &varied), &turned)) in vertical[span.clone()]
             .iter_mut()
-            .zip(pixels.zip(values.chunks_exact(models)).zip(&*turned_at))
+            .zip(pixels.zip(&*varied).zip(&*turned_at))
         {
             *pair = differ(a, b, varied, turned, exact);
         }
@@ -380,8 +413,16 @@ mod tests {
             mix(counter)
         };
         // Sizes across the chunks' edges, a row or a column alone.
-        for (width, height, models) in [(1, 1, 1), (1, 40, 2), (37, 1, 4), (9, 33, 3), (64, 17, 4)]
-        {
+        for (width, height, models) in [
+            (1, 1, 1),
+            (1, 40, 2),
+            (37, 1, 4),
+            (9, 33, 3),
+            (64, 17, 4),
+            (23, 19, 5),
+            (30, 18, 6),
+            (11, 21, 7),
+        ] {
             for exact in [false, true] {
                 // Few distinct hits and values, mostly the same, so that
                 // every case occurs and most pixels are not refined.
