@@ -167,6 +167,25 @@ impl<R: Real> Geometry<R> {
 }
 
 #[cfg(test)]
+impl Geometry<super::F32x8> {
+    /// The geometries of eight points as the lanes of one packet.
+    pub(crate) fn lanes(points: &[Geometry; 8]) -> Self {
+        use super::F32x8;
+        let lane = |f: fn(&Geometry) -> f32| F32x8::new(points.map(|g| f(&g)));
+        Geometry {
+            n_dot_l: lane(|g| g.n_dot_l),
+            n_dot_e: lane(|g| g.n_dot_e),
+            n_dot_h: lane(|g| g.n_dot_h),
+            e_dot_h: lane(|g| g.e_dot_h),
+            sin2_alpha: lane(|g| g.sin2_alpha),
+            r_dot_e: lane(|g| g.r_dot_e),
+            one_minus_r_dot_e: lane(|g| g.one_minus_r_dot_e),
+            opposite: lane(|g| f32::from(u8::from(g.opposite))).gt(F32x8::splat(0.5)),
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

@@ -345,18 +345,8 @@ mod tests {
         let sigma2 = [0.0f32, 1e-4, 0.01, 0.05, 0.18, 1.0, f32::NAN, 3e-3];
         for lobe in lobes() {
             let points: Vec<Geometry> = (0..8).map(|i| geometry(i as f32 * 4.0, 40.0)).collect();
-            let lane = |f: fn(&Geometry) -> f32| F32x8::new(std::array::from_fn(|i| f(&points[i])));
-            let g = Geometry::<F32x8> {
-                n_dot_l: lane(|g| g.n_dot_l),
-                n_dot_e: lane(|g| g.n_dot_e),
-                n_dot_h: lane(|g| g.n_dot_h),
-                e_dot_h: lane(|g| g.e_dot_h),
-                sin2_alpha: lane(|g| g.sin2_alpha),
-                r_dot_e: lane(|g| g.r_dot_e),
-                one_minus_r_dot_e: lane(|g| g.one_minus_r_dot_e),
-                opposite: F32x8::splat(0.0).gt(F32x8::splat(1.0)),
-            };
-            let f = lane(|g| g.e_dot_h);
+            let g = Geometry::lanes(points.as_slice().try_into().unwrap());
+            let f = F32x8::new(std::array::from_fn(|i| points[i].e_dot_h));
             let lanes = filtered_specular(&lobe, &g, &terms(&lobe, &g), f, F32x8::new(sigma2));
             for (i, point) in points.iter().enumerate() {
                 let one =

@@ -118,41 +118,51 @@ impl<R: Real> LobeTerms<R> {
     #[inline(always)]
     pub fn new(geometry: &Geometry<R>, used: TermsUsed) -> LobeTerms<R> {
         let g = geometry;
-        let zero = R::splat(0.0);
         // The N·H models' lobes are 0 unless the light and the eye are above
         // the surface and H is defined; Phong's also where R·E ≤ 0.
         let seen = R::any(g.lit_and_seen());
         let mirrored = R::any(g.mirror_seen());
-        // Each term reads the geometry through `black_box`, inside its
-        // branch: otherwise the compiler computes every term whatever
-        // `used` says (the profile of a Lambert-only render found α's
-        // square root and G's divisions in it).
+        // The closures are `#[inline(always)]` like the models' own: left
+        // to the compiler, the bench orbit's four models took 1.06× longer.
         LobeTerms {
-            ln_cos_alpha: if used.ln_cos_alpha && seen {
-                let g = black_box(g);
-                ln_cos_alpha(g.n_dot_h, g.sin2_alpha)
-            } else {
-                zero
-            },
-            ln_r_dot_e: if used.ln_r_dot_e && mirrored {
-                let g = black_box(g);
-                ln_r_dot_e(g.one_minus_r_dot_e)
-            } else {
-                zero
-            },
-            alpha: if used.alpha && seen {
-                let g = black_box(g);
-                alpha(g.n_dot_h, g.sin2_alpha)
-            } else {
-                zero
-            },
-            attenuation: if used.attenuation && seen {
-                let g = black_box(g);
-                attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h)
-            } else {
-                zero
-            },
+            ln_cos_alpha: term(
+                used.ln_cos_alpha && seen,
+                g,
+                #[inline(always)]
+                |g| ln_cos_alpha(g.n_dot_h, g.sin2_alpha),
+            ),
+            ln_r_dot_e: term(
+                used.ln_r_dot_e && mirrored,
+                g,
+                #[inline(always)]
+                |g| ln_r_dot_e(g.one_minus_r_dot_e),
+            ),
+            alpha: term(
+                used.alpha && seen,
+                g,
+                #[inline(always)]
+                |g| alpha(g.n_dot_h, g.sin2_alpha),
+            ),
+            attenuation: term(
+                used.attenuation && seen,
+                g,
+                #[inline(always)]
+                |g| attenuation_over_n_dot_e(g.n_dot_h, g.n_dot_e, g.n_dot_l, g.e_dot_h),
+            ),
         }
+    }
+}
+
+/// `value` of `geometry` where `needed`, else 0. The geometry is read
+/// through `black_box` inside the branch: otherwise the compiler computes
+/// every term whatever `needed` says (the profile of a Lambert-only render
+/// found α's square root and G's divisions in it).
+#[inline(always)]
+fn term<R: Real>(needed: bool, geometry: &Geometry<R>, value: impl FnOnce(&Geometry<R>) -> R) -> R {
+    if needed {
+        value(black_box(geometry))
+    } else {
+        R::splat(0.0)
     }
 }
 
@@ -276,19 +286,8 @@ mod tests {
                 assert!(shared.is_finite());
             }
             for eight in points.chunks(8).filter(|c| c.len() == 8) {
-                let lane =
-                    |f: fn(&Geometry) -> f32| F32x8::new(std::array::from_fn(|i| f(&eight[i])));
-                let g = Geometry::<F32x8> {
-                    n_dot_l: lane(|g| g.n_dot_l),
-                    n_dot_e: lane(|g| g.n_dot_e),
-                    n_dot_h: lane(|g| g.n_dot_h),
-                    e_dot_h: lane(|g| g.e_dot_h),
-                    sin2_alpha: lane(|g| g.sin2_alpha),
-                    r_dot_e: lane(|g| g.r_dot_e),
-                    one_minus_r_dot_e: lane(|g| g.one_minus_r_dot_e),
-                    opposite: lane(|g| f32::from(u8::from(g.opposite))).gt(F32x8::splat(0.5)),
-                };
-                let f = lane(|g| g.e_dot_h);
+                let g = Geometry::lanes(eight.try_into().unwrap());
+                let f = F32x8::new(std::array::from_fn(|i| eight[i].e_dot_h));
                 let shared = lobe.specular_with(&g, &LobeTerms::new(&g, all), f);
                 for (i, point) in eight.iter().enumerate() {
                     let alone = lobe.specular(point, point.e_dot_h);
