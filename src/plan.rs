@@ -289,8 +289,7 @@ impl SequencePlan {
             self.labels.len(),
             self.labels.join(", ")
         ));
-        // The terms depend on the models alone, so every object has the same.
-        let terms = TermsUsed::of(self.shaders.iter().flatten().map(|shader| &shader.lobe));
+        let terms = (self.terms.iter()).fold(TermsUsed::default(), |all, &object| all | object);
         lines.push(match terms.names().as_slice() {
             [] => "lobe terms: none (no model has a specular lobe)".to_string(),
             names => format!(
