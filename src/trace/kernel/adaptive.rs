@@ -241,7 +241,7 @@ impl Renderer<'_> {
         self.render_pass(frame, cached, rayon::iter::once(band.reborrow()));
         // The sphere's lights are at infinity.
         let towards: Vec<Vec3> = frame.lights.iter().map(|light| light.direction).collect();
-        let hit = |x: usize, y| hit_of(0, towards.iter().copied(), disc.normal(x as u32, y));
+        let columns: Vec<f64> = (0..width as u32).map(|x| disc.column(x)).collect();
         // A partly covered pixel faces a light where any of its part of
         // the disc does.
         let partial_hit = |x: u32, y| {
@@ -252,8 +252,12 @@ impl Renderer<'_> {
         for (dy, (coverage, hits)) in rows.enumerate() {
             let y = band.first_row + dy as u32;
             // Away from the silhouette, the centre's coverage is exact.
-            for (x, (&coverage, own)) in coverage.iter().zip(hits.iter_mut()).enumerate() {
-                *own = if coverage > 0.0 { hit(x, y) } else { MISS };
+            let v = disc.row(y);
+            for ((&coverage, own), &u) in coverage.iter().zip(hits.iter_mut()).zip(&columns) {
+                *own = match coverage > 0.0 {
+                    true => hit_of(0, towards.iter().copied(), disc.normal_of(u, v)),
+                    false => MISS,
+                };
             }
             let partial: Vec<(u32, f32)> = match cached.and_then(|cached| cached.ring_pixels(y)) {
                 Some(ring) => ring.pixels().collect(),

@@ -42,7 +42,19 @@ impl Disc {
     /// The sphere's normal seen at pixel (x, y)'s centre, or, for a centre
     /// off the disc, at the nearest point of its rim (unit up to rounding).
     pub fn normal(&self, x: u32, y: u32) -> Vec3 {
-        self.normal_at(f64::from(x) + 0.5, f64::from(y) + 0.5)
+        self.normal_of(self.column(x), self.row(y))
+    }
+
+    /// The disc coordinate u of column `x`'s pixel centres (1 at the rim
+    /// to the right), which [`Disc::normal_of`] takes: a row of normals
+    /// divides by the radius once a column, not once a pixel.
+    pub fn column(&self, x: u32) -> f64 {
+        (f64::from(x) + 0.5 - self.cx) / self.radius
+    }
+
+    /// The disc coordinate v of row `y`'s pixel centres (1 at the top).
+    pub fn row(&self, y: u32) -> f64 {
+        (self.cy - (f64::from(y) + 0.5)) / self.radius
     }
 
     /// The normals at pixel (x, y)'s centre and its four corners, each
@@ -70,8 +82,12 @@ impl Disc {
     /// The normal seen at the image point (px, py), in pixels, or at the
     /// nearest point of the rim for a point off the disc.
     fn normal_at(&self, px: f64, py: f64) -> Vec3 {
-        let u = (px - self.cx) / self.radius;
-        let v = (self.cy - py) / self.radius;
+        self.normal_of((px - self.cx) / self.radius, (self.cy - py) / self.radius)
+    }
+
+    /// The normal seen at the disc coordinates (u, v), or at the nearest
+    /// point of the rim where u² + v² > 1.
+    pub fn normal_of(&self, u: f64, v: f64) -> Vec3 {
         let squared = u * u + v * v;
         let (u, v, w) = if squared > 1.0 {
             let scale = squared.sqrt().recip();
@@ -168,6 +184,28 @@ mod tests {
         assert!((d.normal(10, 10) - Vec3::Z).length() < 1e-6);
         assert!((d.normal(30, 10) - Vec3::X).length() < 1e-6);
         assert!((d.normal(10, 0) - Vec3::Y).length() < 1e-3);
+    }
+
+    /// A row's normals from its column and row coordinates, as the
+    /// adaptive first pass takes them, are the pixel centres' to the bit,
+    /// on the disc and off it.
+    #[test]
+    fn normals_from_columns_and_rows_are_the_centres_to_the_bit() {
+        let d = disc(16.2, 15.9, 9.37);
+        for y in 0..32 {
+            for x in 0..32 {
+                let centre = d.normals_across(x, y)[0];
+                let of = d.normal_of(d.column(x), d.row(y));
+                assert_eq!(
+                    of.to_array().map(f32::to_bits),
+                    centre.to_array().map(f32::to_bits)
+                );
+                assert!(
+                    of.is_finite() && (of.length() - 1.0).abs() < 1e-5,
+                    "{x} {y}"
+                );
+            }
+        }
     }
 
     #[test]
