@@ -254,9 +254,10 @@ impl Renderer<'_> {
             // Away from the silhouette, the centre's coverage is exact.
             let v = disc.row(y);
             for ((&coverage, own), &u) in coverage.iter().zip(hits.iter_mut()).zip(&columns) {
-                *own = match coverage > 0.0 {
-                    true => hit_of(0, towards.iter().copied(), disc.normal_of(u, v)),
-                    false => MISS,
+                *own = if coverage > 0.0 {
+                    hit_of(0, towards.iter().copied(), disc.normal_of(u, v))
+                } else {
+                    MISS
                 };
             }
             let partial: Vec<(u32, f32)> = match cached.and_then(|cached| cached.ring_pixels(y)) {
