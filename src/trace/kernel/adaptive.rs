@@ -30,13 +30,16 @@
 //!    crosses that faces a light (at its centre's normal or at any of its
 //!    corners', [`Disc::normals_across`]) gets [`PARTIAL_SAMPLES`]: only
 //!    its samples inside the disc count, and a grazing highlight there
-//!    varies fastest.
+//!    varies fastest. In the general kernel, the samples cast no shadow
+//!    rays towards a light that the centres around them all saw reaching
+//!    them ([`consensus`]).
 //!
 //! Every first-pass value is a function of its pixel alone, so the decision
 //! and the refined values are too: a frame has the same bits for any
 //! thread count and any split into bands (a pixel's neighbours are read
 //! from the whole frame's first pass, not from its band's).
 
+use super::consensus::{Consensus, Shadowed, consensus};
 use super::coverage::Disc;
 use super::decision::refined_pixels;
 use super::general::Surface;
@@ -47,6 +50,7 @@ use crate::brdf::Scalar;
 use crate::plan::{FramePlan, Kernel, PARTIAL_SAMPLES, REFINED_SAMPLES};
 use crate::scene::Projection;
 use crate::trace::band::Band;
+use crate::trace::ray::Ray;
 use crate::trace::sampling::pixel_hash;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -61,7 +65,7 @@ pub(super) const MISS: u32 = 0;
 pub(super) const PARTIAL: u32 = 1 << 31;
 
 /// The lights whose N·L > 0 a hit records, one bit each above the object.
-const LIT_LIGHTS: usize = 7;
+pub(super) const LIT_LIGHTS: usize = 7;
 
 /// The bit of the first light in a hit.
 const LIT_SHIFT: u32 = 24;
@@ -91,6 +95,8 @@ pub(super) struct FirstRow<'a> {
     /// [`REFINE_TURN_COS`](crate::plan::REFINE_TURN_COS) allows between
     /// neighbours (docs/sampling.md).
     pub(super) normals: Option<&'a [Vec3]>,
+    /// Each centre's shadow rays, in the general kernel.
+    pub(super) shadowed: Option<&'a [Shadowed]>,
 }
 
 impl Renderer<'_> {
@@ -116,29 +122,39 @@ impl Renderer<'_> {
                 None => vec![Vec3::ZERO; band.coverage.len()],
             })
             .collect();
+        let mut shadowed: Vec<Vec<Shadowed>> = (bands.iter())
+            .map(|band| match disc {
+                Some(_) => Vec::new(),
+                None => vec![Shadowed::default(); band.coverage.len()],
+            })
+            .collect();
         (bands
             .par_iter_mut()
             .zip(&mut hits)
             .zip(&mut sums)
-            .zip(&mut normals))
-        .for_each(|(((band, hits), sums), normals)| {
-            self.first_pass(frame, cached, disc.as_ref(), band, hits, normals);
+            .zip(&mut normals)
+            .zip(&mut shadowed))
+        .for_each(|((((band, hits), sums), normals), shadowed)| {
+            let centres = (&mut hits[..], &mut normals[..], &mut shadowed[..]);
+            self.first_pass(frame, cached, disc.as_ref(), band, centres);
             *sums = band.color.iter().map(|v| v.element_sum()).collect();
         });
 
         let mut rows: Vec<FirstRow> = Vec::with_capacity(height as usize);
-        for ((sums, hits), normals) in sums.iter().zip(&hits).zip(&normals) {
+        let bands_rows = sums.iter().zip(&hits).zip(&normals).zip(&shadowed);
+        for (((sums, hits), normals), shadowed) in bands_rows {
             let width = width as usize;
             for (y, (sums, hits)) in sums
                 .chunks(width * models)
                 .zip(hits.chunks(width))
                 .enumerate()
             {
-                let normals = disc.is_none().then(|| &normals[y * width..][..width]);
+                let general = disc.is_none();
                 rows.push(FirstRow {
                     sums,
                     hits,
-                    normals,
+                    normals: general.then(|| &normals[y * width..][..width]),
+                    shadowed: general.then(|| &shadowed[y * width..][..width]),
                 });
             }
         }
@@ -191,9 +207,12 @@ impl Renderer<'_> {
                 let lanes = kept.is_some() && self.shades_in_lanes();
                 for &x in pixels {
                     let out = &mut color[x as usize * models..][..models];
+                    let known = consensus(&rows, (x, y));
                     coverage[x as usize] = match self.plan.kernel {
-                        Kernel::GeneralF64 => self.refined::<f64>(frame, (x, y), kept, false, out),
-                        _ => self.refined::<f32>(frame, (x, y), kept, lanes, out),
+                        Kernel::GeneralF64 => {
+                            self.refined::<f64>(frame, (x, y), (kept, known), false, out)
+                        }
+                        _ => self.refined::<f32>(frame, (x, y), (kept, known), lanes, out),
                     };
                 }
             }
@@ -216,25 +235,26 @@ impl Renderer<'_> {
 
     /// The first pass over `band`: each pixel's centre, what it hit written
     /// into `hits`; on the sphere (`disc`), the exact coverage, elsewhere
-    /// the centres' normals into `normals`.
+    /// the centres' normals into `normals` and their shadow rays into
+    /// `shadowed`.
     fn first_pass(
         &self,
         frame: &FramePlan,
         cached: Option<&Visibility>,
         disc: Option<&Disc>,
         band: &mut Band,
-        hits: &mut [u32],
-        normals: &mut [Vec3],
+        (hits, normals, shadowed): (&mut [u32], &mut [Vec3], &mut [Shadowed]),
     ) {
         let width = band.width as usize;
         let Some(disc) = disc else {
+            let centres = (hits, normals, shadowed);
             return match self.plan.kernel {
                 Kernel::GeneralF64 => {
-                    self.first_pass_general::<f64>(frame, cached, false, band, hits, normals)
+                    self.first_pass_general::<f64>(frame, cached, false, band, centres)
                 }
                 _ => {
                     let lanes = self.shades_in_lanes();
-                    self.first_pass_general::<f32>(frame, cached, lanes, band, hits, normals)
+                    self.first_pass_general::<f32>(frame, cached, lanes, band, centres)
                 }
             };
         };
@@ -274,35 +294,37 @@ impl Renderer<'_> {
     }
 
     /// The general kernel's first pass, shading in `R`: [`Renderer::pixel_in`]
-    /// at 1 sample, keeping what each centre hit and its normal; the rows
-    /// in `cached` shaded in lanes with `lanes` ([`Renderer::shade_in_lanes`]).
+    /// at 1 sample, keeping what each centre hit, its normal and its shadow
+    /// rays; the rows in `cached` shaded in lanes with `lanes`
+    /// ([`Renderer::shade_in_lanes`]).
     fn first_pass_general<R: Scalar>(
         &self,
         frame: &FramePlan,
         cached: Option<&Visibility>,
         lanes: bool,
         band: &mut Band,
-        hits: &mut [u32],
-        normals: &mut [Vec3],
+        (hits, normals, shadowed): (&mut [u32], &mut [Vec3], &mut [Shadowed]),
     ) {
         let (width, models) = (band.width as usize, band.models);
         let rows = band
             .rows()
             .zip(hits.chunks_mut(width))
-            .zip(normals.chunks_mut(width));
-        for (((y, color, coverage), hits), normals) in rows {
+            .zip(normals.chunks_mut(width))
+            .zip(shadowed.chunks_mut(width));
+        for ((((y, color, coverage), hits), normals), shadowed) in rows {
             let row = cached.and_then(|cached| cached.general_row(y));
             if let (Some(row), true) = (row, lanes) {
                 // At one sample a pixel, the first pass's, a cached row
                 // holds each pixel's centre alone.
-                self.shade_row_in_lanes(frame, row, color, coverage);
+                self.shade_row_in_lanes(frame, row, (color, coverage), Some(&mut *shadowed));
             }
             let pixels = color
                 .chunks_mut(models)
                 .zip(coverage)
                 .zip(hits)
-                .zip(normals);
-            for (x, (((out, coverage), hit), normal)) in pixels.enumerate() {
+                .zip(normals)
+                .zip(shadowed);
+            for (x, ((((out, coverage), hit), normal), shadowed)) in pixels.enumerate() {
                 let surface = match row {
                     Some(row) => row.pixel(x).first().copied(),
                     None => self.trace(0, x as u32, y, (0, 1)),
@@ -310,7 +332,12 @@ impl Renderer<'_> {
                 if row.is_none() || !lanes {
                     out.fill(Vec3::ZERO);
                     if let Some(surface) = &surface {
-                        self.shade::<R>(frame, surface, &mut |ray, to| self.blocked(ray, to), out);
+                        let mut cast = |light, ray: &Ray, to| {
+                            let blocked = self.blocked(ray, to);
+                            shadowed.add(light, blocked);
+                            blocked
+                        };
+                        self.shade::<R>(frame, surface, &mut cast, out);
                     }
                     *coverage = if surface.is_some() { 1.0 } else { 0.0 };
                 }
@@ -329,11 +356,13 @@ impl Renderer<'_> {
     /// `out`, its coverage returned. The samples' hits are taken from
     /// `kept` where an earlier frame traced them, and kept there if not;
     /// they are shaded in lanes with `lanes` ([`Renderer::shade_in_lanes`]).
+    /// Their shadow rays towards the lights `known` shows reaching the pixel
+    /// are not cast ([`consensus`]).
     fn refined<R: Scalar>(
         &self,
         frame: &FramePlan,
         (x, y): (u32, u32),
-        kept: Option<&RefinedHits>,
+        (kept, known): (Option<&RefinedHits>, Consensus),
         lanes: bool,
         out: &mut [Vec3],
     ) -> f32 {
@@ -352,14 +381,14 @@ impl Renderer<'_> {
             let one_pixel = |_| 0..hits.len();
             self.shade_in_lanes(
                 frame,
-                &hits,
+                (&hits, known),
                 one_pixel,
                 REFINED_SAMPLES,
-                (out, &mut coverage),
+                (out, &mut coverage, None),
             );
             return coverage[0];
         }
-        let answers = self.shadows(frame, &hits);
+        let answers = self.shadows(frame, &hits, known);
         self.shade_all::<R>(frame, &hits, &mut answers.iter(), out);
         average(out, hits.len() as u32, REFINED_SAMPLES)
     }

@@ -243,6 +243,7 @@ impl<'f, 'r> Chunk<'f, 'r> {
             sums,
             hits,
             normals,
+            ..
         } = self.frame[y];
         let (width, models) = (self.width, self.models);
         let pairs = pairs_of(&self.span(y), width);
@@ -474,6 +475,7 @@ mod tests {
                         sums,
                         hits,
                         normals: (!exact).then_some(normals.as_slice()),
+                        shadowed: None,
                     })
                     .collect();
                 let expected = one_by_one(&frame, models, exact);

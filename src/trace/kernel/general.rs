@@ -2,6 +2,7 @@
 //! intersected, shadow rays where the plan says something can shadow, and L
 //! and F per sample where a light or the eye is not at infinity.
 
+use super::consensus::Consensus;
 use super::{Renderer, average, reflected};
 use crate::brdf::{
     Geometry, HalfVector, LobeTerms, Real, Scalar, Shader, SpecularLobe, Vector3,
@@ -67,7 +68,12 @@ impl Renderer<'_> {
         let mut hits = 0u32;
         for k in 0..samples {
             if let Some(surface) = self.trace(hash, x, y, (k, samples)) {
-                self.shade::<R>(frame, &surface, &mut |ray, to| self.blocked(ray, to), out);
+                self.shade::<R>(
+                    frame,
+                    &surface,
+                    &mut |_, ray, to| self.blocked(ray, to),
+                    out,
+                );
                 hits += 1;
             }
         }
@@ -99,7 +105,7 @@ impl Renderer<'_> {
     ) {
         out.fill(Vec3::ZERO);
         let mut answered =
-            |_: &Ray, _: f32| *answers.next().expect("an answer for each shadow ray");
+            |_, _: &Ray, _: f32| *answers.next().expect("an answer for each shadow ray");
         for surface in surfaces {
             self.shade::<R>(frame, surface, &mut answered, out);
         }
@@ -108,13 +114,19 @@ impl Renderer<'_> {
     /// Whether the shadow rays that shading `surfaces` in order casts
     /// (surface by surface, light by light) are blocked, in that order:
     /// [`Renderer::blocked`]'s answers, the rays walking the scene's trees
-    /// in packets. Only the sequence of rays is shading's: [`Renderer::incident`]
-    /// makes them, here as when it traces them one by one.
-    pub(super) fn shadows(&self, frame: &FramePlan, surfaces: &[Surface]) -> Vec<bool> {
+    /// in packets, except towards the lights `known` shows reaching them.
+    /// Only the sequence of rays is shading's: [`Renderer::incident`] makes
+    /// them, here as when it traces them one by one.
+    pub(super) fn shadows(
+        &self,
+        frame: &FramePlan,
+        surfaces: &[Surface],
+        known: Consensus,
+    ) -> Vec<bool> {
         if self.plan.shadows.is_none() {
             return Vec::new();
         }
-        self.facing(frame, surfaces, |_, _, _, _| {})
+        self.facing(frame, surfaces, known, |_, _, _, _| {})
     }
 
     /// `facing(sample, light, l, radiance)` for each (sample, light) pair of
@@ -122,22 +134,33 @@ impl Renderer<'_> {
     /// direction to the light and the radiance arriving; returns whether
     /// the shadow ray each of them casts is blocked, in the same order
     /// (none where the plan casts no shadows): [`Renderer::shadows`]'s
-    /// answers, from one call of [`Renderer::incident`] a pair.
+    /// answers, from one call of [`Renderer::incident`] a pair. The rays
+    /// towards a light `known` shows reaching the samples are not cast, and
+    /// answered unblocked.
     pub(super) fn facing(
         &self,
         frame: &FramePlan,
         surfaces: &[Surface],
+        known: Consensus,
         mut facing: impl FnMut(usize, usize, Vec3, Vec3),
     ) -> Vec<bool> {
         let mut segments = Vec::new();
+        // Whether each pair's ray is cast (only with `known`).
+        let mut cast_rays = Vec::new();
         for (s, surface) in surfaces.iter().enumerate() {
             for (j, light) in frame.lights.iter().enumerate() {
+                let reaches = known.reaches(j);
                 let mut cast = |&ray: &Ray, t_max: f32| {
-                    segments.push(Segment {
-                        ray,
-                        t_min: 0.0,
-                        t_max,
-                    });
+                    if !reaches {
+                        segments.push(Segment {
+                            ray,
+                            t_min: 0.0,
+                            t_max,
+                        });
+                    }
+                    if !known.is_none() {
+                        cast_rays.push(!reaches);
+                    }
                     false
                 };
                 if let Some((l, radiance)) =
@@ -149,7 +172,13 @@ impl Renderer<'_> {
         }
         let mut answers = Vec::with_capacity(segments.len());
         (self.world).occluded_each(self.level, &segments, &mut answers);
-        answers
+        if known.is_none() {
+            return answers;
+        }
+        let mut traced = answers.into_iter();
+        (cast_rays.into_iter())
+            .map(|cast| cast && traced.next().expect("a cast ray's answer"))
+            .collect()
     }
 
     /// Whether anything lies on the shadow ray `ray` before `distance`.
@@ -195,12 +224,13 @@ impl Renderer<'_> {
     }
 
     /// Add every model's radiance at `surface` into `out`, shading in `R`;
-    /// `occluded(ray, distance)` says whether a shadow ray is blocked.
+    /// `occluded(light, ray, distance)` says whether a shadow ray towards
+    /// light `light` (its index in the frame) is blocked.
     pub(super) fn shade<R: Scalar>(
         &self,
         frame: &FramePlan,
         surface: &Surface,
-        occluded: &mut impl FnMut(&Ray, f32) -> bool,
+        occluded: &mut impl FnMut(usize, &Ray, f32) -> bool,
         out: &mut [Vec3],
     ) {
         let object = surface.object as usize;
@@ -208,8 +238,9 @@ impl Renderer<'_> {
         let filter = self.plan.specular_filter == SpecularFilter::Footprint;
         let sigma2 = filter.then_some(surface.normal_variance);
         add_ambient(shaders, out);
-        for light in &frame.lights {
-            let Some((l, radiance)) = self.incident(light, surface.point, surface.n, occluded)
+        for (j, light) in frame.lights.iter().enumerate() {
+            let mut occluded = |ray: &Ray, to| occluded(j, ray, to);
+            let Some((l, radiance)) = self.incident(light, surface.point, surface.n, &mut occluded)
             else {
                 continue;
             };

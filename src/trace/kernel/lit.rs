@@ -17,6 +17,7 @@
 //! lobes widened over the footprint ([`Renderer::shades_in_lanes`]) and the
 //! f64 kernel shade one sample at a time.
 
+use super::consensus::{Consensus, Shadowed};
 use super::general::{Surface, add_ambient};
 use super::packet::times;
 use super::visibility::RowHits;
@@ -51,38 +52,41 @@ impl Renderer<'_> {
     }
 
     /// Every pixel of `row` into `color` (its models' radiance) and
-    /// `coverage`: what [`Renderer::shade_pixel`] gives each, shaded in lanes.
+    /// `coverage`: what [`Renderer::shade_pixel`] gives each, shaded in lanes;
+    /// into `shadowed`, if given, each pixel's [`Shadowed`] rays.
     pub(super) fn shade_row_in_lanes(
         &self,
         frame: &FramePlan,
         row: &RowHits,
-        color: &mut [Vec3],
-        coverage: &mut [f32],
+        (color, coverage): (&mut [Vec3], &mut [f32]),
+        shadowed: Option<&mut [Shadowed]>,
     ) {
         let pixels = |x| row.range(x);
         self.shade_in_lanes(
             frame,
-            row.surfaces(),
+            (row.surfaces(), Consensus::NONE),
             pixels,
             self.samples(),
-            (color, coverage),
+            (color, coverage, shadowed),
         );
     }
 
     /// Pixels of `samples` samples each into `color` (their models'
     /// radiance) and `coverage`, pixel x's hits being `surfaces[pixels(x)]`
-    /// in sample order: what [`Renderer::shade_all`] and [`average`] give
-    /// each, shaded in lanes.
+    /// in sample order, the shadow rays towards the lights `known` shows
+    /// reaching them not cast: what [`Renderer::shade_all`] and [`average`]
+    /// give each, shaded in lanes. Into `shadowed`, if given, each pixel's
+    /// [`Shadowed`] rays.
     pub(super) fn shade_in_lanes(
         &self,
         frame: &FramePlan,
-        surfaces: &[Surface],
+        (surfaces, known): (&[Surface], Consensus),
         pixels: impl Fn(usize) -> Range<usize>,
         samples: u32,
-        (color, coverage): (&mut [Vec3], &mut [f32]),
+        (color, coverage, shadowed): (&mut [Vec3], &mut [f32], Option<&mut [Shadowed]>),
     ) {
         let mut facing = Vec::new();
-        let blocked = self.facing(frame, surfaces, |s, j, l, radiance| {
+        let blocked = self.facing(frame, surfaces, known, |s, j, l, radiance| {
             let (surface, light) = (s as u32, j as u32);
             facing.push(Lit {
                 surface,
@@ -91,6 +95,13 @@ impl Renderer<'_> {
                 radiance,
             });
         });
+        // Each sample's rays, for the adaptive decision's neighbours.
+        let mut rays = (shadowed.as_ref()).map(|_| vec![Shadowed::default(); surfaces.len()]);
+        if let Some(rays) = &mut rays {
+            for (pair, &blocked) in facing.iter().zip(&blocked) {
+                rays[pair.surface as usize].add(pair.light as usize, blocked);
+            }
+        }
         // With shadows, each facing pair cast one shadow ray, in order.
         let lit: Vec<Lit> = if blocked.is_empty() {
             facing
@@ -125,6 +136,11 @@ impl Renderer<'_> {
                 }
             }
             *coverage = average(out, range.len() as u32, samples);
+        }
+        if let (Some(shadowed), Some(rays)) = (shadowed, rays) {
+            for (x, shadowed) in shadowed.iter_mut().enumerate() {
+                *shadowed = pixels(x).fold(Shadowed::default(), |all, s| all.union(rays[s]));
+            }
         }
     }
 }

@@ -8,6 +8,7 @@
 //! [`crate::plan::Visibility`]).
 
 mod adaptive;
+mod consensus;
 mod coverage;
 mod decision;
 mod general;
@@ -26,6 +27,7 @@ use crate::brdf::{Geometry, LobeTerms, Real, Scalar, Shader, SpecularLobe, Vecto
 use crate::math::simd::Level;
 use crate::plan::{self, FramePlan, Kernel, SequencePlan};
 use crate::scene::{Sampling, Scene};
+use consensus::Consensus;
 use glam::Vec3;
 use packet::{OrthographicSphere, PacketRow, RowBuffer};
 use rayon::prelude::*;
@@ -164,12 +166,12 @@ impl<'s> Renderer<'s> {
             |_, y, color, coverage| {
                 let row = cached.and_then(|cached| cached.general_row(y));
                 if let (Some(row), true) = (row, lanes) {
-                    return self.shade_row_in_lanes(frame, row, color, coverage);
+                    return self.shade_row_in_lanes(frame, row, (color, coverage), None);
                 }
                 let pixels = color.chunks_mut(models).zip(coverage).enumerate();
                 match row {
                     Some(row) => {
-                        let answers = self.shadows(frame, row.surfaces());
+                        let answers = self.shadows(frame, row.surfaces(), Consensus::NONE);
                         let mut answers = answers.iter();
                         for (x, (out, coverage)) in pixels {
                             *coverage =
