@@ -304,7 +304,8 @@ pub fn verify(dir: &Path, scene: &Scene, hash: &str) -> Report {
 /// The movies of `scene` (see [`crate::sequence::finish::movies`]) and its
 /// contact sheet in `top`: each damaged one (an MP4's frames counted by
 /// ffprobe where it is on PATH, a GIF's decoded), and when the frames are
-/// `complete` (the render that completes them makes these), each missing.
+/// `complete` (the render that completes them makes these), each missing:
+/// an MP4, or a GIF where ffmpeg is not on PATH.
 fn finished_problems(
     scene: &Scene,
     has_grid: bool,
@@ -314,6 +315,8 @@ fn finished_problems(
 ) -> Vec<(PathBuf, Problem)> {
     let mut problems = Vec::new();
     let ffprobe = output::movie::find_program("ffprobe");
+    // A missing movie is named as `hilight movie` would make it here.
+    let made_as_mp4 = output::movie::find_program("ffmpeg").is_some();
     for movie in finish::movies(scene, has_grid, parts, top) {
         let gif = movie.mp4.with_extension("gif");
         let counted = match (movie.mp4.is_file(), gif.is_file(), &ffprobe) {
@@ -324,7 +327,8 @@ fn finished_problems(
             (false, true, _) => Some((output::movie::count_gif_frames(&gif), gif)),
             (false, false, _) => {
                 if complete {
-                    problems.push((movie.mp4, Problem::Missing));
+                    let missing = if made_as_mp4 { movie.mp4 } else { gif };
+                    problems.push((missing, Problem::Missing));
                 }
                 None
             }

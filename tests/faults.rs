@@ -638,6 +638,18 @@ fn verify_checks_every_movie_and_the_contact_sheet() {
         report.contains(&format!("damaged: {}", cut.display())),
         "{report}"
     );
+    // Without ffmpeg, the missing movie is the GIF `hilight movie` would make.
+    let blind = hilight(&["verify", path(&out)])
+        .env("PATH", "")
+        .output()
+        .unwrap();
+    let report = String::from_utf8_lossy(&blind.stdout);
+    assert_eq!(blind.status.code(), Some(3), "{report}");
+    let gif = gone.with_extension("gif");
+    assert!(
+        report.contains(&format!("missing: {}", gif.display())),
+        "{report}"
+    );
     assert!(run(&["movie", path(&out)]).status.success());
     assert_verified(&out);
 
