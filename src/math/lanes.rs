@@ -1,5 +1,6 @@
 //! SIMD packets as plain arrays: [`F32x8`] (eight shading points, the packet
-//! kernel's) and [`F64x4`] (four ray–sphere solutions).
+//! kernel's), [`F32x16`] (sixteen shadow rays walking a tree) and [`F64x4`]
+//! (four ray–sphere solutions).
 //!
 //! Every operation is the same IEEE 754 operation lane by lane, written as a
 //! loop over the array. The compiler turns those loops into the widest
@@ -208,6 +209,15 @@ packet!(
     f32,
     u32,
     8
+);
+
+packet!(
+    /// Sixteen f32 lanes: sixteen shadow rays walking a tree together.
+    F32x16,
+    M32x16,
+    f32,
+    u32,
+    16
 );
 
 packet!(

@@ -189,7 +189,7 @@ mod tests {
             alone.len()
         );
         for level in Level::available() {
-            // Also a last packet of fewer than eight.
+            // Also a last packet of fewer than PACKET.
             for count in [segments.len(), segments.len() - 3] {
                 let mut answers = vec![true];
                 world.occluded_each(level, &segments[..count], &mut answers);

@@ -1,9 +1,12 @@
-//! Up to eight any-hit queries walking the 4-wide tree together.
+//! Up to sixteen any-hit queries walking the 4-wide tree together.
 //!
 //! Shadow rays from neighbouring samples towards one light enter mostly
 //! the same boxes: walking them as one packet fetches, tests and orders
 //! each node once for all of them, and tests its four boxes against the
-//! eight rays in SIMD lanes. Each lane does the arithmetic of
+//! sixteen rays in SIMD lanes (one AVX-512 register, two AVX2 ones; the
+//! refined pixel's samples of adaptive sampling are one packet). Sixteen
+//! made the 4-sample teapot's frames 1.06× faster than eight at AVX2
+//! (docs/speed.md). Each lane does the arithmetic of
 //! [`RayLanes::enter`](super::RayLanes) for its own ray, so it enters
 //! exactly the boxes its ray would enter alone, and its answer is the
 //! single walk's (an any-hit answer does not depend on the order of the
@@ -11,30 +14,30 @@
 //! 0·∞, walks alone.
 
 use super::{Bvh, WideNode};
-use crate::math::F32x8;
+use crate::math::F32x16;
 use crate::trace::ray::Segment;
 
 /// The most queries a packet holds.
-pub const PACKET: usize = 8;
+pub const PACKET: usize = 16;
 
 /// The packet's rays lane by lane: origins, inverse directions, intervals.
 struct Lanes {
-    origin: [F32x8; 3],
-    inv_dir: [F32x8; 3],
-    t_min: F32x8,
-    t_max: F32x8,
+    origin: [F32x16; 3],
+    inv_dir: [F32x16; 3],
+    t_min: F32x16,
+    t_max: F32x16,
 }
 
 impl Lanes {
     /// Child `child` of `node`: each lane's entry distance, and the lanes
     /// that enter it within their interval.
     #[inline(always)]
-    fn enter(&self, node: &WideNode, child: usize) -> (F32x8, u32) {
+    fn enter(&self, node: &WideNode, child: usize) -> (F32x16, u32) {
         let mut near = self.t_min;
         let mut far = self.t_max;
         for axis in 0..3 {
-            let low = F32x8::splat(node.min[axis][child]);
-            let high = F32x8::splat(node.max[axis][child]);
+            let low = F32x16::splat(node.min[axis][child]);
+            let high = F32x16::splat(node.max[axis][child]);
             let t0 = (low - self.origin[axis]) * self.inv_dir[axis];
             let t1 = (high - self.origin[axis]) * self.inv_dir[axis];
             // SSE's minps and maxps, as glam's Vec4 has them (no NaN arises here).
@@ -69,10 +72,10 @@ impl Bvh {
             return 0;
         }
         let mut lanes = Lanes {
-            origin: [F32x8::ZERO; 3],
-            inv_dir: [F32x8::ONE; 3],
-            t_min: F32x8::ONE,
-            t_max: F32x8::ZERO,
+            origin: [F32x16::ZERO; 3],
+            inv_dir: [F32x16::ONE; 3],
+            t_min: F32x16::ONE,
+            t_max: F32x16::ZERO,
         };
         let (mut together, mut hit) = (0u32, 0u32);
         for (k, segment) in segments.iter().enumerate() {
@@ -225,7 +228,7 @@ mod tests {
         for (c, chunk) in segments.chunks(PACKET).enumerate() {
             // Leave some lanes out of some packets.
             let open = if c % 3 == 0 {
-                0b1011_0110
+                0b1010_0110_1011_0110
             } else {
                 (1 << chunk.len()) - 1
             };
@@ -247,7 +250,7 @@ mod tests {
         }
         // Both answers occur often enough to mean something.
         assert!(
-            blocked > 40 && blocked + 40 < open_lanes,
+            blocked > 30 && blocked + 30 < open_lanes,
             "{blocked} of {open_lanes}"
         );
     }
