@@ -96,7 +96,7 @@ impl Triangles {
     }
 
     /// [`Triangles::walk`] with `any` for each of `segments` (at most
-    /// [`PACKET`](super::bvh::PACKET)) whose bit is set in `open`, the rays walking together:
+    /// sixteen, a packet) whose bit is set in `open`, the rays walking together:
     /// `accept(k, hit, t_max)` for segment k's hits; returns the mask of
     /// the segments with an accepted hit.
     #[inline(always)]

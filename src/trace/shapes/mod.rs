@@ -141,7 +141,7 @@ impl Shape {
         }
     }
 
-    /// [`Shape::occludes`] for each of `segments` (at most [`PACKET`](crate::trace::bvh::PACKET))
+    /// [`Shape::occludes`] for each of `segments` (at most sixteen, a packet)
     /// whose bit is set in `open`: the mask of those blocked. Meshes and
     /// patches walk their tree with the rays together; other shapes take
     /// them one by one.
