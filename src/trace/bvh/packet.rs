@@ -204,7 +204,7 @@ mod tests {
         // Accept some primitives only, so that rays pass some boxes and stop in others.
         let accept = |p: u32| bvh.order[p as usize].is_multiple_of(3);
         let mut segments = Vec::new();
-        for i in 0..400 {
+        for i in 0..500 {
             let f = i as f32;
             let origin = Vec3::new(
                 (f * 0.71).sin() * 3.0,
@@ -250,7 +250,7 @@ mod tests {
         }
         // Both answers occur often enough to mean something.
         assert!(
-            blocked > 30 && blocked + 30 < open_lanes,
+            blocked > 40 && blocked + 40 < open_lanes,
             "{blocked} of {open_lanes}"
         );
     }
