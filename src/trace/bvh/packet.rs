@@ -26,23 +26,49 @@ struct Lanes {
     inv_dir: [F32x16; 3],
     t_min: F32x16,
     t_max: F32x16,
+    /// Where the walking rays' directions all have the same signs, as
+    /// shadow rays towards a light at infinity do: for each axis, whether
+    /// they point down it.
+    down: Option<[bool; 3]>,
 }
 
 impl Lanes {
+    /// [`Lanes::down`] of the rays in the lanes `open`.
+    fn common_signs(&self, open: u32) -> Option<[bool; 3]> {
+        let down =
+            (self.inv_dir).map(|d| d.compare(F32x16::ZERO, |d, zero| d < zero).bits() & open);
+        (down.iter().all(|&lanes| lanes == 0 || lanes == open))
+            .then(|| down.map(|lanes| lanes != 0))
+    }
+
     /// Child `child` of `node`: each lane's entry distance, and the lanes
     /// that enter it within their interval.
     #[inline(always)]
     fn enter(&self, node: &WideNode, child: usize) -> (F32x16, u32) {
         let mut near = self.t_min;
         let mut far = self.t_max;
+        let min = |a: f32, b: f32| if a < b { a } else { b };
+        let max = |a: f32, b: f32| if a > b { a } else { b };
+        if let Some(down) = self.down {
+            // The slab's near plane is known without comparing: the same
+            // distances and answers as below, with two operations fewer an
+            // axis (where min(t0, t1) is t0, t0 ≤ t1; ±0 compare equal).
+            for (axis, &backwards) in down.iter().enumerate() {
+                let (low, high) = (node.min[axis][child], node.max[axis][child]);
+                let (entry, exit) = if backwards { (high, low) } else { (low, high) };
+                let t0 = (F32x16::splat(entry) - self.origin[axis]) * self.inv_dir[axis];
+                let t1 = (F32x16::splat(exit) - self.origin[axis]) * self.inv_dir[axis];
+                near = near.zip(t0, max);
+                far = far.zip(t1, min);
+            }
+            return (near, near.compare(far, |n, f| n <= f).bits());
+        }
         for axis in 0..3 {
             let low = F32x16::splat(node.min[axis][child]);
             let high = F32x16::splat(node.max[axis][child]);
             let t0 = (low - self.origin[axis]) * self.inv_dir[axis];
             let t1 = (high - self.origin[axis]) * self.inv_dir[axis];
             // SSE's minps and maxps, as glam's Vec4 has them (no NaN arises here).
-            let min = |a: f32, b: f32| if a < b { a } else { b };
-            let max = |a: f32, b: f32| if a > b { a } else { b };
             near = near.zip(t0.zip(t1, min), max);
             far = far.zip(t0.zip(t1, max), min);
         }
@@ -76,6 +102,7 @@ impl Bvh {
             inv_dir: [F32x16::ONE; 3],
             t_min: F32x16::ONE,
             t_max: F32x16::ZERO,
+            down: None,
         };
         let (mut together, mut hit) = (0u32, 0u32);
         for (k, segment) in segments.iter().enumerate() {
@@ -99,6 +126,7 @@ impl Bvh {
             }
         }
         if together != 0 {
+            lanes.down = lanes.common_signs(together);
             hit |= self.walk_packet(&lanes, together, visit);
         }
         hit
@@ -252,6 +280,103 @@ mod tests {
         assert!(
             blocked > 40 && blocked + 40 < open_lanes,
             "{blocked} of {open_lanes}"
+        );
+    }
+
+    /// Sixteen rays whose directions have the signs `signs` (±1 an axis),
+    /// from origins around the helix.
+    fn one_sign(signs: Vec3, seed: f32) -> Vec<Segment> {
+        (0..PACKET)
+            .map(|k| {
+                let f = seed + k as f32;
+                let origin = Vec3::new((f * 0.71).sin() * 3.5, (f * 0.13).cos() * 3.0, f.cos());
+                // Some components tiny, so that some slabs are crossed steeply.
+                let size = Vec3::new(
+                    0.1 + (f * 0.9).sin().abs(),
+                    1e-4 + (f * 0.4).cos().abs(),
+                    0.3,
+                );
+                Segment {
+                    ray: Ray {
+                        origin,
+                        dir: (signs * size).normalize(),
+                    },
+                    t_min: 0.0,
+                    t_max: if k % 3 == 0 { 1.5 } else { f32::INFINITY },
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn rays_of_one_sign_enter_the_same_boxes_without_comparing_planes() {
+        let bvh = Bvh::build(&boxes());
+        let accept = |p: u32| bvh.order[p as usize].is_multiple_of(3);
+        let (mut entered, mut tested, mut blocked) = (0, 0, 0);
+        for corner in 0..8 {
+            let bit = |b: u32| if corner & b == 0 { 1.0 } else { -1.0 };
+            let signs = Vec3::new(bit(1), bit(2), bit(4));
+            let segments = one_sign(signs, corner as f32 * 17.0);
+            let mut lanes = Lanes {
+                origin: [F32x16::ZERO; 3],
+                inv_dir: [F32x16::ONE; 3],
+                t_min: F32x16::ZERO,
+                t_max: F32x16::ZERO,
+                down: None,
+            };
+            for (k, s) in segments.iter().enumerate() {
+                let inv_dir = s.ray.dir.recip();
+                for axis in 0..3 {
+                    lanes.origin[axis].0[k] = s.ray.origin[axis];
+                    lanes.inv_dir[axis].0[k] = inv_dir[axis];
+                }
+                lanes.t_max.0[k] = s.t_max;
+            }
+            let all = (1 << PACKET) - 1;
+            let down = signs.to_array().map(|s| s < 0.0);
+            assert_eq!(lanes.common_signs(all), Some(down), "corner {corner}");
+            let known = Lanes {
+                down: Some(down),
+                ..lanes
+            };
+            for node in &bvh.wide {
+                for child in (0..4).filter(|c| node.lanes & 1 << c != 0) {
+                    let (near, mask) = lanes.enter(node, child);
+                    let (known_near, known_mask) = known.enter(node, child);
+                    assert_eq!(known_mask, mask, "corner {corner}");
+                    for k in (0..PACKET).filter(|k| mask & 1 << k != 0) {
+                        assert!(known_near.0[k] == near.0[k], "corner {corner}, lane {k}");
+                    }
+                    entered += mask.count_ones();
+                    tested += PACKET as u32;
+                }
+            }
+            // And the walk that uses it answers as each ray alone.
+            let hit = bvh.traverse_any_packet(&segments, all, |_, p| accept(p));
+            for (k, s) in segments.iter().enumerate() {
+                assert_eq!(
+                    hit & 1 << k != 0,
+                    alone(&bvh, s, accept),
+                    "corner {corner}, lane {k}"
+                );
+            }
+            blocked += hit.count_ones();
+            // One ray of another sign, and the planes are compared again.
+            lanes.inv_dir[corner as usize % 3].0[5] *= -1.0;
+            assert_eq!(lanes.common_signs(all), None, "corner {corner}");
+            assert_eq!(
+                lanes.common_signs(all & !(1 << 5)),
+                Some(down),
+                "corner {corner}"
+            );
+        }
+        assert!(
+            entered > 200 && entered + 200 < tested,
+            "{entered} of {tested}"
+        );
+        assert!(
+            blocked > 10 && blocked + 10 < 8 * PACKET as u32,
+            "{blocked} blocked"
         );
     }
 
