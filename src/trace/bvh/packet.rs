@@ -16,6 +16,7 @@
 use super::{Bvh, WideNode};
 use crate::math::F32x16;
 use crate::trace::ray::Segment;
+use glam::Vec3;
 
 /// The most queries a packet holds.
 pub const PACKET: usize = 16;
@@ -33,6 +34,25 @@ struct Lanes {
 }
 
 impl Lanes {
+    /// No ray: every lane's interval empty.
+    const EMPTY: Lanes = Lanes {
+        origin: [F32x16::ZERO; 3],
+        inv_dir: [F32x16::ONE; 3],
+        t_min: F32x16::ONE,
+        t_max: F32x16::ZERO,
+        down: None,
+    };
+
+    /// `segment` into lane `k`, with its ray's inverse direction `inv_dir`.
+    fn put(&mut self, k: usize, segment: &Segment, inv_dir: Vec3) {
+        for axis in 0..3 {
+            self.origin[axis].0[k] = segment.ray.origin[axis];
+            self.inv_dir[axis].0[k] = inv_dir[axis];
+        }
+        self.t_min.0[k] = segment.t_min;
+        self.t_max.0[k] = segment.t_max;
+    }
+
     /// [`Lanes::down`] of the rays in the lanes `open`.
     fn common_signs(&self, open: u32) -> Option<[bool; 3]> {
         let down =
@@ -97,13 +117,7 @@ impl Bvh {
         if self.wide.is_empty() {
             return 0;
         }
-        let mut lanes = Lanes {
-            origin: [F32x16::ZERO; 3],
-            inv_dir: [F32x16::ONE; 3],
-            t_min: F32x16::ONE,
-            t_max: F32x16::ZERO,
-            down: None,
-        };
+        let mut lanes = Lanes::EMPTY;
         let (mut together, mut hit) = (0u32, 0u32);
         for (k, segment) in segments.iter().enumerate() {
             if open & (1 << k) == 0 {
@@ -112,12 +126,7 @@ impl Bvh {
             let Segment { ray, t_min, t_max } = *segment;
             let inv_dir = ray.dir.recip();
             if inv_dir.is_finite() {
-                for axis in 0..3 {
-                    lanes.origin[axis].0[k] = ray.origin[axis];
-                    lanes.inv_dir[axis].0[k] = inv_dir[axis];
-                }
-                lanes.t_min.0[k] = t_min;
-                lanes.t_max.0[k] = t_max;
+                lanes.put(k, segment, inv_dir);
                 together |= 1 << k;
             } else if self.traverse(&ray, t_min, t_max, true, |p, _| {
                 visit(k, p).then_some(t_max)
@@ -317,20 +326,9 @@ mod tests {
             let bit = |b: u32| if corner & b == 0 { 1.0 } else { -1.0 };
             let signs = Vec3::new(bit(1), bit(2), bit(4));
             let segments = one_sign(signs, corner as f32 * 17.0);
-            let mut lanes = Lanes {
-                origin: [F32x16::ZERO; 3],
-                inv_dir: [F32x16::ONE; 3],
-                t_min: F32x16::ZERO,
-                t_max: F32x16::ZERO,
-                down: None,
-            };
+            let mut lanes = Lanes::EMPTY;
             for (k, s) in segments.iter().enumerate() {
-                let inv_dir = s.ray.dir.recip();
-                for axis in 0..3 {
-                    lanes.origin[axis].0[k] = s.ray.origin[axis];
-                    lanes.inv_dir[axis].0[k] = inv_dir[axis];
-                }
-                lanes.t_max.0[k] = s.t_max;
+                lanes.put(k, s, s.ray.dir.recip());
             }
             let all = (1 << PACKET) - 1;
             let down = signs.to_array().map(|s| s < 0.0);
