@@ -170,6 +170,33 @@ fn bad_object_keys_name_their_path() {
             "objects[0].transform.axis",
             "not both",
         ),
+        // A transform that carries a quadric past the 32-bit floats (the
+        // orthographic sphere's kernel panicked on its NaN centre).
+        (
+            r#"{"type": "sphere", "center": [0, 3e38, 0], "radius": 1, "transform": {"translate": [0, 3e38, 0]}, "material": "mgo"}"#,
+            "objects[0].transform",
+            "32-bit",
+        ),
+        (
+            r#"{"type": "sphere", "center": [3e37, 0, 0], "radius": 1, "transform": {"scale": 100}, "material": "mgo"}"#,
+            "objects[0].transform",
+            "32-bit",
+        ),
+        (
+            r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1e-30, "transform": {"scale": 1e-20}, "material": "mgo"}"#,
+            "objects[0].transform",
+            "32-bit",
+        ),
+        (
+            r#"{"type": "torus", "center": [0, 0, 0], "axis": [0, 1, 0], "major_radius": 3e38, "minor_radius": 1, "transform": {"scale": 2}, "material": "mgo"}"#,
+            "objects[0].transform",
+            "32-bit",
+        ),
+        (
+            r#"{"type": "plane", "point": [0, -3e38, 0], "normal": [0, 1, 0], "transform": {"translate": [0, -3e38, 0]}, "material": "mgo"}"#,
+            "objects[0].transform",
+            "32-bit",
+        ),
         (
             r#"{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"roughness_texture": {"pattern": "plaid"}}}"#,
             "objects[0].material.roughness_texture.pattern",

@@ -76,7 +76,7 @@ pub(super) fn bake(c: &mut Checker, path: &str, shape: Shape, transform: &Transf
             );
         }
     };
-    match shape {
+    let baked = match shape.clone() {
         Shape::Sphere { center, radius } => {
             uniform(c, "sphere");
             Shape::Sphere {
@@ -103,6 +103,34 @@ pub(super) fn bake(c: &mut Checker, path: &str, shape: Shape, transform: &Transf
             }
         }
         other => other,
+    };
+    // A sum or product past f32's range is ∞ (and the kernels' NaN), a
+    // radius below it 0: the render could not finish, so `check` says so.
+    if !within_f32(&baked) {
+        c.fail(
+            &format!("{path}.transform"),
+            "carries the object out of the range of 32-bit floats \
+             (a coordinate past ±3.4e38, or a radius that rounds to 0)",
+        );
+        return shape;
+    }
+    baked
+}
+
+/// Whether a quadric's points and directions are finite and its radii
+/// finite and positive.
+fn within_f32(shape: &Shape) -> bool {
+    let length = |r: f32| r.is_finite() && r > 0.0;
+    match *shape {
+        Shape::Sphere { center, radius } => center.is_finite() && length(radius),
+        Shape::Plane { point, normal } => point.is_finite() && normal.is_finite(),
+        Shape::Torus {
+            center,
+            axis,
+            major_radius,
+            minor_radius,
+        } => center.is_finite() && axis.is_finite() && length(major_radius) && length(minor_radius),
+        _ => true,
     }
 }
 
