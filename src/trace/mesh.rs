@@ -201,6 +201,20 @@ impl MeshParts {
         let positions: Vec<Vec3> = (self.positions.iter())
             .map(|p| matrix.transform_point3(p.as_dvec3()).as_vec3())
             .collect();
+        // NaN, ∞ or a coordinate past f32 (in the file or after the
+        // transform) would leave its triangles out of every box and hit.
+        let not_finite = |what: &str, i: usize| {
+            format!("{what} {} is not finite (NaN, ∞, or past ±3.4e38)", i + 1)
+        };
+        if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(not_finite("vertex", i) + " after the transform");
+        }
+        if let Some(i) = self.normals.iter().flatten().position(|n| !n.is_finite()) {
+            return Err(not_finite("normal", i));
+        }
+        if let Some(i) = self.uvs.iter().flatten().position(|uv| !uv.is_finite()) {
+            return Err(not_finite("uv", i));
+        }
         let normals = match self.normals {
             Some(normals) => {
                 let map = NormalMap::new(&matrix);
@@ -310,5 +324,44 @@ mod tests {
         assert!(no_faces.to_string().contains("no faces"), "{no_faces}");
         let bad_index = load("v 0 0 0\nf 1 2 3\n", &Transform::default()).unwrap_err();
         assert!(!bad_index.to_string().is_empty());
+    }
+
+    /// Coordinates that are not finite were taken as they were, and their
+    /// triangles silently never rendered.
+    #[test]
+    fn coordinates_that_are_not_finite_are_clear_errors() {
+        let triangle = |a: &str| format!("v 0 0 0\nv 1 0 0\nv {a}\nf 1 2 3\n");
+        for (text, transform, message) in [
+            (triangle("nan 0 0"), Transform::default(), "vertex 3"),
+            (triangle("inf 0 0"), Transform::default(), "vertex 3"),
+            (triangle("1e39 0 0"), Transform::default(), "vertex 3"),
+            (
+                triangle("0 1 0"),
+                Transform {
+                    scale: Vec3::splat(1e38),
+                    translate: Vec3::new(3e38, 0.0, 0.0),
+                    ..Transform::default()
+                },
+                "vertex 2",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn nan 0 1\nf 1//1 2//2 3//3\n"
+                    .into(),
+                Transform::default(),
+                "normal 3",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt inf 1\nf 1/1 2/2 3/3\n".into(),
+                Transform::default(),
+                "uv 3",
+            ),
+        ] {
+            let error = load(&text, &transform).unwrap_err().to_string();
+            assert!(
+                error.contains(message) && error.contains("not finite"),
+                "{text}: {error}"
+            );
+        }
+        assert!(load(&triangle("0 1 0"), &Transform::default()).is_ok());
     }
 }
