@@ -534,6 +534,8 @@ const INVALID: &[(&str, &str, &str)] = &[
         "unknown object type `cube` (valid: sphere, plane, torus, mesh, bezier)",
     ),
     ("nothing-to-write.json", "output", "nothing to write"),
+    // `check` passed it, and `render` failed on the file name (exit 1).
+    ("nul-in-dir.json", "output.dir", "a NUL character"),
     (
         "radius-overflow.json",
         "objects[0].radius",

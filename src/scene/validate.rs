@@ -378,6 +378,11 @@ fn output(c: &mut Checker, raw: Option<&RawOutput>, name: &str) -> Output {
     let dir = raw.dir.clone().unwrap_or_else(|| format!("out/{name}"));
     if dir.is_empty() {
         c.fail("output.dir", "must not be empty");
+    } else if dir.contains('\0') {
+        c.fail(
+            "output.dir",
+            "holds a NUL character, which no file name can",
+        );
     }
     Output {
         dir: PathBuf::from(dir),
