@@ -8,7 +8,7 @@
 //! timeline and the variant's name in their origin.
 
 use super::error::TimelineError;
-use super::raw::RawTimeline;
+use super::raw::{RawTimeline, RawVariant};
 use super::validate::checker::Checker;
 use super::{Scene, load};
 use crate::brdf::ModelSpec;
@@ -240,7 +240,11 @@ pub(super) fn expand(
         let path = format!("variants[{index}]");
         let slug = slug(&entry.name);
         if slug.is_empty() {
-            let message = format!("`{}` has no letter or digit to name its folder", entry.name);
+            // "ß" or "漢" are letters, but folder names keep ASCII only.
+            let message = format!(
+                "`{}` has no ASCII letter or digit (a-z, 0-9) to name its folder",
+                entry.name
+            );
             c.fail(&format!("{path}.name"), message);
         } else if slug.len() > super::validate::MAX_NAME_BYTES {
             let message = format!(
@@ -271,12 +275,43 @@ pub(super) fn expand(
             Err(error) => errors.push(error),
         }
     }
+    if scene.output.movie_per_model {
+        movie_names_differ(&mut c, entries, &variants);
+    }
     if let Err(error) = c.finish(()) {
         errors.insert(0, error);
     }
     match TimelineError::from_list(errors) {
         Some(error) => Err(error),
         None => Ok(Scene { variants, ..scene }),
+    }
+}
+
+/// With `movie_per_model`, each variant's model is a movie named
+/// `NAME-SLUG-LABEL`: two pairs that join to one name (variant `x` with
+/// `blinn-phong`, variant `x blinn` with `phong`) would write one file, and
+/// the other movie would be lost. The later variant's name is the error.
+fn movie_names_differ(c: &mut Checker, entries: &[RawVariant], variants: &[Variant]) {
+    let mut names: Vec<(String, usize, String)> = Vec::new();
+    for variant in variants {
+        let Some(index) = entries.iter().position(|e| e.name == variant.name) else {
+            continue;
+        };
+        for model in &variant.scene.models {
+            let (label, name) = (
+                model.label(),
+                format!("{}-{}", variant.slug(), model.label()),
+            );
+            if let Some((_, first, other)) = names.iter().find(|(n, _, _)| *n == name) {
+                let message = format!(
+                    "its movie of `{label}` and variants[{first}]'s of `{other}` would both be \
+                     `…-{name}.mp4` (`movie_per_model`): rename one of the variants"
+                );
+                c.fail(&format!("variants[{index}].name"), message);
+                return;
+            }
+            names.push((name, index, label));
+        }
     }
 }
 
@@ -360,6 +395,43 @@ mod tests {
         let mut merged = base.clone();
         merge_patch(&mut merged, &patch);
         assert_eq!(merged, target);
+    }
+
+    /// Variant `x` with `blinn-phong` and variant `x blinn` with `phong`
+    /// both made `t-x-blinn-phong.mp4`, and one movie was lost.
+    #[test]
+    fn movies_per_model_that_share_a_name_are_refused() {
+        let timeline = |per_model: bool| {
+            format!(
+                r#"{{"name": "t", "frames": 2, "models": ["phong", "blinn-phong"],
+                "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}],
+                "lights": [{{"keys": [{{"frame": 1, "azimuth": 0}}]}}],
+                "variants": [{{"name": "x", "override": {{}}}}, {{"name": "x blinn", "override": {{"ambient": 0.5}}}}],
+                "output": {{"movie_per_model": {per_model}}}}}"#
+            )
+        };
+        let error = load::parse(&timeline(true), "t.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("variants[1].name") && error.contains("x-blinn-phong"),
+            "{error}"
+        );
+        assert!(load::parse(&timeline(false), "t.json").is_ok());
+    }
+
+    /// "漢字" was refused as having "no letter or digit", which it has.
+    #[test]
+    fn a_name_without_ascii_says_so() {
+        let json = r#"{"name": "t", "frames": 1,
+            "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}],
+            "lights": [{"keys": [{"frame": 1, "azimuth": 0}]}],
+            "variants": [{"name": "漢字", "override": {}}]}"#;
+        let error = load::parse(json, "t.json").unwrap_err().to_string();
+        assert!(
+            error.contains("variants[0].name") && error.contains("no ASCII letter"),
+            "{error}"
+        );
     }
 
     #[test]
