@@ -103,6 +103,14 @@ pub(super) fn recover(mut value: Value) -> Recovered {
             Err(error) => error,
         };
         if errors.len() >= MAX_ERRORS {
+            // Said, so that the list is not taken for every error there is.
+            errors.push(Found {
+                path: ".".into(),
+                message: format!(
+                    "and more: a check lists the first {MAX_ERRORS} unknown keys, types \
+                     and missing keys; fix these and check again"
+                ),
+            });
             break;
         }
         let path_text = error.path().to_string();
@@ -283,6 +291,29 @@ mod tests {
     }
 
     const LIGHTS: &str = r#""lights": [{"keys": [{"frame": 1, "azimuth": 0}]}]"#;
+
+    /// 150 unknown keys listed 100 and said nothing of the other 50.
+    #[test]
+    fn past_the_most_errors_a_check_says_there_are_more() {
+        let object = r#""objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}]"#;
+        let timeline = |keys: &[String]| {
+            format!(
+                r#"{{"name": "t", "frames": 1, {LIGHTS}, {object}, {}}}"#,
+                keys.join(", ")
+            )
+        };
+        let keys: Vec<String> = (0..150).map(|i| format!(r#""junk{i}": 1"#)).collect();
+        let recovered = recover(serde_json::from_str(&timeline(&keys)).unwrap());
+        assert_eq!(recovered.errors.len(), MAX_ERRORS + 1);
+        let last = recovered.errors.last().unwrap();
+        assert!(last.message.starts_with("and more"), "{}", last.message);
+        let (found, _) = paths(&timeline(&keys[..MAX_ERRORS]));
+        assert_eq!(
+            found.len(),
+            MAX_ERRORS,
+            "exactly the most: all, and no more said"
+        );
+    }
 
     #[test]
     fn unknown_keys_are_all_found_and_the_rest_is_trusted() {
