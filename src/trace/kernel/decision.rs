@@ -108,10 +108,13 @@ fn turned(out: &mut [bool], a: Option<&[Vec3]>, b: Option<&[Vec3]>) {
 }
 
 /// Whether two neighbours' values of one model, r + g + b each, differ by
-/// more than [`REFINE_TOLERANCE`] of max(1, either value's mean).
+/// more than [`REFINE_TOLERANCE`] of max(1, either value's mean), or either
+/// is not finite: a centre whose sum overflowed (lights and coefficients
+/// near their limits) compares as no larger than ∞ and as nothing at all
+/// when NaN, yet its samples may be finite.
 #[inline(always)]
 fn varies(a: f32, b: f32) -> bool {
-    (a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0)
+    !(a.is_finite() & b.is_finite()) | ((a - b).abs() > REFINE_TOLERANCE * a.max(b).max(3.0))
 }
 
 /// The pixels of a row from the first whose centre hit something to the
@@ -404,6 +407,36 @@ mod tests {
                     .collect()
             })
             .collect()
+    }
+
+    #[test]
+    fn a_centre_that_is_not_finite_is_refined() {
+        for value in [f32::INFINITY, f32::NEG_INFINITY, f32::NAN] {
+            for exact in [false, true] {
+                // 5×5 of one object and one value, the middle centre not finite.
+                let hits = vec![1u32; 5];
+                let normals = vec![Vec3::Z; 5];
+                let mut sums = vec![vec![1.0f32; 5]; 5];
+                sums[2][2] = value;
+                let frame: Vec<FirstRow> = (sums.iter())
+                    .map(|sums| FirstRow {
+                        sums,
+                        hits: &hits,
+                        normals: (!exact).then_some(normals.as_slice()),
+                        shadowed: None,
+                    })
+                    .collect();
+                let refined = refined_pixels(&frame, 1, exact);
+                let expected = |y: u32| match y {
+                    1 | 3 => vec![2],
+                    2 => vec![1, 2, 3],
+                    _ => vec![],
+                };
+                for (y, row) in refined.iter().enumerate() {
+                    assert_eq!(*row, expected(y as u32), "{value}, row {y}, exact {exact}");
+                }
+            }
+        }
     }
 
     #[test]
