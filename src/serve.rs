@@ -21,9 +21,16 @@ pub struct Viewer {
 impl Viewer {
     /// Bind to 127.0.0.1 at `port` (0: a free port) to serve `dir`.
     pub fn bind(dir: &Path, port: u16) -> Result<Viewer> {
-        let root = dir.canonicalize().map_err(|source| Error::Io {
-            path: dir.to_path_buf(),
-            source,
+        let root = dir.canonicalize().map_err(|source| match source.kind() {
+            // A directory that is not there is a bad argument (exit 2), as
+            // for `verify`.
+            std::io::ErrorKind::NotFound => {
+                Error::Input(format!("{}: no such directory", dir.display()))
+            }
+            _ => Error::Io {
+                path: dir.to_path_buf(),
+                source,
+            },
         })?;
         if !root.join("index.html").is_file() {
             return Err(Error::Input(format!(
@@ -109,6 +116,19 @@ fn content_type(path: &Path) -> Option<Header> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A directory that is not there exited 1, as if it could not be read.
+    #[test]
+    fn a_missing_directory_is_bad_input() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("nothere");
+        let error = Viewer::bind(&missing, 0)
+            .err()
+            .expect("no viewer of nothing");
+        assert!(matches!(error, Error::Input(_)), "{error}");
+        assert_eq!(error.exit_code(), 2);
+        assert!(error.to_string().contains("nothere"), "{error}");
+    }
 
     #[test]
     fn only_files_inside_the_root_resolve() {
