@@ -119,11 +119,15 @@ pub fn parse_sweep(text: &str) -> Result<(u32, u32), String> {
     Ok((first, last))
 }
 
-/// Parse a frame rate: a finite number > 0.
+/// Parse a frame rate in the range a timeline's `fps` takes (what ffmpeg
+/// encodes), so that a sweep is refused before its plots are drawn.
 pub fn parse_fps(text: &str) -> Result<f32, String> {
+    let (slowest, fastest) = hilight::scene::FPS_RANGE;
     match text.trim().parse::<f32>() {
-        Ok(fps) if fps.is_finite() && fps > 0.0 => Ok(fps),
-        _ => Err(format!("`{text}` is not a frame rate > 0")),
+        Ok(fps) if (slowest..=fastest).contains(&fps) => Ok(fps),
+        _ => Err(format!(
+            "`{text}` is not a frame rate in {slowest}..={fastest}"
+        )),
     }
 }
 

@@ -5,14 +5,17 @@ use clap::builder::TypedValueParser;
 use hilight::tradeoff::FrameRun;
 use std::path::PathBuf;
 
+/// The most runs `bench` and `tradeoff` take: each run's timing is kept.
+pub const MAX_RUNS: u32 = 1000;
+
 /// `hilight bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// The timeline (JSON), e.g. sequences/bench-orbit.json.
     pub timeline: PathBuf,
-    /// How many times to render all frames (the median is reported), at least 1.
+    /// How many times to render all frames (the median is reported), 1 to 1000.
     #[arg(long, default_value_t = 5,
-          value_parser = clap::value_parser!(u64).range(1..).map(|runs| runs as usize))]
+          value_parser = clap::value_parser!(u32).range(1..=MAX_RUNS as i64).map(|runs| runs as usize))]
     pub runs: usize,
     /// Time only N frames, spread evenly over the timeline (first and last
     /// included).
@@ -54,7 +57,7 @@ pub struct TradeoffArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// How many times to render each configuration a frame (the median is
-    /// reported).
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    /// reported), 1 to 1000.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=MAX_RUNS as i64))]
     pub runs: u32,
 }

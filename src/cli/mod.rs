@@ -132,6 +132,31 @@ mod tests {
         }
     }
 
+    /// A count of runs past what anyone times is refused as the flag's
+    /// error: the timings of every run were reserved first, and 2⁶⁴ − 1
+    /// panicked, 10¹¹ aborted out of memory.
+    #[test]
+    fn runs_are_at_most_a_thousand() {
+        for command in ["bench", "tradeoff"] {
+            let runs = |n: &str| Cli::try_parse_from(["hilight", command, "t.json", "--runs", n]);
+            assert!(runs(&MAX_RUNS.to_string()).is_ok(), "{command}");
+            for bad in [
+                "0",
+                "1001",
+                "99999999999",
+                "4294967295",
+                "18446744073709551615",
+            ] {
+                let error = runs(bad).unwrap_err();
+                assert!(
+                    error.to_string().contains("--runs"),
+                    "{command} {bad}: {error}"
+                );
+                assert_eq!(error.exit_code(), 2, "{command} {bad}");
+            }
+        }
+    }
+
     #[test]
     fn render_flags_become_options() {
         let cli = Cli::parse_from([
@@ -175,6 +200,12 @@ mod tests {
             assert!(parse_sweep(bad).is_err(), "{bad}");
         }
         assert!(parse_fps("0").is_err() && parse_fps("nan").is_err());
+        // Past what ffmpeg takes, which the timeline's `fps` also refuses.
+        for bad in ["1e-45", "0.001", "1001", "1e10", "inf"] {
+            assert!(parse_fps(bad).is_err(), "{bad}");
+        }
+        assert_eq!(parse_fps("0.01"), Ok(0.01));
+        assert_eq!(parse_fps("1000"), Ok(1000.0));
     }
 
     #[test]

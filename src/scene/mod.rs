@@ -31,6 +31,7 @@ pub use summary::{EDGE_LIT_DEG, FRONT_LIT_DEG};
 pub use texture::{Pattern, Texture};
 pub use tone_curve::Curve;
 pub use track::{angles_to_vector, key_vector, smoothstep, vector_to_angles};
+pub use validate::{FPS_RANGE, MAX_EXPOSURE_STOPS, MAX_FRAMES};
 pub use variants::{Compare, CompareRows, Difference, Variant};
 
 /// The default sequence, built into the binary: `hilight` with no arguments
