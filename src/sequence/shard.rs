@@ -12,6 +12,7 @@
 
 use super::metadata::{FrameEntry, Manifest, MergedTimings, SCHEMA, ShardEntry, Timings};
 use crate::error::{Error, Result};
+use crate::scene::MAX_FRAMES;
 use crate::{input, output};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -78,17 +79,23 @@ impl fmt::Display for Shard {
 impl FromStr for Shard {
     type Err = String;
 
-    /// `K/N` with 1 ≤ K ≤ N (the mode is interleaved).
+    /// `K/N` with 1 ≤ K ≤ N ≤ [`MAX_FRAMES`] (the mode is interleaved):
+    /// more shards than a timeline can have frames would only be empty.
     fn from_str(text: &str) -> std::result::Result<Shard, String> {
         let parse = |part: &str| part.trim().parse::<u32>().ok();
         match text.split_once('/').map(|(k, n)| (parse(k), parse(n))) {
-            Some((Some(index), Some(count))) if index >= 1 && index <= count => Ok(Shard {
-                index,
-                count,
-                mode: ShardMode::Interleaved,
-            }),
+            Some((Some(index), Some(count)))
+                if index >= 1 && index <= count && count <= MAX_FRAMES =>
+            {
+                Ok(Shard {
+                    index,
+                    count,
+                    mode: ShardMode::Interleaved,
+                })
+            }
             _ => Err(format!(
-                "`{text}` is not a shard K/N with 1 ≤ K ≤ N (shard K of N, counted from 1)"
+                "`{text}` is not a shard K/N with 1 ≤ K ≤ N ≤ {MAX_FRAMES} (shard K of N, \
+                 counted from 1)"
             )),
         }
     }
@@ -221,21 +228,33 @@ fn check_complete_shards(dir: &Path, paths: &[PathBuf]) -> Result<()> {
     let Some(&count) = counts.first() else {
         return Ok(());
     };
-    let missing: Vec<String> = (1..=count)
-        .filter(|k| !shards.contains(&(*k, count)))
-        .map(|k| format!("manifest.shard-{k}-of-{count}.json"))
+    // Counted from the manifests present and named up to a few, so that a
+    // file name claiming billions of shards is not a billion names.
+    let present: std::collections::BTreeSet<u32> = (shards.iter())
+        .filter(|&&(k, _)| (1..=count).contains(&k))
+        .map(|&(k, _)| k)
         .collect();
-    if missing.is_empty() {
+    let missing = count as usize - present.len();
+    if missing == 0 {
         return Ok(());
     }
+    let mut named: Vec<String> = ((1..=count).filter(|k| !present.contains(k)))
+        .take(MISSING_NAMED)
+        .map(|k| format!("manifest.shard-{k}-of-{count}.json"))
+        .collect();
+    if missing > MISSING_NAMED {
+        named.push(format!("and {} more", missing - MISSING_NAMED));
+    }
     Err(Error::Incomplete(format!(
-        "{} lacks {} of its {count} shard manifests ({}): render those shards (with \
+        "{} lacks {missing} of its {count} shard manifests ({}): render those shards (with \
          --resume), then merge",
         dir.display(),
-        missing.len(),
-        missing.join(", ")
+        named.join(", ")
     )))
 }
+
+/// The missing shard manifests a merge's error names, at most.
+const MISSING_NAMED: usize = 10;
 
 /// What a merge did.
 #[derive(Clone, Debug, PartialEq)]
@@ -371,8 +390,62 @@ mod tests {
         assert_eq!(parsed.manifest_name(), "manifest.shard-2-of-5.json");
         assert!(is_shard_manifest(&parsed.manifest_name()));
         assert!(!is_shard_manifest("manifest.json"));
-        for bad in ["0/3", "4/3", "1", "a/b", "1/0", "/", "-1/2"] {
+        for bad in [
+            "0/3",
+            "4/3",
+            "1",
+            "a/b",
+            "1/0",
+            "/",
+            "-1/2",
+            "1/100001",
+            "2/4294967295",
+        ] {
             assert!(bad.parse::<Shard>().is_err(), "{bad}");
         }
+        assert!("100000/100000".parse::<Shard>().is_ok());
+    }
+
+    /// Shard manifests whose names claim 2³² − 1 shards: the merge's error
+    /// counts the missing ones and names ten (it listed every one, which
+    /// took hours and hundreds of GB).
+    #[test]
+    fn a_merge_names_a_few_of_the_missing_shards() {
+        let paths: Vec<PathBuf> = [
+            "manifest.shard-1-of-4294967295.json",
+            "manifest.shard-2-of-4294967295.json",
+        ]
+        .iter()
+        .map(PathBuf::from)
+        .collect();
+        let error = check_complete_shards(Path::new("d"), &paths)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("lacks 4294967293 of its 4294967295"),
+            "{error}"
+        );
+        assert!(
+            error.contains("manifest.shard-3-of-4294967295.json"),
+            "{error}"
+        );
+        assert!(
+            error.contains("manifest.shard-12-of-4294967295.json"),
+            "{error}"
+        );
+        assert!(!error.contains("manifest.shard-13-of"), "{error}");
+        assert!(error.contains("and 4294967283 more"), "{error}");
+        let four: Vec<PathBuf> = [1, 2, 4]
+            .iter()
+            .map(|k| PathBuf::from(format!("manifest.shard-{k}-of-4.json")))
+            .collect();
+        let error = check_complete_shards(Path::new("d"), &four)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("lacks 1 of its 4 shard manifests (manifest.shard-3-of-4.json)"),
+            "{error}"
+        );
+        assert!(check_complete_shards(Path::new("d"), &four[..2]).is_err());
     }
 }
