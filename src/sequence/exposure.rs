@@ -16,7 +16,7 @@ use super::parts::Part;
 use crate::error::{Error, Result};
 use crate::film::Framebuffers;
 use crate::plan::SequencePlan;
-use crate::scene::{Sampling, Scene};
+use crate::scene::{MAX_EXPOSURE_STOPS, Sampling, Scene};
 use crate::trace::Renderer;
 use rayon::prelude::*;
 
@@ -86,7 +86,9 @@ fn add(mut a: Vec<u64>, b: Vec<u64>) -> Vec<u64> {
 }
 
 /// The exposure, in 1/100 stops, that puts the [`PERCENTILE`] of the
-/// histogram's values at 1; 0 for an empty histogram.
+/// histogram's values at 1, within the range the key itself takes
+/// (±[`MAX_EXPOSURE_STOPS`]: the manifest recorded ±47.98 for values near
+/// f32's ends, which no timeline could give); 0 for an empty histogram.
 fn exposure(histogram: &[u64]) -> f32 {
     let total: u64 = histogram.iter().sum();
     if total == 0 {
@@ -103,7 +105,7 @@ fn exposure(histogram: &[u64]) -> f32 {
         .unwrap_or(histogram.len() - 1);
     // The bin's upper edge: the percentile is at or below it.
     let stops = STOPS.0 as f32 + (bin + 1) as f32 / BINS_PER_STOP;
-    (-stops * 100.0).round() / 100.0
+    ((-stops * 100.0).round() / 100.0).clamp(-MAX_EXPOSURE_STOPS, MAX_EXPOSURE_STOPS)
 }
 
 #[cfg(test)]
@@ -138,7 +140,6 @@ mod tests {
         assert_eq!(exposure(&histogram_of(&[0.0, -1.0, f32::NAN])), 0.0);
         let huge = exposure(&histogram_of(&[f32::MAX; 4]));
         let tiny = exposure(&histogram_of(&[f32::MIN_POSITIVE; 4]));
-        assert!(huge.is_finite() && huge < -40.0, "{huge}");
-        assert!(tiny.is_finite() && tiny > 40.0, "{tiny}");
+        assert_eq!((huge, tiny), (-MAX_EXPOSURE_STOPS, MAX_EXPOSURE_STOPS));
     }
 }
