@@ -552,6 +552,45 @@ fn a_point_light_on_the_surface_writes_only_finite_values() {
     }
 }
 
+/// A point light 10²⁰ from the target lights a unit sphere as the
+/// directional light of its azimuth and elevation does: the distance's
+/// square overflowed f32, which made the light's direction 0 and every
+/// frame black.
+#[test]
+fn a_point_light_past_f32_squares_lights_as_from_infinity() {
+    let work = tempfile::tempdir().unwrap();
+    let mut frames = Vec::new();
+    for light in [
+        r#""type": "point", "distance": 1e20"#,
+        r#""type": "directional""#,
+    ] {
+        let json = format!(
+            r#"{{"name": "p", "frames": 1, "resolution": [24, 24], "samples": 1,
+ "camera": {{"type": "orthographic", "eye": [0, 0, 5], "target": [0, 0, 0], "height": 2.5}},
+ "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "aluminum"}}],
+ "lights": [{{{light}, "keys": [{{"frame": 1, "azimuth": 30, "elevation": 20}}]}}],
+ "models": ["lambert", "torrance-sparrow"], "output": {{"exr": "float", "png": false}}}}"#
+        );
+        let timeline = work.path().join("p.json");
+        std::fs::write(&timeline, json).unwrap();
+        let out = work.path().join(format!("out{}", frames.len()));
+        let output = render(&timeline, &out, &[]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        frames.push(common::exr::channels(&out.join("exr/p.0001.exr")).0);
+    }
+    let (point, directional) = (&frames[0], &frames[1]);
+    for ((name, point), (_, directional)) in point.iter().zip(directional) {
+        let lit = directional.iter().filter(|&&v| v > 0.05).count();
+        assert!(lit > 20, "{name}: {lit} lit pixels");
+        for (p, d) in point.iter().zip(directional) {
+            assert!(
+                (p - d).abs() <= 1e-5 * d.max(1.0),
+                "{name}: {p} against {d}"
+            );
+        }
+    }
+}
+
 /// A kill during the movie step of a plain timeline leaves a per-model
 /// movie's temporary file (and a comparison's with `movie_per_model`, a
 /// variant's): `verify` reports them, and `--resume` removes them.

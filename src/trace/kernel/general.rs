@@ -273,6 +273,14 @@ impl Renderer<'_> {
             Some(position) => {
                 let to_light = position - point;
                 let distance = to_light.length();
+                // Past about 1.8e19 the squares overflow f32, and ∞ would
+                // make the direction 0: the same length, of the vector scaled.
+                let distance = if distance.is_finite() {
+                    distance
+                } else {
+                    let scale = to_light.abs().max_element();
+                    (to_light / scale).length() * scale
+                };
                 // Inverse-square falloff, 1 at the light's distance from the target.
                 let falloff = (light.distance / distance).powi(2);
                 (to_light / distance, distance, light.radiance * falloff)
