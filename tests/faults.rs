@@ -621,6 +621,13 @@ fn per_model_movie_leftovers_are_reported_and_removed() {
         assert!(resumed.status.success(), "{}", stderr(&resumed));
         assert!(!leftover.exists(), "--resume left {}", leftover.display());
         assert_verified(&out);
+        // `hilight movie`, the way to remake movies, removes them too (a
+        // killed `hilight movie` leaves one): it left them to `verify`.
+        std::fs::write(&leftover, b"half a movie").unwrap();
+        let remade = run(&["movie", path(&out)]);
+        assert!(remade.status.success(), "{}", stderr(&remade));
+        assert!(!leftover.exists(), "`movie` left {}", leftover.display());
+        assert_verified(&out);
     }
 }
 

@@ -113,6 +113,11 @@ pub fn remake_movies(scene: &Scene, dir: &Path) -> Result<(Vec<PathBuf>, Option<
             FrameRanges::covering(&missing)
         )));
     }
+    // With the locks held, a temporary file beside a movie or the page is
+    // a killed run's (this command's own, say), which `verify` would report.
+    let finished = finished_files(scene, grid.is_some(), &parts, &top);
+    super::guard::check_folders(top.dir(), &finished)?;
+    super::resume::remove_leftovers(&finished);
     write_all(scene, grid.as_ref(), &parts, &top, manifest.exposure.stops)
 }
 
