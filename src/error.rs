@@ -63,6 +63,19 @@ pub enum Error {
         /// The frames not started.
         left: String,
     },
+    /// A render stopped by Ctrl-C or SIGTERM once every frame was written,
+    /// before its movies and viewer page were all made.
+    #[error(
+        "interrupted by {signal} after every frame was written to {}: the movies and the \
+         viewer page were not all made. Run the same command with --resume to make them",
+        dir.display()
+    )]
+    InterruptedFinishing {
+        /// The signal that stopped it.
+        signal: Stop,
+        /// The output directory.
+        dir: PathBuf,
+    },
     /// Another render holds the output directory's lock.
     #[error("{0}")]
     Busy(String),
@@ -96,7 +109,9 @@ impl Error {
                 2
             }
             Error::Incomplete(_) => 3,
-            Error::Interrupted { signal, .. } => signal.exit_code(),
+            Error::Interrupted { signal, .. } | Error::InterruptedFinishing { signal, .. } => {
+                signal.exit_code()
+            }
             _ => 1,
         }
     }

@@ -52,6 +52,10 @@ fn interrupt_then_resume(signal_name: &str) {
         .spawn()
         .unwrap();
     wait_for_files(&mut child, &out.join("exr"), 3);
+    if exit_code(signal_name).is_none() {
+        // What SIGKILL leaves is the render's last checkpoint of its manifest.
+        wait_for_manifest(&mut child, &out.join("manifest.json"));
+    }
     signal(&child, signal_name);
     let output = child.wait_with_output().unwrap();
     if let Some(code) = exit_code(signal_name) {
@@ -73,10 +77,53 @@ fn interrupt_then_resume(signal_name: &str) {
         std::fs::write(out.join("exr/.probe.0002.exr.4242.tmp"), b"partial").unwrap();
     }
     assert_only_complete_files(&timeline, &out);
+    // The frames the manifest on disk lists are kept by the resume, their
+    // files untouched. Killed outright, a render used to leave no manifest,
+    // and `--resume` rendered every frame of a comparison grid again.
+    let kept = listed_exrs(&out);
+    assert!(
+        !kept.is_empty(),
+        "no manifest lists a frame after the {signal_name}"
+    );
     let resumed = render(&timeline, &out, &["--resume"]);
     assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let after = listed_exrs(&out);
+    assert!(
+        kept.iter().all(|exr| after.contains(exr)),
+        "frames rewritten"
+    );
     assert_same_files(&output_files(&out), &expected);
     assert_verified(&out);
+}
+
+/// Wait until the render `child` has written the manifest at `path`.
+fn wait_for_manifest(child: &mut std::process::Child, path: &Path) {
+    let start = std::time::Instant::now();
+    while !path.is_file() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the render ended first"
+        );
+        assert!(start.elapsed().as_secs() < 30, "no manifest appeared");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+}
+
+/// The EXR of each frame the manifest in `out` lists, with its inode.
+fn listed_exrs(out: &Path) -> Vec<(PathBuf, u64)> {
+    use std::os::unix::fs::MetadataExt;
+    let manifest = out.join("manifest.json");
+    if !manifest.is_file() {
+        return Vec::new();
+    }
+    let (frames, _) = manifest_frames(&manifest);
+    (frames.iter())
+        .map(|frame| {
+            let exr = out.join(format!("exr/probe.{frame:04}.exr"));
+            let inode = std::fs::metadata(&exr).unwrap().ino();
+            (exr, inode)
+        })
+        .collect()
 }
 
 /// The exit code the shell gives a command that a caught `signal` stopped
@@ -102,6 +149,83 @@ fn sigterm_then_resume_gives_the_uninterrupted_bytes() {
 #[test]
 fn sigkill_then_resume_gives_the_uninterrupted_bytes() {
     interrupt_then_resume("KILL");
+}
+
+/// SIGTERM while the movies are made, every frame written: the render
+/// stopped taking frames, made every movie all the same and exited 0. It
+/// now stops before the next movie and exits 143, and `--resume` makes the
+/// rest. ffmpeg is called through a script that first waits a second, so
+/// that the signal falls inside the step.
+#[cfg(unix)]
+#[test]
+fn sigterm_while_the_movies_are_made_exits_143() {
+    use std::os::unix::fs::PermissionsExt;
+    let system_path = std::env::var("PATH").unwrap_or_default();
+    let Some(real) = std::env::split_paths(&system_path)
+        .map(|dir| dir.join("ffmpeg"))
+        .find(|p| p.is_file())
+    else {
+        return unavailable("ffmpeg, to make the movies");
+    };
+    let work = tempfile::tempdir().unwrap();
+    let (bin, started) = (work.path().join("bin"), work.path().join("started"));
+    std::fs::create_dir_all(&bin).unwrap();
+    std::fs::create_dir_all(&started).unwrap();
+    let ffmpeg = bin.join("ffmpeg");
+    let script = format!(
+        "#!/bin/sh\ntouch '{}'/$$\nsleep 1\nexec '{}' \"$@\"\n",
+        started.display(),
+        real.display()
+    );
+    std::fs::write(&ffmpeg, script).unwrap();
+    std::fs::set_permissions(&ffmpeg, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let timeline = write_timeline(
+        work.path(),
+        "m",
+        3,
+        r#", "output": {"movie_per_model": true}"#,
+    );
+    let out = work.path().join("out");
+    let mut child = hilight(&["render", path(&timeline), "--out", path(&out), "--quiet"])
+        .env("PATH", format!("{}:{system_path}", bin.display()))
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_files(&mut child, &started, 1);
+    signal(&child, "TERM");
+    let output = child.wait_with_output().unwrap();
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(143), "{message}");
+    assert!(
+        message.contains("every frame was written") && message.contains("--resume"),
+        "{message}"
+    );
+    let movies = |dir: &Path| {
+        (std::fs::read_dir(dir).unwrap())
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .ends_with(".mp4")
+            })
+            .count()
+    };
+    // The grid's movie and one per model: the signal stopped the step after the first.
+    assert_eq!(movies(&out), 1, "{message}");
+    let resumed = hilight(&[
+        "render",
+        path(&timeline),
+        "--out",
+        path(&out),
+        "--resume",
+        "--quiet",
+    ])
+    .env("PATH", format!("{}:{system_path}", bin.display()))
+    .output()
+    .unwrap();
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    assert_eq!(movies(&out), 5);
 }
 
 #[test]

@@ -259,6 +259,12 @@ fn write_movies(
     let ffmpeg = movie::find_program("ffmpeg");
     let written = (movies(scene, has_grid, parts, top).into_iter())
         .map(|movie| {
+            // Between movies, each an ffmpeg run of its own: a batch
+            // system's SIGTERM gives a grace period, not the whole step.
+            if let Some(signal) = super::interrupt::requested() {
+                let dir = top.dir().to_path_buf();
+                return Err(Error::InterruptedFinishing { signal, dir });
+            }
             let frames = FrameSequence {
                 pattern: movie.frames,
                 first: 1,

@@ -130,6 +130,14 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
         tracks: &tracks,
         top: &top,
     };
+    let manifests = |wall| Manifests {
+        hash: &hash,
+        shard: options.shard,
+        wall,
+        exposure,
+        inputs: &inputs,
+        base_dir: inputs::absolute(&scene.base_dir),
+    };
     let mut ran = run::run_frames(
         &todo,
         (options.progress, options.quiet),
@@ -139,18 +147,17 @@ pub fn render_sequence(scene: &Scene, options: &RenderOptions) -> Result<RenderS
                 .collect()
         },
         |films: &mut Vec<Framebuffers>, frame| render.frame(frame, films),
+        // Best effort: the last write, after every frame, reports a failure.
+        |done| drop(render.write_manifests(&manifests(start.elapsed()), &survey, done)),
     );
     let wall = start.elapsed();
-    let manifests = Manifests {
-        hash: &hash,
-        shard: options.shard,
-        wall,
-        exposure,
-        inputs: &inputs,
-        base_dir: inputs::absolute(&scene.base_dir),
-    };
+    let manifests = manifests(wall);
     let written = render.write_manifests(&manifests, &survey, &ran.done);
     ran.outcome(&dir, written)?;
+    // A signal after the last frame started: the movies wait for --resume.
+    if let Some(signal) = interrupt::requested() {
+        return Err(Error::InterruptedFinishing { signal, dir });
+    }
     let (movies, note) =
         finish::if_complete(scene, grid.as_ref(), &parts, &top, &hash, replace, exposure)?;
     let records: Vec<&FrameRecord> = ran.done.iter().map(|f| &f.top).collect();
