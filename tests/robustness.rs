@@ -160,13 +160,10 @@ fn sigkill_then_resume_gives_the_uninterrupted_bytes() {
 #[test]
 fn sigterm_while_the_movies_are_made_exits_143() {
     use std::os::unix::fs::PermissionsExt;
-    let system_path = std::env::var("PATH").unwrap_or_default();
-    let Some(real) = std::env::split_paths(&system_path)
-        .map(|dir| dir.join("ffmpeg"))
-        .find(|p| p.is_file())
-    else {
+    let Some(real) = hilight::output::movie::find_program("ffmpeg") else {
         return unavailable("ffmpeg, to make the movies");
     };
+    let system_path = std::env::var("PATH").unwrap_or_default();
     let work = tempfile::tempdir().unwrap();
     let (bin, started) = (work.path().join("bin"), work.path().join("started"));
     std::fs::create_dir_all(&bin).unwrap();
