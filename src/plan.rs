@@ -43,6 +43,19 @@ pub const REFINED_SAMPLES: u32 = 16;
 /// orthographic sphere's silhouette crosses and a light faces.
 pub const PARTIAL_SAMPLES: u32 = 36;
 
+/// The width, in pixels at its middle, at and under which the lit crescent
+/// of the orthographic sphere lit from behind is integrated along itself in
+/// a refined pixel ([`CRESCENT_STEPS`] samples a light) instead of by the
+/// pixel's square samples, which hit a crescent much thinner than their
+/// spacing by chance. It is (1 − cos θ) of the radius for a light θ from
+/// the back: 8° at a radius of 200 pixels, 16° at 50.
+pub const THIN_CRESCENT_PIXELS: f64 = 2.0;
+
+/// The midpoint steps of a pixel's integral along a thin crescent: across
+/// its extent along the crescent, and across the crescent's width within
+/// the pixel at each of those (docs/sampling.md).
+pub const CRESCENT_STEPS: (u32, u32) = (8, 8);
+
 /// An adaptive render refines a pixel whose first sample's value, for some
 /// model, differs from a horizontal or vertical neighbour's on the same
 /// object by more than this fraction of max(1, either value): where the

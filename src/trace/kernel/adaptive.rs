@@ -30,7 +30,10 @@
 //!    crosses that faces a light (at its centre's normal or at any of its
 //!    corners', [`Disc::normals_across`]) gets [`PARTIAL_SAMPLES`]: only
 //!    its samples inside the disc count, and a grazing highlight there
-//!    varies fastest. In the general kernel, the samples cast no shadow
+//!    varies fastest. A light so near the back that its lit crescent is
+//!    thinner than [`THIN_CRESCENT_PIXELS`](crate::plan::THIN_CRESCENT_PIXELS)
+//!    is integrated along the crescent instead ([`Crescent`]). In the
+//!    general kernel, the samples cast no shadow
 //!    rays towards a light that the centres around them all saw reaching
 //!    them ([`consensus`]).
 //!
@@ -41,6 +44,7 @@
 
 use super::consensus::{Consensus, Shadowed, consensus};
 use super::coverage::Disc;
+use super::crescent::Crescent;
 use super::decision::refined_pixels;
 use super::general::Surface;
 use super::packet::{OrthographicSphere, RefinedRow};
@@ -172,6 +176,12 @@ impl Renderer<'_> {
             }
             _ => None,
         };
+        let crescents: Vec<Crescent> = match &disc {
+            Some(disc) => (frame.lights.iter().enumerate())
+                .filter_map(|(j, light)| Crescent::of(disc, j, light.direction))
+                .collect(),
+            None => Vec::new(),
+        };
         bands.par_iter_mut().for_each(|band| {
             for (y, color, coverage) in band.rows() {
                 let pixels = &refine[y as usize];
@@ -195,6 +205,7 @@ impl Renderer<'_> {
                             coverage,
                             ring: cached.and_then(|cached| cached.ring_row(frame, y)),
                             disc,
+                            crescents: &crescents,
                         };
                         self.level.run(row);
                     }

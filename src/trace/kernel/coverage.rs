@@ -89,14 +89,40 @@ impl Disc {
     /// point of the rim where u² + v² > 1.
     pub fn normal_of(&self, u: f64, v: f64) -> Vec3 {
         let squared = u * u + v * v;
-        let (u, v, w) = if squared > 1.0 {
+        if squared > 1.0 {
             let scale = squared.sqrt().recip();
-            (u * scale, v * scale, 0.0)
+            self.world(u * scale, v * scale, 0.0)
         } else {
-            (u, v, (1.0 - squared).sqrt())
-        };
+            self.world(u, v, (1.0 - squared).sqrt())
+        }
+    }
+
+    /// The unit vector of components (u, v, w) along the camera's right,
+    /// up and towards the eye: the normal at disc point (u, v), whose w is
+    /// √(1 − u² − v²).
+    pub fn world(&self, u: f64, v: f64, w: f64) -> Vec3 {
         let b = &self.basis;
         u as f32 * b.right + v as f32 * b.up - w as f32 * b.forward
+    }
+
+    /// The disc's radius in pixels.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Pixel (x, y)'s square in disc coordinates: u from `u0` to `u1`, v
+    /// from `v0` to `v1` (v up, so `v0` is the square's lower edge).
+    pub fn square(&self, x: u32, y: u32) -> [f64; 4] {
+        let (x, y) = (f64::from(x), f64::from(y));
+        let u = |px: f64| (px - self.cx) / self.radius;
+        let v = |py: f64| (self.cy - py) / self.radius;
+        [u(x), u(x + 1.0), v(y + 1.0), v(y)]
+    }
+
+    /// `direction` in the camera's right, up and towards-the-eye components.
+    pub fn components(&self, direction: Vec3) -> [f64; 3] {
+        let b = &self.basis;
+        [b.right, b.up, -b.forward].map(|axis| f64::from(direction.dot(axis)))
     }
 
     /// The fraction of pixel (x, y)'s square inside the disc, in [0, 1].

@@ -10,6 +10,7 @@
 mod adaptive;
 mod consensus;
 mod coverage;
+mod crescent;
 mod decision;
 mod general;
 mod lit;

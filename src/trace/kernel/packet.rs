@@ -4,11 +4,12 @@
 //! general kernel's arithmetic so that each pixel is the same to the bit.
 
 use super::coverage::Disc;
+use super::crescent::Crescent;
 use super::general::filtered_reflected;
 use super::visibility::RingRow;
 use super::{Renderer, reflected};
 use crate::brdf::{F32x8, F64x4, Geometry, HalfVector, LobeTerms, M32x8, Real, TermsUsed, Vector3};
-use crate::plan::FramePlan;
+use crate::plan::{CRESCENT_STEPS, FramePlan};
 use crate::scene::SpecularFilter;
 use crate::trace::footprint::{sphere_normal_variance, sphere_variance_scale};
 use crate::trace::ray::Ray;
@@ -32,13 +33,22 @@ impl PacketSample {
     /// A sample whose first lane alone hit, at the unit `normal`.
     #[inline(always)]
     fn one(normal: Vec3) -> PacketSample {
-        let mut normals = [[0.0; LANES]; 3];
-        for (axis, value) in normals.iter_mut().zip(normal.to_array()) {
-            axis[0] = value;
+        PacketSample::of(&[normal])
+    }
+
+    /// A sample whose first `normals.len()` (at most 8) lanes hit, at
+    /// those unit normals.
+    #[inline(always)]
+    fn of(normals: &[Vec3]) -> PacketSample {
+        let mut lanes = [[0.0; LANES]; 3];
+        for (i, normal) in normals.iter().enumerate() {
+            for (axis, value) in lanes.iter_mut().zip(normal.to_array()) {
+                axis[i] = value;
+            }
         }
         PacketSample {
-            normal: normals,
-            hit: 1,
+            normal: lanes,
+            hit: ((1u16 << normals.len()) - 1) as u8,
         }
     }
 
@@ -60,6 +70,8 @@ pub(super) struct Sphere<'r> {
 /// A light of the orthographic-sphere kernel: its per-frame constants in
 /// every lane.
 struct PacketLight<'r> {
+    /// Its index in the frame.
+    index: usize,
     l: Vector3<F32x8>,
     half: HalfVector<F32x8>,
     radiance: Vector3<F32x8>,
@@ -94,12 +106,14 @@ impl<'r> OrthographicSphere<'r> {
         let lights = frame
             .lights
             .iter()
+            .enumerate()
             // The kernel is chosen only where every light is at infinity, so
             // every light has its F hoisted; a light without one is no light.
-            .filter_map(|light| {
+            .filter_map(|(index, light)| {
                 let fresnel = light.fresnel.as_ref()?.first()?.as_slice();
                 let l = Vector3::splat(light.direction);
                 Some(PacketLight {
+                    index,
                     l,
                     half: HalfVector::new(l, eye),
                     radiance: Vector3::splat(light.radiance),
@@ -170,7 +184,7 @@ impl<'r> OrthographicSphere<'r> {
         let mut hits = F32x8::ZERO;
         for sample in packet {
             hits = hits + sample.hits();
-            self.shade(sample, samples, sums);
+            self.shade(sample, samples, Part::All, sums);
         }
         // The mean, weighed as `average` weighs a scalar pixel's values.
         let count = F32x8::splat(samples as f32);
@@ -184,21 +198,43 @@ impl<'r> OrthographicSphere<'r> {
     }
 }
 
+/// Which part of its pixels' radiance a packet of samples gives.
+#[derive(Clone, Copy)]
+enum Part<'c> {
+    /// The ambient and every light: samples over the pixels' squares.
+    All,
+    /// The ambient and every light but those of `crescents`, which are
+    /// integrated along their crescents apart: a refined pixel's square.
+    Square { crescents: &'c [Crescent] },
+    /// Frame light `light` alone, each lane's value times its `weight`:
+    /// samples along that light's crescent ([`Crescent::samples`]).
+    Crescent { light: usize, weight: F32x8 },
+}
+
+/// Samples of one pixel along a light's crescent, 8 a packet.
+pub(super) struct AlongCrescent {
+    light: usize,
+    sample: PacketSample,
+    weight: F32x8,
+}
+
 impl OrthographicSphere<'_> {
     /// Add every model's radiance at each lane of `sample` that hit, one of
-    /// `cells` samples of its pixel, into `sums`: its ambient, then each
-    /// light that lights some lane, in the scalar kernel's order (a light
-    /// that lights no lane would add 0, and no sum is −0, so leaving it out
-    /// changes no bit).
+    /// `cells` samples of its pixel, into `sums`: the `part` asked for, its
+    /// ambient, then each light that lights some lane, in the scalar
+    /// kernel's order (a light that lights no lane would add 0, and no sum
+    /// is −0, so leaving it out changes no bit).
     #[inline(always)]
-    fn shade(&self, sample: &PacketSample, cells: u32, sums: &mut [Vector3<F32x8>]) {
+    fn shade(&self, sample: &PacketSample, cells: u32, part: Part, sums: &mut [Vector3<F32x8>]) {
         let hit = sample.hits().eq(F32x8::ONE);
         if !hit.any() {
             return;
         }
         let shaders = &self.sphere.renderer.plan.shaders[0];
-        for (sum, ambient) in sums.iter_mut().zip(&self.ambient) {
-            *sum = *sum + masked(hit, *ambient);
+        if !matches!(part, Part::Crescent { .. }) {
+            for (sum, ambient) in sums.iter_mut().zip(&self.ambient) {
+                *sum = *sum + masked(hit, *ambient);
+            }
         }
         let [nx, ny, nz] = sample.normal.map(F32x8::new);
         let n = Vector3::new(nx, ny, nz);
@@ -208,6 +244,24 @@ impl OrthographicSphere<'_> {
             sphere_normal_variance(n, d, changes, F32x8::splat(scale))
         });
         for light in &self.lights {
+            let weight = match part {
+                Part::All => None,
+                Part::Square { crescents } => {
+                    if crescents.iter().any(|c| c.light() == light.index) {
+                        continue;
+                    }
+                    None
+                }
+                Part::Crescent {
+                    light: only,
+                    weight,
+                } => {
+                    if only != light.index {
+                        continue;
+                    }
+                    Some(weight)
+                }
+            };
             let lit = hit & n.dot(light.l).gt(F32x8::ZERO);
             if !lit.any() {
                 continue;
@@ -221,54 +275,88 @@ impl OrthographicSphere<'_> {
                     None => reflected(g, &terms, shader, lobe, f),
                     Some(sigma2) => filtered_reflected(g, &terms, shader, lobe, f, sigma2),
                 };
-                *sum = *sum + masked(lit, times(light.radiance, contribution));
+                let value = times(light.radiance, contribution);
+                let value = weight.map_or(value, |weight| value * weight);
+                *sum = *sum + masked(lit, value);
             }
         }
     }
 
     /// Pixel (x, y) at `n` stratified samples placed by `hash`, 8 a packet
     /// (an adaptive render's refinement), traced or taken from `cached`
-    /// (the same packets traced earlier): each model's radiance summed over
-    /// the samples that hit written into `out`, the number that hit
-    /// returned. Where none hit, the one sample at the unit normal
-    /// `sliver()` gives, if any, is shaded instead, as one of `n`.
+    /// (the same packets traced earlier), written into `out`: each model's
+    /// radiance, the mean over the samples that hit times the pixel's
+    /// `exact` coverage. Where none hit, the one sample at the unit normal
+    /// `sliver()` gives, if any, is shaded instead, as one of `n`. The
+    /// lights of `crescents` are left to the samples `along` their
+    /// crescents, whose weighted sums are added.
     #[inline(always)]
     fn supersampled(
         &self,
         (x, y): (u32, u32),
         (hash, n): (u64, u32),
-        cached: Option<&[PacketSample]>,
+        (cached, exact): (Option<&[PacketSample]>, f32),
         sliver: impl FnOnce() -> Option<Vec3>,
+        (crescents, along): (&[Crescent], &[AlongCrescent]),
         out: &mut [Vec3],
-    ) -> u32 {
-        let mut sums = vec![Vector3::splat(Vec3::ZERO); out.len()];
+    ) {
+        let zero = Vector3::splat(Vec3::ZERO);
+        let (mut sums, mut along_sums) = (vec![zero; out.len()], vec![zero; out.len()]);
         let mut hits = 0;
         let mut sliver = Some(sliver);
-        let mut k0 = 0;
-        // One loop and one call of `shade` for both, so that the shading,
-        // inlined into every SIMD level's copy, is compiled once a level.
+        let (mut k0, mut next) = (0, 0);
+        let (steps_w, steps_t) = CRESCENT_STEPS;
+        // One loop and one call of `shade` for all three kinds of sample,
+        // so that the shading, inlined into every SIMD level's copy, is
+        // compiled once a level.
         loop {
-            let sample = if k0 < n {
+            let square = Part::Square { crescents };
+            let (sample, part, cells) = if k0 < n {
                 let sample = match cached {
                     Some(samples) => samples[k0 as usize / LANES],
                     None => self.sphere.trace_samples((x, y), (hash, k0, n)),
                 };
                 k0 += LANES as u32;
-                sample
+                (sample, square, n)
+            } else if let Some(normal) = sliver.take().and_then(|sliver| {
+                // Asked once, after the square's samples, and only where
+                // none of them hit.
+                if hits == 0 { sliver() } else { None }
+            }) {
+                (PacketSample::one(normal), square, n)
+            } else if let Some(packet) = along.get(next) {
+                next += 1;
+                let (light, weight) = (packet.light, packet.weight);
+                (
+                    packet.sample,
+                    Part::Crescent { light, weight },
+                    steps_w * steps_t,
+                )
             } else {
-                match (hits, sliver.take().and_then(|sliver| sliver())) {
-                    (0, Some(normal)) => PacketSample::one(normal),
-                    _ => break,
+                break;
+            };
+            let sums = match part {
+                Part::Crescent { .. } => &mut along_sums,
+                _ => {
+                    hits += sample.hit.count_ones();
+                    &mut sums
                 }
             };
-            hits += sample.hit.count_ones();
-            self.shade(&sample, n, &mut sums);
+            self.shade(&sample, cells, part, sums);
         }
-        for (out, sum) in out.iter_mut().zip(sums.iter()) {
+        let weight = if hits > 0 { exact / hits as f32 } else { 0.0 };
+        let total = |sum: &Vector3<F32x8>| {
             let [x, y, z] = [sum.x, sum.y, sum.z].map(|lanes| lanes.to_array().iter().sum());
-            *out = Vec3::new(x, y, z);
+            Vec3::new(x, y, z)
+        };
+        for (out, sum) in out.iter_mut().zip(&sums) {
+            *out = total(sum) * weight;
         }
-        hits
+        if !along.is_empty() {
+            for (out, sum) in out.iter_mut().zip(&along_sums) {
+                *out += total(sum);
+            }
+        }
     }
 }
 
@@ -276,7 +364,8 @@ impl OrthographicSphere<'_> {
 /// orthographic-sphere kernel, compiled for the CPU's SIMD level like
 /// [`PacketRow`]: each pixel of `pixels` at `samples` samples, its exact
 /// coverage (in `coverage`) kept, its radiance the mean over the samples
-/// that hit times that coverage.
+/// that hit times that coverage, and the lights of `crescents` integrated
+/// along their crescents.
 pub(super) struct RefinedRow<'a, 'r> {
     pub sphere: &'a OrthographicSphere<'r>,
     pub y: u32,
@@ -286,8 +375,11 @@ pub(super) struct RefinedRow<'a, 'r> {
     pub coverage: &'a [f32],
     /// The row's silhouette ring from the trace-once cache.
     pub ring: Option<&'a RingRow>,
-    /// The sphere's silhouette, for a sliver no sample hits.
+    /// The sphere's silhouette, for a sliver no sample hits and the
+    /// crescents' samples.
     pub disc: &'a Disc,
+    /// The frame's lights whose crescents are thin ([`Crescent::of`]).
+    pub crescents: &'a [Crescent],
 }
 
 impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
@@ -297,6 +389,7 @@ impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
     fn call(self) {
         let models = self.color.len() / self.coverage.len();
         let seed = self.sphere.frame.seed;
+        let (mut points, mut along) = (Vec::new(), Vec::new());
         for &x in self.pixels {
             let out = &mut self.color[x as usize * models..][..models];
             let hash = pixel_hash(seed, x, self.y);
@@ -306,10 +399,33 @@ impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
             // much as in a corner (one 13 % covered was missed by all 16),
             // is shaded at one normal of it rather than left black.
             let sliver = || (exact > 0.0).then(|| self.disc.sliver_normal(x, self.y));
+            along.clear();
+            for crescent in self.crescents {
+                points.clear();
+                crescent.samples(self.disc, (x, self.y), &mut points);
+                along.extend(points.chunks(LANES).map(|chunk| {
+                    let normals: Vec<Vec3> = chunk.iter().map(|(n, _)| *n).collect();
+                    let mut weight = [0.0; LANES];
+                    for (lane, (_, w)) in weight.iter_mut().zip(chunk) {
+                        *lane = *w;
+                    }
+                    AlongCrescent {
+                        light: crescent.light(),
+                        sample: PacketSample::of(&normals),
+                        weight: F32x8::new(weight),
+                    }
+                }));
+            }
             let samples = (hash, self.samples);
-            let hits = (self.sphere).supersampled((x, self.y), samples, cached, sliver, out);
-            let weight = if hits > 0 { exact / hits as f32 } else { 0.0 };
-            out.iter_mut().for_each(|v| *v *= weight);
+            let crescents = (self.crescents, &along[..]);
+            (self.sphere).supersampled(
+                (x, self.y),
+                samples,
+                (cached, exact),
+                sliver,
+                crescents,
+                out,
+            );
         }
     }
 }
