@@ -33,23 +33,23 @@ impl PacketSample {
     /// A sample whose first lane alone hit, at the unit `normal`.
     #[inline(always)]
     fn one(normal: Vec3) -> PacketSample {
-        PacketSample::of(&[normal])
+        PacketSample::of([normal])
     }
 
-    /// A sample whose first `normals.len()` (at most 8) lanes hit, at
-    /// those unit normals.
+    /// A sample whose first lanes (at most 8) hit, at the unit `normals`.
     #[inline(always)]
-    fn of(normals: &[Vec3]) -> PacketSample {
-        let mut lanes = [[0.0; LANES]; 3];
-        for (i, normal) in normals.iter().enumerate() {
-            for (axis, value) in lanes.iter_mut().zip(normal.to_array()) {
+    fn of(normals: impl IntoIterator<Item = Vec3>) -> PacketSample {
+        let mut sample = PacketSample {
+            normal: [[0.0; LANES]; 3],
+            hit: 0,
+        };
+        for (i, normal) in normals.into_iter().take(LANES).enumerate() {
+            for (axis, value) in sample.normal.iter_mut().zip(normal.to_array()) {
                 axis[i] = value;
             }
+            sample.hit |= 1 << i;
         }
-        PacketSample {
-            normal: lanes,
-            hit: ((1u16 << normals.len()) - 1) as u8,
-        }
+        sample
     }
 
     /// 1 in each lane that hit, 0 elsewhere.
@@ -301,7 +301,8 @@ impl OrthographicSphere<'_> {
         out: &mut [Vec3],
     ) {
         let zero = Vector3::splat(Vec3::ZERO);
-        let (mut sums, mut along_sums) = (vec![zero; out.len()], vec![zero; out.len()]);
+        // The crescents' sums only where a light has one in this pixel.
+        let (mut sums, mut along_sums) = (vec![zero; out.len()], Vec::new());
         let mut hits = 0;
         let mut sliver = Some(sliver);
         let (mut k0, mut next) = (0, 0);
@@ -336,7 +337,10 @@ impl OrthographicSphere<'_> {
                 break;
             };
             let sums = match part {
-                Part::Crescent { .. } => &mut along_sums,
+                Part::Crescent { .. } => {
+                    along_sums.resize(out.len(), zero);
+                    &mut along_sums
+                }
                 _ => {
                     hits += sample.hit.count_ones();
                     &mut sums
@@ -352,10 +356,8 @@ impl OrthographicSphere<'_> {
         for (out, sum) in out.iter_mut().zip(&sums) {
             *out = total(sum) * weight;
         }
-        if !along.is_empty() {
-            for (out, sum) in out.iter_mut().zip(&along_sums) {
-                *out += total(sum);
-            }
+        for (out, sum) in out.iter_mut().zip(&along_sums) {
+            *out += total(sum);
         }
     }
 }
@@ -404,14 +406,13 @@ impl pulp::NullaryFnOnce for RefinedRow<'_, '_> {
                 points.clear();
                 crescent.samples(self.disc, (x, self.y), &mut points);
                 along.extend(points.chunks(LANES).map(|chunk| {
-                    let normals: Vec<Vec3> = chunk.iter().map(|(n, _)| *n).collect();
                     let mut weight = [0.0; LANES];
                     for (lane, (_, w)) in weight.iter_mut().zip(chunk) {
                         *lane = *w;
                     }
                     AlongCrescent {
                         light: crescent.light(),
-                        sample: PacketSample::of(&normals),
+                        sample: PacketSample::of(chunk.iter().map(|(n, _)| *n)),
                         weight: F32x8::new(weight),
                     }
                 }));
