@@ -1059,3 +1059,93 @@ proptest::proptest! {
         proptest::prop_assert!(elevation.abs() <= FRAC_PI_2 + 1e-6);
     }
 }
+
+/// A sphere lit along `direction`, seen by a camera with `up`, turned about
+/// `axis` (JSON arrays).
+fn oriented(direction: &str, up: &str, axis: &str) -> String {
+    format!(
+        r#"{{"name": "t", "frames": 1, "resolution": [8, 8],
+        "camera": {{"eye": [0, 0, 5], "target": [0, 0, 0], "up": {up}}},
+        "lights": [{{"keys": [{{"frame": 1, "direction": {direction}}}]}}],
+        "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo",
+                      "transform": {{"axis": {axis}, "angle": 30}}}}]}}"#
+    )
+}
+
+#[test]
+fn huge_and_tiny_vectors_are_directions_like_any_other() {
+    // Fault injection: past about 1.8e19 the length overflowed and below
+    // 1e-12 it was taken for zero, so these were refused as zero vectors.
+    let unit = parse(&oriented("[1, 0, 1]", "[0, 1, 0]", "[0, 0, 1]"), "u.json").unwrap();
+    for (direction, up, axis) in [
+        ("[1e-25, 0, 1e-25]", "[0, 1e-30, 0]", "[0, 0, 1e-20]"),
+        ("[3e30, 0, 3e30]", "[0, 2e25, 0]", "[0, 0, 1e38]"),
+        ("[1e-44, 0, 1e-44]", "[0, 1e-45, 0]", "[0, 0, 3e38]"),
+    ] {
+        let json = oriented(direction, up, axis);
+        let scene = parse(&json, "v.json").unwrap_or_else(|e| panic!("{direction}: {e}"));
+        let (basis, expected) = (scene.camera.basis(), unit.camera.basis());
+        for (got, want) in [
+            (basis.forward, expected.forward),
+            (basis.right, expected.right),
+            (basis.up, expected.up),
+            (
+                scene.lights[0].track.direction_at(1.0, &basis),
+                unit.lights[0].track.direction_at(1.0, &expected),
+            ),
+        ] {
+            assert!(
+                got.is_finite() && (got - want).length() < 1e-6,
+                "{direction}: {got} {want}"
+            );
+        }
+        assert_eq!(
+            format!("{:.5?}", scene.objects[0].shape),
+            format!("{:.5?}", unit.objects[0].shape),
+            "{axis}"
+        );
+    }
+    // Zero is still refused, named by its key.
+    let zero = parse(&oriented("[0, 0, 0]", "[0, 1, 0]", "[0, 0, 1]"), "z.json").unwrap_err();
+    let found = paths_and_messages(&zero);
+    assert_eq!(found.len(), 1, "{zero}");
+    assert_eq!(found[0].0, "lights[0].keys[0].direction");
+    assert!(found[0].1.contains("non-zero"), "{zero}");
+}
+
+#[test]
+fn a_scale_of_the_wrong_type_says_what_it_takes() {
+    // It said "data did not match any variant of untagged enum RawScale".
+    let json = oriented("[1, 0, 1]", "[0, 1, 0]", "[0, 0, 1]")
+        .replace(r#""angle": 30"#, r#""angle": 30, "scale": "big""#);
+    let error = parse(&json, "s.json").unwrap_err();
+    let found = paths_and_messages(&error);
+    assert_eq!(found.len(), 1, "{error}");
+    assert_eq!(found[0].0, "objects[0].transform.scale");
+    assert!(found[0].1.contains("a number or [x, y, z]"), "{error}");
+    assert!(!error.to_string().contains("Raw"), "{error}");
+}
+
+#[test]
+fn an_eye_too_close_or_too_far_for_f32_says_so() {
+    let camera = |eye: &str, target: &str| {
+        oriented("[1, 0, 1]", "[0, 1, 0]", "[0, 0, 1]").replace(
+            r#""eye": [0, 0, 5], "target": [0, 0, 0]"#,
+            &format!(r#""eye": {eye}, "target": {target}"#),
+        )
+    };
+    // 5 apart at 10⁸ from the origin, where f32's step is 8: it said
+    // "`eye` equals `target`".
+    let near = parse(&camera("[1e8, 0, 5]", "[1e8, 0, 0]"), "n.json").unwrap_err();
+    let found = paths_and_messages(&near);
+    assert_eq!(found[0].0, "camera.eye", "{near}");
+    assert!(found[0].1.contains("below f32's precision"), "{near}");
+    // Their difference overflowed to infinity and passed: a NaN basis.
+    let far = parse(&camera("[0, 0, 3e38]", "[0, 0, -3e38]"), "f.json").unwrap_err();
+    let found = paths_and_messages(&far);
+    assert_eq!(found[0].0, "camera.eye", "{far}");
+    assert!(found[0].1.contains("overflows"), "{far}");
+    // 10¹⁹ away, whose square overflows, is a view like any other.
+    let scene = parse(&camera("[0, 0, 1e19]", "[0, 0, 0]"), "ok.json").unwrap();
+    assert_eq!(scene.camera.basis().forward, -Vec3::Z);
+}

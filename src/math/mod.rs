@@ -2,10 +2,11 @@
 //! [`Real`] trait the reflection models are generic over (`f32`, `f64` and
 //! the SIMD packets [`F32x8`], [`F64x4`]), the packet [`F32x16`] of shadow
 //! rays, 3-vectors, the elementary functions the packets share bit for bit
-//! with the scalars, the SIMD level chosen at run time ([`simd`]), the
-//! polynomial root finder, the affine transforms of objects ([`transform`])
-//! and the repeatable hash [`mix`].
+//! with the scalars, the SIMD level chosen at run time ([`simd`]), unit
+//! vectors of vectors of any length, the polynomial root finder, the affine
+//! transforms of objects ([`transform`]) and the repeatable hash [`mix`].
 
+mod direction;
 mod elementary;
 mod hash;
 mod lanes;
@@ -15,6 +16,7 @@ pub mod simd;
 pub mod transform;
 mod vector;
 
+pub use direction::normalize_any_length;
 pub use hash::mix;
 pub use lanes::{F32x8, F32x16, F64x4, M32x8, M64x4};
 pub use real::{Real, Scalar};

@@ -39,6 +39,7 @@ pub use variants::{Compare, CompareRows, Difference, Variant};
 pub const DEFAULT_TIMELINE: &str = include_str!("../../sequences/default.json");
 
 use crate::brdf::{Material, ModelSpec};
+use crate::math::normalize_any_length;
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -180,10 +181,11 @@ pub struct Basis {
 }
 
 impl Camera {
-    /// f = normalize(target − eye), r = normalize(f × up), u = r × f.
+    /// f = normalize(target − eye), r = normalize(f × up), u = r × f, at
+    /// any length of `up` (a timeline may write it at any scale).
     pub fn basis(&self) -> Basis {
-        let forward = (self.target - self.eye).normalize();
-        let right = forward.cross(self.up).normalize();
+        let forward = normalize_any_length(self.target - self.eye);
+        let right = normalize_any_length(forward.cross(self.up));
         Basis {
             forward,
             right,

@@ -16,6 +16,7 @@ use super::raw::{
 };
 use super::{Camera, ExrPrecision, Output, Projection, Sampling, Scene, SpecularFilter, variants};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
+use crate::math::normalize_any_length;
 use checker::Checker;
 use glam::Vec3;
 use std::path::PathBuf;
@@ -251,14 +252,30 @@ fn camera(c: &mut Checker, raw: Option<&RawCamera>) -> Camera {
 /// Whether `eye` differs from `target` and `up` is not along the view.
 fn view_is_defined(c: &mut Checker, camera: &Camera) -> bool {
     let view = camera.target - camera.eye;
-    if view.length() <= 1e-6 * camera.eye.length().max(1.0) {
+    if view == Vec3::ZERO {
         let message = "`eye` equals `target`: the camera has no view direction";
         c.fail("camera.eye", message);
         return false;
     }
-    let sine = view
-        .normalize()
-        .cross(camera.up.normalize_or_zero())
+    if !view.is_finite() {
+        let message = "`eye` is too far from `target`: their distance overflows f32";
+        c.fail("camera.eye", message);
+        return false;
+    }
+    // f32 holds a point 10⁷ from the origin to about 1: closer than 10⁻⁶
+    // of that, eye and target are one point give or take rounding.
+    let distance = camera.eye.length().max(1.0);
+    if view.length() <= 1e-6 * distance {
+        let message = format!(
+            "`eye` is {} from `target` and {distance} from the origin: \
+             closer than 10⁻⁶ of that distance, below f32's precision there",
+            view.length()
+        );
+        c.fail("camera.eye", message);
+        return false;
+    }
+    let sine = normalize_any_length(view)
+        .cross(normalize_any_length(camera.up))
         .length();
     if sine < 1e-4 {
         let message = "`up` is zero or parallel to the view direction (target − eye)";

@@ -4,6 +4,7 @@
 use super::super::error::TimelineError;
 use super::super::load::nearest;
 use super::super::raw::RawVec3;
+use crate::math::normalize_any_length;
 use glam::Vec3;
 
 /// The errors found so far; each check records its error and returns a
@@ -92,8 +93,9 @@ impl<'a> Checker<'a> {
         Vec3::from_array(value)
     }
 
-    /// A non-zero vector made unit length; a vector already of unit length
-    /// (within 1e-6) is kept as it is, so that normalising twice changes nothing.
+    /// A non-zero vector made unit length, whatever its length; a vector
+    /// already of unit length (within 1e-6) is kept as it is, so that
+    /// normalising twice changes nothing.
     pub(crate) fn direction(&mut self, path: &str, value: Option<RawVec3>, default: Vec3) -> Vec3 {
         let vector = self.vector(path, value, default);
         let length = vector.length();
@@ -101,6 +103,8 @@ impl<'a> Checker<'a> {
             vector
         } else if length > 1e-12 && length.is_finite() {
             vector / length
+        } else if vector != Vec3::ZERO {
+            normalize_any_length(vector)
         } else {
             self.fail(path, "must be a non-zero vector");
             default
