@@ -10,6 +10,7 @@
 //! - Orientation: as the file winds its faces; the renderer shades meshes
 //!   from both sides, so open meshes and inconsistent windings are fine.
 
+use super::obj_faces::check_face_indices;
 use super::ray::{Hit, Ray, Segment};
 use super::triangle::{TriangleHit, Triangles};
 use crate::math::transform::{NormalMap, Transform};
@@ -52,6 +53,13 @@ impl Mesh {
     pub fn load(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
         let name = path.display().to_string();
         let bytes = crate::input::read_bounded(path, crate::input::OBJ_LIMIT, "an OBJ file")?;
+        // Text that is not UTF-8 is the parser's to refuse.
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            check_face_indices(text).map_err(|reason| MeshError::Obj {
+                path: name.clone(),
+                reason,
+            })?;
+        }
         let options = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
@@ -324,6 +332,52 @@ mod tests {
         assert!(no_faces.to_string().contains("no faces"), "{no_faces}");
         let bad_index = load("v 0 0 0\nf 1 2 3\n", &Transform::default()).unwrap_err();
         assert!(!bad_index.to_string().is_empty());
+    }
+
+    /// Found by fault injection: a normal or uv index 0 was taken by the
+    /// parser as no index, which dropped the file's normals for computed
+    /// ones without a word, and a relative index reaching back past the
+    /// first element panicked inside it.
+    #[test]
+    fn face_indices_that_refer_to_nothing_name_their_line() {
+        let triangle =
+            |face: &str| format!("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n{face}\n");
+        for (face, message) in [
+            ("f 1//1 2//0 3//1", "line 6: index 0"),
+            ("f 1/0 2/1 3/1", "line 6: index 0"),
+            ("f 0 2 3", "line 6: index 0"),
+            (
+                "f 1//1 2//-5 3//1",
+                "line 6: index -5 reaches back past the first of the 1 normal",
+            ),
+            (
+                "f 1/-2 2/1 3/1",
+                "line 6: index -2 reaches back past the first of the 1 uv",
+            ),
+            (
+                "f -4 -2 -1",
+                "line 6: index -4 reaches back past the first of the 3 vertices",
+            ),
+            (
+                "f 1//1 2//7 3//1",
+                "line 6: index 7, but the file has 1 normal",
+            ),
+            ("f 1/1 2/9 3/1", "line 6: index 9, but the file has 1 uv"),
+            ("f 1 2 4", "line 6: index 4, but the file has 3 vertices"),
+        ] {
+            let error = load(&triangle(face), &Transform::default()).unwrap_err();
+            assert!(matches!(error, MeshError::Obj { .. }), "{face}: {error}");
+            assert!(error.to_string().contains(message), "{face}: {error}");
+        }
+        // Relative indices and indices to elements given later are fine.
+        let mesh = load(&triangle("f -3/-1/-1 -2/1/1 -1/1/1"), &Transform::default()).unwrap();
+        assert_eq!(mesh.triangle_count(), 1);
+        let later = load(
+            "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+            &Transform::default(),
+        )
+        .unwrap();
+        assert_eq!(later.triangle_count(), 1);
     }
 
     /// Coordinates that are not finite were taken as they were, and their

@@ -9,6 +9,7 @@ mod camera;
 mod footprint;
 mod kernel;
 mod mesh;
+mod obj_faces;
 mod ray;
 pub(crate) mod sampling;
 mod shapes;
