@@ -67,13 +67,19 @@ impl Crescent {
         self.light
     }
 
+    /// The crescent's axes in the image plane: e1 towards the light, e2
+    /// across it (e1 turned a quarter anticlockwise).
+    fn axes(&self) -> ((f64, f64), (f64, f64)) {
+        (self.e1, (-self.e1.1, self.e1.0))
+    }
+
     /// The samples of pixel (x, y)'s integral along the crescent, each a
     /// unit normal and its weight, appended to `out`: Σ weight·f(normal)
     /// is the mean of f over the pixel's square, f taken as 0 off the
     /// crescent. None where the crescent misses the square.
     pub fn samples(&self, disc: &Disc, (x, y): (u32, u32), out: &mut Vec<(Vec3, f32)>) {
         let square = disc.square(x, y);
-        let (e1, e2) = (self.e1, (-self.e1.1, self.e1.0));
+        let (e1, e2) = self.axes();
         let mut breaks = Breaks::default();
         self.breaks(square, &mut breaks);
         let breaks = breaks.sorted();
@@ -132,7 +138,7 @@ impl Crescent {
     /// ignore those breaks miss or double the rise, a bias of a few per
     /// cent a pixel.
     fn breaks(&self, [u0, u1, v0, v1]: [f64; 4], breaks: &mut Breaks) {
-        let (e1, e2) = (self.e1, (-self.e1.1, self.e1.0));
+        let (e1, e2) = self.axes();
         // The square's corners in (p1, p2), in order round it.
         let corners = [(u0, v0), (u1, v0), (u1, v1), (u0, v1)]
             .map(|(u, v)| (u * e1.0 + v * e1.1, u * e2.0 + v * e2.1));
@@ -172,7 +178,7 @@ impl Crescent {
     /// points t·c·e1 + w·e2 (c = √(1 − w²)), lies in the square
     /// [u0, u1]×[v0, v1]; None where it is empty.
     fn clipped(&self, c: f64, w: f64, [u0, u1, v0, v1]: [f64; 4]) -> Option<(f64, f64)> {
-        let (e1, e2) = (self.e1, (-self.e1.1, self.e1.0));
+        let (e1, e2) = self.axes();
         let (mut t0, mut t1) = (self.a, 1f64);
         for (lo, hi, along, offset) in [(u0, u1, c * e1.0, w * e2.0), (v0, v1, c * e1.1, w * e2.1)]
         {
