@@ -294,6 +294,48 @@ fn merge_refuses_a_missing_shard_and_stray_shard_counts() {
     assert_verified(&out);
 }
 
+/// Found by fault injection: a shard manifest under another shard's name
+/// (shard 2's copied over shard 1's) merged into a manifest that lacked
+/// shard 1's frames, and shards that dealt the frames out in different
+/// ways merged as one render.
+#[test]
+fn merge_refuses_a_shard_manifest_under_another_name_or_mode() {
+    let work = tempfile::tempdir().unwrap();
+    let timeline = write_timeline(work.path(), "s", 4, "");
+    let out = work.path().join("out");
+    for shard in ["1/2", "2/2"] {
+        let output = render(&timeline, &out, &["--shard", shard]);
+        assert!(output.status.success(), "{}", stderr(&output));
+    }
+    let (one, two) = (
+        out.join("manifest.shard-1-of-2.json"),
+        out.join("manifest.shard-2-of-2.json"),
+    );
+    let kept = std::fs::read(&one).unwrap();
+    std::fs::copy(&two, &one).unwrap();
+    let merged = run(&["manifest", "merge", path(&out)]);
+    assert_fails(
+        &merged,
+        2,
+        &["manifest.shard-1-of-2.json", "records shard 2/2"],
+    );
+    assert!(!out.join("manifest.json").exists());
+    std::fs::write(&one, kept).unwrap();
+    let blocked = ["--shard", "2/2", "--shard-mode", "blocked"];
+    assert!(render(&timeline, &out, &blocked).status.success());
+    let merged = run(&["manifest", "merge", path(&out)]);
+    assert_fails(&merged, 2, &["interleaved", "blocked"]);
+    assert!(!out.join("manifest.json").exists());
+    assert!(
+        render(&timeline, &out, &["--shard", "2/2"])
+            .status
+            .success()
+    );
+    let merged = run(&["manifest", "merge", path(&out)]);
+    assert!(merged.status.success(), "{}", stderr(&merged));
+    assert_verified(&out);
+}
+
 /// A render finds the directory's manifest locked by another: it stops at
 /// once with exit 1 and says why, writing nothing; shards, with their own
 /// manifests, still render side by side.

@@ -284,6 +284,46 @@ pub fn merge_manifests(dir: &Path) -> Result<MergeReport> {
     Ok(report)
 }
 
+/// That the shard manifest at `path` records the shard (K, N) its name
+/// `named`, dealt out the same way as the shards before it (`mode`, the
+/// first one's): a manifest under another shard's name would leave that
+/// shard's frames out of the merge, and shards of two modes overlap.
+fn check_recorded_shard(
+    path: &Path,
+    (k, n): (u32, u32),
+    recorded: Option<&ShardEntry>,
+    mode: &mut Option<ShardMode>,
+) -> Result<()> {
+    let Some(entry) = recorded.filter(|e| (e.index, e.count) == (k, n)) else {
+        let what = recorded.map_or_else(
+            || "no shard".to_owned(),
+            |e| format!("shard {}/{}", e.index, e.count),
+        );
+        return Err(Error::Input(format!(
+            "{} records {what}, not the shard {k}/{n} its name says: keep each shard's \
+             manifest under its own name, or render shard {k}/{n} again",
+            path.display()
+        )));
+    };
+    let name = |mode: ShardMode| match mode {
+        ShardMode::Interleaved => "interleaved",
+        ShardMode::Blocked => "blocked",
+    };
+    match *mode {
+        Some(first) if first != entry.mode => Err(Error::Input(format!(
+            "{} dealt the frames out {} and the shards before it {}: render every shard \
+             with one --shard-mode",
+            path.display(),
+            name(entry.mode),
+            name(first)
+        ))),
+        _ => {
+            *mode = Some(entry.mode);
+            Ok(())
+        }
+    }
+}
+
 /// [`merge_manifests`] in one directory.
 fn merge_directory(dir: &Path) -> Result<MergeReport> {
     let target = dir.join("manifest.json");
@@ -305,6 +345,7 @@ fn merge_directory(dir: &Path) -> Result<MergeReport> {
     let (first_path, first) = &manifests[0];
     let mut frames: BTreeMap<u32, FrameEntry> = BTreeMap::new();
     let mut timings = Vec::new();
+    let mut mode = None;
     for (path, manifest) in &manifests {
         if manifest.timeline_hash != first.timeline_hash {
             return Err(Error::Input(format!(
@@ -313,6 +354,12 @@ fn merge_directory(dir: &Path) -> Result<MergeReport> {
                 first_path.display(),
                 path.display()
             )));
+        }
+        let named = path
+            .file_name()
+            .and_then(|n| shard_of_manifest(n.to_str()?));
+        if let Some(named) = named {
+            check_recorded_shard(path, named, manifest.shard.as_ref(), &mut mode)?;
         }
         for entry in &manifest.frames {
             // The render that made a frame has its timings; one that kept
