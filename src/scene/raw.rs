@@ -54,7 +54,7 @@
 //! | key | type | meaning | range | default |
 //! |---|---|---|---|---|
 //! | `type` | string | `orthographic` (the paper's eye at infinity) or `perspective` | | `orthographic` |
-//! | `eye` | vector | the eye position | ≠ `target` | [0, 0, 5] |
+//! | `eye` | vector | the eye position | ≠ `target`, farther from it than 10⁻⁶ of its distance from the origin | [0, 0, 5] |
 //! | `target` | vector | the point looked at | | [0, 0, 0] |
 //! | `up` | vector | the up direction | not parallel to `target − eye` | [0, 1, 0] |
 //! | `height` | number | orthographic only: height of the view, world units | > 0 | 2.5 |
