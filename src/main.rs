@@ -11,6 +11,7 @@ use cli::{
     BenchArgs, CheckArgs, Cli, Command, EvalArgs, LobeArgs, ManifestAction, MovieArgs, RenderArgs,
     TradeoffArgs, VerifyArgs, ViewArgs,
 };
+use hilight::brdf::ModelKind;
 use hilight::inspect::{eval, lobe, sweep};
 use hilight::scene::{self, Scene};
 use hilight::sequence::{install_interrupt_handlers, merge_manifests, render_sequence};
@@ -129,9 +130,17 @@ fn plan(scene: &Scene) -> Result<hilight::plan::SequencePlan> {
 }
 
 fn run_eval(args: &EvalArgs) -> Result<()> {
-    let report = eval::evaluate(&args.request()?)?;
-    if report.opposite {
-        eprintln!("note: L and E are opposite, so H is undefined: the specular term is 0");
+    let request = args.request()?;
+    let report = eval::evaluate(&request)?;
+    // Lambert has no specular term, and Phong's R·E needs no H.
+    let note = match request.spec.kind {
+        _ if !report.opposite => None,
+        ModelKind::Lambert => None,
+        ModelKind::Phong => Some("no normal sees both above its surface"),
+        ModelKind::BlinnPhong | ModelKind::TorranceSparrow => Some("so H is undefined"),
+    };
+    if let Some(why) = note {
+        eprintln!("note: L and E are opposite, {why}: the specular term is 0");
     }
     outln!("{}", report.to_json()?)?;
     Ok(())

@@ -133,6 +133,38 @@ fn opposite_light_and_eye_are_a_finite_zero() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("opposite"));
 }
 
+/// The note on L = −E said "H is undefined" for every model, Lambert's
+/// (with no specular term) and Phong's (whose R·E needs no H) too.
+#[test]
+fn the_note_on_opposite_light_and_eye_fits_the_model() {
+    for (model, note) in [
+        ("lambert", None),
+        ("phong", Some("no normal sees both above its surface")),
+        ("blinn-phong", Some("so H is undefined")),
+        ("torrance-sparrow", Some("so H is undefined")),
+    ] {
+        let args = [
+            "eval",
+            "--model",
+            model,
+            "--light",
+            "1,0,0.5",
+            "--eye",
+            "-1,0,-0.5",
+        ];
+        let out = hilight(&args);
+        assert!(out.status.success(), "{model}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        match note {
+            None => assert!(stderr.is_empty(), "{model}: {stderr}"),
+            Some(note) => assert!(stderr.contains(note), "{model}: {stderr}"),
+        }
+        if model == "phong" {
+            assert!(!stderr.contains('H'), "{stderr}");
+        }
+    }
+}
+
 #[test]
 fn zero_vectors_exit_2_naming_the_vector() {
     for name in ["normal", "light", "eye"] {

@@ -66,8 +66,9 @@ pub enum Command {
     /// The numbers are the f32 results, each written as the shortest decimal
     /// that reads back to it: 0.36 + 0.6 is 0.96000004 in f32.
     /// The vectors need not be unit length; a zero vector is an error (exit 2).
-    /// L = −E leaves H undefined: the specular term (and d, g, f) is then 0 by
-    /// definition, with a note on stderr.
+    /// At L = −E no normal sees both above its surface, and H is undefined:
+    /// the specular term (and d, g, f) is then 0, with a note on stderr for
+    /// the models that have one.
     Eval(EvalArgs),
     /// Sample the light reflected in the plane of incidence (the paper's
     /// Figures 5 and 6) as CSV and/or a polar plot.
