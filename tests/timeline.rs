@@ -1122,7 +1122,7 @@ fn a_scale_of_the_wrong_type_says_what_it_takes() {
     let found = paths_and_messages(&error);
     assert_eq!(found.len(), 1, "{error}");
     assert_eq!(found[0].0, "objects[0].transform.scale");
-    assert!(found[0].1.contains("a number or [x, y, z]"), "{error}");
+    assert_eq!(found[0].1, "expected a number or [x, y, z]", "{error}");
     assert!(!error.to_string().contains("Raw"), "{error}");
 }
 

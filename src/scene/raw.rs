@@ -397,7 +397,7 @@ pub struct RawTransform {
 
 /// `scale`: one factor or one per axis.
 #[derive(Debug, Deserialize)]
-#[serde(untagged, expecting = "a number or [x, y, z]")]
+#[serde(untagged, expecting = "expected a number or [x, y, z]")]
 pub enum RawScale {
     /// The same on every axis.
     Uniform(f32),
