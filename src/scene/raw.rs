@@ -78,7 +78,9 @@
 //! | `material` | string or object | a preset name (`aluminum`, `mgo`) or a Material object | | required |
 //!
 //! A mesh is shaded with its file's smooth normals (computed, area-weighted,
-//! when it has none) and uvs (or each triangle's barycentrics); a bezier
+//! when it has none) and uvs (or each triangle's barycentrics). Its faces
+//! give normals, and uvs, at every corner or at none, all faces alike: a
+//! file that mixes them is refused, naming the line. A bezier
 //! object by its exact patches (point, normal and uv of the surface itself).
 //! Both are seen from either side.
 //!

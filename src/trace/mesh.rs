@@ -10,7 +10,7 @@
 //! - Orientation: as the file winds its faces; the renderer shades meshes
 //!   from both sides, so open meshes and inconsistent windings are fine.
 
-use super::obj_faces::check_face_indices;
+use super::obj_faces::check_faces;
 use super::ray::{Hit, Ray, Segment};
 use super::triangle::{TriangleHit, Triangles};
 use crate::math::transform::{NormalMap, Transform};
@@ -55,7 +55,7 @@ impl Mesh {
         let bytes = crate::input::read_bounded(path, crate::input::OBJ_LIMIT, "an OBJ file")?;
         // Text that is not UTF-8 is the parser's to refuse.
         if let Ok(text) = std::str::from_utf8(&bytes) {
-            check_face_indices(text).map_err(|reason| MeshError::Obj {
+            check_faces(text).map_err(|reason| MeshError::Obj {
                 path: name.clone(),
                 reason,
             })?;
@@ -378,6 +378,53 @@ mod tests {
         )
         .unwrap();
         assert_eq!(later.triangle_count(), 1);
+    }
+
+    /// A face giving normals (or uvs) at some corners only, or none where
+    /// another face gives them, made the loader compute every normal (or
+    /// drop every uv) without a word, the file's own lost.
+    #[test]
+    fn faces_that_give_normals_or_uvs_unlike_the_others_name_their_line() {
+        let faces =
+            |faces: &str| format!("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0.6 0.8\n{faces}\n");
+        for (text, message) in [
+            (
+                faces("f 1//1 2 3"),
+                "line 6: the face gives 1 normal for its 3 corners",
+            ),
+            (
+                faces("f 1/1 2/1 3"),
+                "line 6: the face gives 2 uvs for its 3 corners",
+            ),
+            (
+                faces("f 1//1 2//1 3//1\nf 1 2 3"),
+                "line 7: the face gives no normals, but the face on line 6 does",
+            ),
+            (
+                faces("f 1 2 3\nf 1/1/1 2/1/1 3/1/1"),
+                "line 6: the face gives no uvs, but the face on line 7 does",
+            ),
+            (
+                faces("o a\nf 1//1 2//1 3//1\no b\nf 3 2 1"),
+                "line 9: the face gives no normals, but the face on line 7 does",
+            ),
+        ] {
+            let error = load(&text, &Transform::default()).unwrap_err();
+            assert!(matches!(error, MeshError::Obj { .. }), "{text}: {error}");
+            assert!(error.to_string().contains(message), "{text}: {error}");
+        }
+        // Every face with its normals and uvs keeps the file's.
+        let mesh = load(&faces("f 1/1/1 2/1/1 3/1/1"), &Transform::default()).unwrap();
+        let ray = Ray {
+            origin: Vec3::new(0.2, 0.2, 1.0),
+            dir: -Vec3::Z,
+        };
+        let hit = mesh.intersect(&ray, 0.0, f32::INFINITY).unwrap();
+        assert!(
+            (hit.normal - Vec3::new(0.0, 0.6, 0.8)).length() < 1e-6,
+            "{:?}",
+            hit.normal
+        );
     }
 
     /// Coordinates that are not finite were taken as they were, and their
