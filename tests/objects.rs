@@ -352,3 +352,55 @@ fn files_are_found_next_to_the_timeline() {
         "{stderr}"
     );
 }
+
+/// A sphere over a plane, everything (camera included) scaled by `k`, then
+/// moved `x` along the x axis.
+fn sphere_over_plane(k: f64, x: f64) -> Scene {
+    let json = format!(
+        r#"{{"name": "scaled", "frames": 1, "resolution": [64, 64], "samples": 1,
+  "camera": {{"type": "orthographic", "eye": [{x}, {e1}, {e2}], "target": [{x}, 0, 0], "height": {h}}},
+  "objects": [{{"type": "sphere", "center": [{x}, 0, 0], "radius": {k}, "material": "mgo"}},
+              {{"type": "plane", "point": [{x}, {p}, 0], "normal": [0, 1, 0], "material": "mgo"}}],
+  "lights": [{{"keys": [{{"frame": 1, "azimuth": 30, "elevation": 50}}]}}],
+  "models": ["lambert"], "output": {{"png": true, "exr": false}}}}"#,
+        e1 = 2.5 * k,
+        e2 = 5.0 * k,
+        h = 4.4 * k,
+        p = -1.2 * k,
+    );
+    scene::parse(&json, "scaled.json").unwrap()
+}
+
+/// Shadow rays started 1e-4 (or 1e-4 · |P| past 1) off the surface
+/// whatever the scene's size: a scene a ten-thousandth of a unit across
+/// lost most of its shadows, and one 10⁵ from the origin all its cast
+/// shadows (they started 10 units off). Scaled down, or moved away, a
+/// scene's frame is its frame at full size, at the origin, to within what
+/// f32 resolves there.
+#[test]
+fn a_scene_scaled_down_or_moved_away_keeps_its_shadows() {
+    let (_, full) = render(&sphere_over_plane(1.0, 0.0));
+    let shadowed = |color: &[glam::Vec3]| color.iter().filter(|c| c.x < 0.06).count();
+    // The plane under the sphere, lit by the ambient alone.
+    assert!(shadowed(&full) > 100, "{} shadowed pixels", shadowed(&full));
+    // 10⁵ from the origin, f32 resolves 0.008: the sphere's outline
+    // moves by a pixel here and there (64 pixels span 4.4).
+    for (k, x, share) in [
+        (1e-2, 0.0, 0.005),
+        (1e-4, 0.0, 0.005),
+        (1e-6, 0.0, 0.005),
+        (1.0, 1e5, 0.01),
+    ] {
+        let (_, small) = render(&sphere_over_plane(k, x));
+        let differ = (full.iter().zip(&small))
+            .filter(|(a, b)| (**a - **b).abs().max_element() > 0.01)
+            .count();
+        assert!(
+            differ as f64 <= share * full.len() as f64,
+            "scale {k}, at {x}: {differ} of {} pixels differ; {} shadowed, {} at full size",
+            full.len(),
+            shadowed(&small),
+            shadowed(&full)
+        );
+    }
+}

@@ -16,7 +16,7 @@ pub mod simd;
 pub mod transform;
 mod vector;
 
-pub use direction::normalize_any_length;
+pub use direction::{length_any_size, normalize_any_length};
 pub use hash::mix;
 pub use lanes::{F32x8, F32x16, F64x4, M32x8, M64x4};
 pub use real::{Real, Scalar};

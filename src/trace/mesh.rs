@@ -10,6 +10,7 @@
 //! - Orientation: as the file winds its faces; the renderer shades meshes
 //!   from both sides, so open meshes and inconsistent windings are fine.
 
+use super::bvh::Aabb;
 use super::obj_faces::check_faces;
 use super::ray::{Hit, Ray, Segment};
 use super::triangle::{TriangleHit, Triangles};
@@ -98,6 +99,11 @@ impl Mesh {
             uvs,
         }
         .into_mesh(transform)
+    }
+
+    /// The box around every triangle.
+    pub fn bounds(&self) -> Aabb {
+        self.triangles.bounds()
     }
 
     /// How many triangles.

@@ -2,7 +2,7 @@
 //! queries. (Scenes here have a handful of quadrics; a list is faster than
 //! any hierarchy at that size.)
 
-use super::bvh::PACKET;
+use super::bvh::{Aabb, PACKET};
 use super::ray::{Hit, Ray, Segment};
 use super::shapes::Shape;
 use crate::math::simd::Level;
@@ -32,6 +32,13 @@ impl World {
     #[inline]
     pub fn shape(&self, object: usize) -> &Shape {
         &self.shapes[object]
+    }
+
+    /// The length of the diagonal of a box around every shape but the
+    /// planes (∞ where there are only planes): the size of the scene.
+    pub fn size(&self) -> f32 {
+        let bounds = (self.shapes.iter().filter_map(Shape::bounds)).reduce(Aabb::union);
+        bounds.map_or(f32::INFINITY, |b| (b.max - b.min).length())
     }
 
     /// The nearest hit with t in (t_min, ∞).

@@ -8,6 +8,7 @@ use crate::brdf::{
     Geometry, HalfVector, LobeTerms, Real, Scalar, Shader, SpecularLobe, Vector3,
     filtered_specular, lambert,
 };
+use crate::math::length_any_size;
 use crate::plan::{FrameLight, FramePlan};
 use crate::scene::SpecularFilter;
 use crate::trace::footprint::normal_variance;
@@ -17,9 +18,26 @@ use crate::trace::texture::textured_lobe;
 use crate::trace::world::WorldHit;
 use glam::Vec3;
 
-/// Shadow rays start this far (relative to the hit's distance from the
-/// origin, at least 1) along the normal, off the surface they leave.
-const SHADOW_OFFSET: f32 = 1e-4;
+/// How far along the normal a shadow ray from `point` starts off the
+/// surface it leaves, in a scene of `size` ([`World::size`]): 10⁻⁴ of the
+/// point's distance from the origin, kept within 10⁻⁴ of the scene's size
+/// (and of 1, where the scene is larger), and at least 16 of f32's steps at
+/// the point. So a scene a thousandth of a unit across keeps its shadows
+/// as at full size (a fixed 10⁻⁴ was a tenth of it), one 10⁵ from the
+/// origin keeps its own (10⁻⁴ · |P| was 10 units), and the rounding of
+/// the hit point never puts the ray's start inside the surface. Where the
+/// scene is at least 1 across and the point within its size of the
+/// origin, as in every shipped sequence, this is 10⁻⁴ · max(|P|, 1).
+///
+/// [`World::size`]: crate::trace::world::World::size
+pub(super) fn shadow_offset(point: Vec3, size: f32) -> f32 {
+    // A scene of one point (or a size that is not a number) has no size.
+    let size = if size > 0.0 { size } else { f32::MIN_POSITIVE };
+    let distance = length_any_size(point);
+    let relative = 1e-4 * distance.clamp(size.min(1.0), size);
+    // f32's step at a coordinate of at most `distance` is at most 2⁻²³ of it.
+    relative.max(distance * 2f32.powi(-19))
+}
 
 /// The answers of [`Renderer::shadows`], taken in order as shading casts
 /// the same rays.
@@ -272,15 +290,9 @@ impl Renderer<'_> {
             None => (light.direction, f32::INFINITY, light.radiance),
             Some(position) => {
                 let to_light = position - point;
-                let distance = to_light.length();
                 // Past about 1.8e19 the squares overflow f32, and ∞ would
-                // make the direction 0: the same length, of the vector scaled.
-                let distance = if distance.is_finite() {
-                    distance
-                } else {
-                    let scale = to_light.abs().max_element();
-                    (to_light / scale).length() * scale
-                };
+                // make the direction 0.
+                let distance = length_any_size(to_light);
                 // Inverse-square falloff, 1 at the light's distance from the target.
                 let falloff = (light.distance / distance).powi(2);
                 (to_light / distance, distance, light.radiance * falloff)
@@ -290,7 +302,7 @@ impl Renderer<'_> {
             return None;
         }
         if self.plan.shadows.is_some() {
-            let offset = SHADOW_OFFSET * point.length().max(1.0);
+            let offset = shadow_offset(point, self.scene_size);
             let shadow = Ray {
                 origin: point + offset * n,
                 dir: l,
@@ -351,4 +363,67 @@ pub(super) fn filtered_reflected<R: Real>(
 ) -> Vector3<R> {
     let s = filtered_specular(&lobe, geometry, terms, f, sigma2);
     shader.reflected(lambert(geometry.n_dot_l), s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shadow_offset;
+    use glam::Vec3;
+
+    /// The offset at a distance `d` from the origin along x.
+    fn at(d: f32, size: f32) -> f32 {
+        shadow_offset(Vec3::new(d, 0.0, 0.0), size)
+    }
+
+    #[test]
+    fn the_shadow_offset_of_a_unit_scene_is_what_it_always_was() {
+        // 10⁻⁴ · max(|P|, 1), to the bit, within the scene's size of the
+        // origin; only planes (no size) keep it at every distance.
+        for (d, size) in [
+            (0.0, 2.4),
+            (0.5, 2.4),
+            (1.0, 2.4),
+            (2.0, 2.4),
+            (50.0, f32::INFINITY),
+        ] {
+            assert_eq!(at(d, size), 1e-4 * d.max(1.0), "|P| {d}, size {size}");
+        }
+        // A diagonal point: the length is the distance.
+        let p = Vec3::new(1.2, -0.7, 0.4);
+        assert_eq!(shadow_offset(p, 3.0), 1e-4 * p.length());
+    }
+
+    #[test]
+    fn the_shadow_offset_follows_a_small_or_far_scene() {
+        // A scene 2e-6 across at the origin: 10⁻⁴ of its size, not 10⁻⁴.
+        assert_eq!(at(1e-6, 2e-6), 1e-4 * 2e-6);
+        assert_eq!(at(0.0, 2e-6), 1e-4 * 2e-6);
+        // 10⁵ from the origin, 2.4 across: 16 steps of f32 there (2⁻¹⁹ ·
+        // 10⁵ = 0.19), not 10 units.
+        assert_eq!(at(1e5, 2.4), 1e5 * 2f32.powi(-19));
+        // A thousandth across, 1 from the origin: 16 steps at 1.
+        assert_eq!(at(1.0, 1e-3), 2f32.powi(-19));
+        // No size, or a size that is not a number: still positive.
+        for size in [0.0, f32::NAN] {
+            assert!(at(1.0, size) > 0.0 && at(0.0, size) > 0.0, "size {size}");
+        }
+    }
+
+    #[test]
+    fn the_shadow_ray_starts_off_the_surface_at_every_distance() {
+        // The start moves by at least 8 of f32's steps along the normal,
+        // from 10⁻³⁰ to 10³⁰ from the origin, whatever the scene's size.
+        for e in -30..=30 {
+            let d = 10f32.powi(e);
+            for size in [1e-6, 1.0, 1e6, f32::INFINITY] {
+                let offset = at(d, size);
+                let start = d + offset;
+                let step = d.next_up() - d;
+                assert!(
+                    offset.is_finite() && start - d >= 8.0 * step,
+                    "|P| {d}, size {size}"
+                );
+            }
+        }
+    }
 }

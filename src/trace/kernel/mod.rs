@@ -51,6 +51,9 @@ pub struct Renderer<'s> {
     visibility: Option<Visibility>,
     /// The pixels an adaptive render refined, over the frames.
     refined: AtomicU64,
+    /// The scene's size ([`World::size`]), which shadow rays' offsets are
+    /// relative to ([`general::shadow_offset`]).
+    scene_size: f32,
 }
 
 impl<'s> Renderer<'s> {
@@ -59,12 +62,14 @@ impl<'s> Renderer<'s> {
     /// the visibility, trace it (the one-time trace of a sequence).
     pub fn new(scene: &'s Scene, built: &Built, plan: SequencePlan) -> Renderer<'s> {
         let cached = matches!(plan.visibility, plan::Visibility::Cached { .. });
+        let world = World::new(built.shapes().to_vec());
         let mut renderer = Renderer {
+            scene_size: world.size(),
             two_sided: scene.objects.iter().map(|o| o.shape.two_sided()).collect(),
             textures: (0..scene.objects.len())
                 .map(|object| built.texture(object).cloned())
                 .collect(),
-            world: World::new(built.shapes().to_vec()),
+            world,
             rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
             scene,
             plan,

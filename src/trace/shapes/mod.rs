@@ -25,6 +25,7 @@ pub use sphere::{sphere_candidate, sphere_roots};
 use torus::{TorusFrame, intersect_torus, torus_candidate};
 
 use super::bezier::PatchSurface;
+use super::bvh::Aabb;
 use super::mesh::Mesh;
 use super::ray::{Hit, Ray, Segment};
 
@@ -96,6 +97,27 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// A box around the shape (for a torus, around its outer sphere), or
+    /// None for the plane, which has none.
+    pub fn bounds(&self) -> Option<Aabb> {
+        let around = |center: Vec3, radius: f32| Aabb {
+            min: center - Vec3::splat(radius),
+            max: center + Vec3::splat(radius),
+        };
+        match *self {
+            Shape::Sphere { center, radius } => Some(around(center, radius)),
+            Shape::Plane { .. } => None,
+            Shape::Torus {
+                center,
+                major_radius,
+                minor_radius,
+                ..
+            } => Some(around(center, major_radius + minor_radius)),
+            Shape::Mesh { ref mesh } => Some(mesh.bounds()),
+            Shape::Bezier { ref surface } => Some(surface.bounds()),
+        }
+    }
+
     /// Nearest hit with t in (t_min, t_max), or None.
     pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
         match *self {
