@@ -73,6 +73,13 @@ pub const REFINE_TOLERANCE: f32 = 0.05;
 /// (docs/sampling.md).
 pub const REFINE_TURN_COS: f32 = 0.97;
 
+/// An adaptive render refines every pixel of an object whose image (the
+/// box around it, projected) is narrower than this many pixels along x or
+/// along y, whatever the centres see: the centres are a pixel apart, and
+/// a sphere whose image is up to √2 pixels across, or a thin one a pixel
+/// wide, can lie between them unseen (docs/sampling.md).
+pub const NARROW_PIXELS: f64 = 2.0;
+
 /// The most memory the trace-once cache may take: 256 MiB, the size of a
 /// frame in flight's framebuffers at 2048² with 4 models (200 MB), so that
 /// caching at most doubles a render's memory (two frames are in flight on
@@ -360,7 +367,9 @@ impl SequencePlan {
                          and a lit pixel it crosses gets {PARTIAL_SAMPLES} samples"
                     ),
                     _ => format!(
-                        ", or whose normal turns from a neighbour's by more than {:.0}°",
+                        ", or whose normal turns from a neighbour's by more than {:.0}°; and \
+                         every pixel of an object whose image is narrower than {NARROW_PIXELS} \
+                         pixels",
                         REFINE_TURN_COS.acos().to_degrees()
                     ),
                 };

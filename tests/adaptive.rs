@@ -429,3 +429,50 @@ fn a_lit_lip_narrower_than_a_pixel_is_refined_where_the_centres_miss_it() {
         .collect();
     assert!(missed.len() <= 8, "{} missed: {missed:?}", missed.len());
 }
+
+/// A sphere of `radius` at `center` seen by a perspective camera 5 from
+/// the origin (view height 3.64 there, 32 pixels: 0.114 a pixel), with
+/// `objects` beside it, lit brightly enough that leaving it out is an
+/// error of more than 0.1.
+fn small_sphere(samples: &str, (center, radius): ([f32; 3], f32), objects: &str) -> Scene {
+    let json = format!(
+        r#"{{
+        "name": "small", "frames": 1, "resolution": [32, 32], "ambient": 0.05 {samples},
+        "camera": {{"type": "perspective", "eye": [0, 0, 5], "target": [0, 0, 0], "fov_deg": 40}},
+        "objects": [{{"type": "sphere", "center": {center:?}, "radius": {radius}, "material": "mgo"}} {objects}],
+        "lights": [{{"type": "directional", "intensity": 3, "keys": [{{"frame": 1, "azimuth": 20, "elevation": 30}}]}}],
+        "models": ["lambert"]
+    }}"#
+    );
+    scene::parse(&json, "small.json").unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn an_object_between_the_centres_is_refined_and_seen() {
+    // The image's centre is a corner of 4 pixels, whose centres are 0.08
+    // from it at the origin's distance: a sphere of radius 0.07 there is
+    // between them. Adaptive sampling left it out (no centre sees it, so
+    // no neighbour differs); the pixels of an object whose image is
+    // narrower than 2 pixels are refined whatever their centres see.
+    let alone = ([0.0, 0.0, 0.0], 0.07);
+    // Between 4 centres 1 in front of the origin (0.091 a pixel there),
+    // before a wall that every centre sees: the same.
+    let corner = 2.0 * 0.022_748 * 4.0;
+    let before_a_wall = ([corner, -corner, 1.0], 0.05);
+    let wall = r#", {"type": "sphere", "center": [0, 0, -60], "radius": 50, "material": "mgo"}"#;
+    for (sphere, objects) in [(alone, ""), (before_a_wall, wall)] {
+        let scene = small_sphere("", sphere, objects);
+        let plan = SequencePlan::new(&scene).unwrap();
+        assert_eq!(plan.kernel, Kernel::General);
+        let adaptive = render(&scene, plan);
+        let worst = worst_errors(&adaptive, &reference(&scene))[0];
+        assert!(worst <= 0.1, "{sphere:?}: off the reference by {worst}");
+        // Its pixels alone are refined: its image's box is 2 by 2 pixels
+        // or less, each side widened to whole pixels.
+        let refined = refined_pixels(&scene);
+        assert!(
+            !refined.is_empty() && refined.len() <= 9,
+            "{sphere:?}: refined {refined:?}"
+        );
+    }
+}

@@ -2,7 +2,7 @@
 
 use super::ray::Ray;
 use crate::scene::{Basis, Camera, Projection};
-use glam::Vec3;
+use glam::{DVec2, Vec3};
 
 /// Generates the primary ray through any point of the image.
 #[derive(Clone, Copy, Debug)]
@@ -54,6 +54,30 @@ impl RayGenerator {
         }
     }
 
+    /// Where `point` appears in the image, in pixels (x rightwards, y
+    /// downwards, as [`RayGenerator::ray`] takes them), in f64: the inverse
+    /// of `ray`. None for a point a perspective camera does not see in
+    /// front of it (at or behind the plane of its eye).
+    pub fn image_position(&self, point: Vec3, width: u32, height: u32) -> Option<DVec2> {
+        let v = point.as_dvec3() - self.origin.as_dvec3();
+        let along = |axis: Vec3| v.dot(axis.as_dvec3());
+        let (mut x, mut y) = (along(self.basis.right), along(self.basis.up));
+        if !self.orthographic {
+            let depth = along(self.basis.forward);
+            // NaN (a point not finite) is not in front either.
+            if depth.is_nan() || depth <= 0.0 {
+                return None;
+            }
+            (x, y) = (x / depth, y / depth);
+        }
+        let half_height = f64::from(self.half_height);
+        let half_width = half_height * f64::from(self.aspect);
+        Some(DVec2::new(
+            (x / (2.0 * half_width) + 0.5) * f64::from(width),
+            (0.5 - y / (2.0 * half_height)) * f64::from(height),
+        ))
+    }
+
     /// How the ray through (px, py) changes per pixel along x and along y
     /// (its ray differentials, Igehy 1999): an orthographic ray's origin
     /// moves and its direction stays, a perspective ray's direction turns.
@@ -87,4 +111,59 @@ pub struct RayDifferentials {
     pub origin: [Vec3; 2],
     /// ∂dir/∂x and ∂dir/∂y.
     pub dir: [Vec3; 2],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene;
+
+    /// The camera of a timeline with `camera` (JSON) at 64×48.
+    fn generator(camera: &str) -> RayGenerator {
+        let json = format!(
+            r#"{{"name": "c", "frames": 1, "resolution": [64, 48], "camera": {camera},
+            "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}],
+            "lights": [{{"keys": [{{"frame": 1, "azimuth": 0}}]}}]}}"#
+        );
+        let scene = scene::parse(&json, "c.json").unwrap();
+        RayGenerator::new(&scene.camera, 64, 48)
+    }
+
+    #[test]
+    fn a_point_on_a_pixel_s_ray_appears_at_that_pixel() {
+        for camera in [
+            r#"{"type": "perspective", "eye": [1, 2, 5], "target": [0, 0, 0], "fov_deg": 40}"#,
+            r#"{"type": "orthographic", "eye": [1, 2, 5], "target": [0, 0, 0], "height": 3}"#,
+        ] {
+            let rays = generator(camera);
+            for (px, py) in [(0.0, 0.0), (31.5, 17.25), (64.0, 48.0), (3.0, 40.0)] {
+                let ray = rays.ray(px, py, 64, 48);
+                for t in [0.5, 4.0, 30.0] {
+                    let at = rays
+                        .image_position(ray.origin + t * ray.dir, 64, 48)
+                        .unwrap();
+                    let off = (at - DVec2::new(px.into(), py.into())).length();
+                    assert!(
+                        off < 1e-4,
+                        "{camera}: ({px}, {py}) at t {t} appears at {at}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_perspective_camera_sees_nothing_behind_its_eye() {
+        let rays = generator(r#"{"type": "perspective", "eye": [0, 0, 5], "target": [0, 0, 0]}"#);
+        assert!(
+            rays.image_position(Vec3::new(0.0, 0.0, 6.0), 64, 48)
+                .is_none()
+        );
+        assert!(
+            rays.image_position(Vec3::new(3.0, 0.0, 5.0), 64, 48)
+                .is_none()
+        );
+        let centre = rays.image_position(Vec3::ZERO, 64, 48).unwrap();
+        assert_eq!(centre, DVec2::new(32.0, 24.0));
+    }
 }

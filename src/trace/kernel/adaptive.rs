@@ -168,7 +168,17 @@ impl Renderer<'_> {
             "bands that do not cover the frame"
         );
         let exact = disc.is_some();
-        let refine = refined_pixels(&rows, models, exact);
+        let mut refine = refined_pixels(&rows, models, exact);
+        if !exact {
+            // The sphere's exact coverage sees it at any size.
+            for (refine, narrow) in refine.iter_mut().zip(&self.narrow) {
+                if !narrow.is_empty() {
+                    refine.extend(narrow);
+                    refine.sort_unstable();
+                    refine.dedup();
+                }
+            }
+        }
 
         let sphere = match self.plan.kernel {
             Kernel::OrthographicSphere { center, radius } => {
@@ -216,9 +226,14 @@ impl Renderer<'_> {
                 // rows are: the frames traced every time, shaded one sample
                 // at a time, are what the cached frames are tested against.
                 let lanes = kept.is_some() && self.shades_in_lanes();
+                let narrow = &self.narrow[y as usize];
                 for &x in pixels {
                     let out = &mut color[x as usize * models..][..models];
-                    let known = consensus(&rows, (x, y));
+                    let known = match narrow.binary_search(&x) {
+                        // The centres around saw something else.
+                        Ok(_) => Consensus::NONE,
+                        Err(_) => consensus(&rows, (x, y)),
+                    };
                     coverage[x as usize] = match self.plan.kernel {
                         Kernel::GeneralF64 => {
                             self.refined::<f64>(frame, (x, y), (kept, known), false, out)

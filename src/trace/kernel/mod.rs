@@ -14,6 +14,7 @@ mod crescent;
 mod decision;
 mod general;
 mod lit;
+mod narrow;
 mod packet;
 mod visibility;
 
@@ -54,6 +55,9 @@ pub struct Renderer<'s> {
     /// The scene's size ([`World::size`]), which shadow rays' offsets are
     /// relative to ([`general::shadow_offset`]).
     scene_size: f32,
+    /// Each row's pixels of objects whose image is narrow, which an
+    /// adaptive render refines ([`narrow`]).
+    narrow: Vec<Vec<u32>>,
 }
 
 impl<'s> Renderer<'s> {
@@ -63,14 +67,20 @@ impl<'s> Renderer<'s> {
     pub fn new(scene: &'s Scene, built: &Built, plan: SequencePlan) -> Renderer<'s> {
         let cached = matches!(plan.visibility, plan::Visibility::Cached { .. });
         let world = World::new(built.shapes().to_vec());
+        let rays = RayGenerator::new(&scene.camera, scene.width, scene.height);
         let mut renderer = Renderer {
             scene_size: world.size(),
+            narrow: narrow::narrow_object_pixels(
+                built.shapes(),
+                &rays,
+                (scene.width, scene.height),
+            ),
             two_sided: scene.objects.iter().map(|o| o.shape.two_sided()).collect(),
             textures: (0..scene.objects.len())
                 .map(|object| built.texture(object).cloned())
                 .collect(),
             world,
-            rays: RayGenerator::new(&scene.camera, scene.width, scene.height),
+            rays,
             scene,
             plan,
             level: Level::current(),

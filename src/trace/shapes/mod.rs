@@ -97,22 +97,29 @@ pub enum Shape {
 }
 
 impl Shape {
-    /// A box around the shape (for a torus, around its outer sphere), or
-    /// None for the plane, which has none.
+    /// The box around the shape, or None for the plane, which has none.
     pub fn bounds(&self) -> Option<Aabb> {
-        let around = |center: Vec3, radius: f32| Aabb {
-            min: center - Vec3::splat(radius),
-            max: center + Vec3::splat(radius),
+        let around = |center: Vec3, half: Vec3| Aabb {
+            min: center - half,
+            max: center + half,
         };
         match *self {
-            Shape::Sphere { center, radius } => Some(around(center, radius)),
+            Shape::Sphere { center, radius } => Some(around(center, Vec3::splat(radius))),
             Shape::Plane { .. } => None,
+            // The core circle reaches √(1 − aᵢ²) of its radius along axis
+            // i, and the tube its radius further every way.
             Shape::Torus {
                 center,
+                axis,
                 major_radius,
                 minor_radius,
-                ..
-            } => Some(around(center, major_radius + minor_radius)),
+            } => {
+                let reach = (Vec3::ONE - axis * axis).max(Vec3::ZERO).powf(0.5);
+                Some(around(
+                    center,
+                    major_radius * reach + Vec3::splat(minor_radius),
+                ))
+            }
             Shape::Mesh { ref mesh } => Some(mesh.bounds()),
             Shape::Bezier { ref surface } => Some(surface.bounds()),
         }
