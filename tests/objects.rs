@@ -404,3 +404,43 @@ fn a_scene_scaled_down_or_moved_away_keeps_its_shadows() {
         );
     }
 }
+
+/// A unit sphere (alone, or with a torus before it: `objects`), seen by an
+/// orthographic camera from `eye`, at `samples`.
+fn seen_from(eye: [f64; 3], samples: &str, objects: &str) -> Scene {
+    let json = format!(
+        r#"{{"name": "far", "frames": 1, "resolution": [64, 64] {samples},
+  "camera": {{"type": "orthographic", "eye": {eye:?}, "target": [0, 0, 0], "height": 2.5}},
+  "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "aluminum"}} {objects}],
+  "lights": [{{"keys": [{{"frame": 1, "azimuth": 60, "elevation": 20}}]}}],
+  "models": ["lambert", "torrance-sparrow"], "output": {{"png": true, "exr": false}}}}"#
+    );
+    scene::parse(&json, "far.json").unwrap()
+}
+
+/// An orthographic camera's rays started at its eye: past about 10⁷ from
+/// the target f32 could not place them a pixel apart (off by 0.026 at
+/// 10¹⁵; at 10¹⁹ a flat half disc). Where the eye is, along its line of
+/// sight, does not change what an orthographic camera sees.
+#[test]
+fn an_orthographic_eye_at_any_distance_sees_the_same_frame() {
+    let torus = r#", {"type": "torus", "center": [0.5, 0.5, 1.2], "axis": [1, 0, 0],
+        "major_radius": 0.4, "minor_radius": 0.1, "material": "mgo"}"#;
+    for (samples, objects) in [("", ""), (r#", "samples": 4"#, ""), ("", torus)] {
+        for direction in [[0.0, 0.0, 1.0], [0.3, 0.5, 0.8]] {
+            let at = |d: f64| direction.map(|c| c * d);
+            let (near_alpha, near) = render(&seen_from(at(5.0), samples, objects));
+            for d in [1e4, 1e7, 1e15, 1e19, 1e30] {
+                let (alpha, color) = render(&seen_from(at(d), samples, objects));
+                let off = (color.iter().zip(&near))
+                    .map(|(a, b)| (*a - *b).abs().max_element())
+                    .chain(alpha.iter().zip(&near_alpha).map(|(a, b)| (a - b).abs()))
+                    .fold(0.0, f32::max);
+                assert!(
+                    off < 1e-3,
+                    "{samples:?} {objects:?} from {direction:?} at {d}: off by {off}"
+                );
+            }
+        }
+    }
+}

@@ -16,7 +16,7 @@ use super::raw::{
 };
 use super::{Camera, ExrPrecision, Output, Projection, Sampling, Scene, SpecularFilter, variants};
 use crate::brdf::{Distribution, FresnelKind, ModelKind, ModelSpec};
-use crate::math::normalize_any_length;
+use crate::math::{length_any_size, normalize_any_length};
 use checker::Checker;
 use glam::Vec3;
 use std::path::PathBuf;
@@ -264,12 +264,14 @@ fn view_is_defined(c: &mut Checker, camera: &Camera) -> bool {
     }
     // f32 holds a point 10⁷ from the origin to about 1: closer than 10⁻⁶
     // of that, eye and target are one point give or take rounding.
-    let distance = camera.eye.length().max(1.0);
-    if view.length() <= 1e-6 * distance {
+    // Lengths past about 1.8e19 overflow as squares: an eye 1e20 away was
+    // refused as "inf from `target`".
+    let distance = length_any_size(camera.eye).max(1.0);
+    let apart = length_any_size(view);
+    if apart <= 1e-6 * distance {
         let message = format!(
-            "`eye` is {} from `target` and {distance} from the origin: \
-             closer than 10⁻⁶ of that distance, below f32's precision there",
-            view.length()
+            "`eye` is {apart} from `target` and {distance} from the origin: \
+             closer than 10⁻⁶ of that distance, below f32's precision there"
         );
         c.fail("camera.eye", message);
         return false;

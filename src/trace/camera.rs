@@ -1,5 +1,6 @@
 //! Camera rays.
 
+use super::bvh::Aabb;
 use super::ray::Ray;
 use crate::scene::{Basis, Camera, Projection};
 use glam::{DVec2, Vec3};
@@ -17,19 +18,36 @@ pub struct RayGenerator {
 }
 
 impl RayGenerator {
-    /// The generator for `camera` and an image of `width`×`height`.
-    pub fn new(camera: &Camera, width: u32, height: u32) -> RayGenerator {
-        let (half_height, orthographic) = match camera.projection {
-            Projection::Orthographic { height } => (0.5 * height, true),
-            Projection::Perspective { fov_deg } => ((0.5 * fov_deg).to_radians().tan(), false),
+    /// The generator for `camera` and an image of `width`×`height`, of a
+    /// scene inside `bounds` (None where it has no bounds: a plane).
+    pub fn new(camera: &Camera, width: u32, height: u32, bounds: Option<Aabb>) -> RayGenerator {
+        let basis = camera.basis();
+        let (half_height, origin) = match camera.projection {
+            Projection::Orthographic { height: view } => {
+                let pixel = view / height as f32;
+                let start = bounds.and_then(|b| near_start(camera, basis, pixel, &b));
+                (0.5 * view, start)
+            }
+            Projection::Perspective { fov_deg } => ((0.5 * fov_deg).to_radians().tan(), None),
         };
         RayGenerator {
-            origin: camera.eye,
-            basis: camera.basis(),
+            origin: origin.unwrap_or(camera.eye),
+            basis,
             half_height,
             aspect: width as f32 / height as f32,
-            orthographic,
+            orthographic: matches!(camera.projection, Projection::Orthographic { .. }),
         }
+    }
+
+    /// Where the rays start (through the image's centre): the eye, or the
+    /// point an orthographic camera's rays start from instead.
+    pub fn origin(&self) -> Vec3 {
+        self.origin
+    }
+
+    /// The camera's basis.
+    pub fn basis(&self) -> Basis {
+        self.basis
     }
 
     /// The ray through image position (px, py) in pixels, y downwards: pixel
@@ -104,6 +122,45 @@ impl RayGenerator {
     }
 }
 
+/// Where an orthographic camera's rays start instead of its eye, if they
+/// must: where f32's step at the eye is more than a thousandth of a
+/// `pixel`, rays started there could not be placed a pixel apart (past
+/// about 10⁷ from the origin for a 512-pixel view 2 across; at 10¹⁹ every
+/// ray started from one point). They start then on the line of sight,
+/// just before the nearest of the scene's `bounds`, which an orthographic
+/// view may do without changing what it sees: its rays are parallel, and
+/// nothing lies between there and the eye. None where the eye is near
+/// enough, or is no farther than that point.
+fn near_start(camera: &Camera, basis: Basis, pixel: f32, bounds: &Aabb) -> Option<Vec3> {
+    let largest = camera.eye.abs().max_element();
+    if largest.next_up() - largest <= 1e-3 * pixel {
+        return None;
+    }
+    let (target, back) = (camera.target.as_dvec3(), -basis.forward.as_dvec3());
+    let corners = (0..8).map(|i: u32| {
+        let pick = |bit: u32, lo: f32, hi: f32| if i >> bit & 1 == 0 { lo } else { hi };
+        let (lo, hi) = (bounds.min, bounds.max);
+        Vec3::new(
+            pick(0, lo.x, hi.x),
+            pick(1, lo.y, hi.y),
+            pick(2, lo.z, hi.z),
+        )
+        .as_dvec3()
+    });
+    let nearest = corners
+        .map(|c| (c - target).dot(back))
+        .fold(f64::NEG_INFINITY, f64::max);
+    // A step back past the box, a thousandth of its size.
+    let margin = 1e-3
+        * (bounds.max - bounds.min)
+            .as_dvec3()
+            .length()
+            .max(f64::from(pixel));
+    let start = nearest + margin;
+    let eye = (camera.eye.as_dvec3() - target).dot(back);
+    (start.is_finite() && start < eye).then(|| (target + back * start).as_vec3())
+}
+
 /// The change of a camera ray per pixel along x and along y.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RayDifferentials {
@@ -118,15 +175,20 @@ mod tests {
     use super::*;
     use crate::scene;
 
-    /// The camera of a timeline with `camera` (JSON) at 64×48.
+    /// The camera of a timeline with `camera` (JSON) at 64×48, of a scene
+    /// without bounds.
     fn generator(camera: &str) -> RayGenerator {
+        RayGenerator::new(&camera_of(camera), 64, 48, None)
+    }
+
+    /// The camera of a timeline with `camera` (JSON).
+    fn camera_of(camera: &str) -> Camera {
         let json = format!(
             r#"{{"name": "c", "frames": 1, "resolution": [64, 48], "camera": {camera},
             "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}}],
             "lights": [{{"keys": [{{"frame": 1, "azimuth": 0}}]}}]}}"#
         );
-        let scene = scene::parse(&json, "c.json").unwrap();
-        RayGenerator::new(&scene.camera, 64, 48)
+        scene::parse(&json, "c.json").unwrap().camera
     }
 
     #[test]
@@ -149,6 +211,37 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn a_far_orthographic_eye_s_rays_start_just_before_the_scene() {
+        let unit = Aabb {
+            min: Vec3::splat(-1.0),
+            max: Vec3::ONE,
+        };
+        let camera = |z: f32| {
+            let json = format!(
+                r#"{{"type": "orthographic", "eye": [0, 0, {z}], "target": [0, 0, 0], "height": 2.5}}"#
+            );
+            let scene = generator(&json);
+            (
+                scene,
+                RayGenerator::new(&camera_of(&json), 64, 48, Some(unit)),
+            )
+        };
+        // Near enough (every shipped timeline's camera), or no bounds: the eye.
+        for z in [5.0, 50.0] {
+            assert_eq!(camera(z).1.origin(), Vec3::new(0.0, 0.0, z));
+        }
+        assert_eq!(camera(1e15).0.origin(), Vec3::new(0.0, 0.0, 1e15));
+        // Far: a thousandth of the box's size before its nearest corner.
+        for z in [1e7, 1e15, 1e30] {
+            let start = camera(z).1.origin();
+            assert!(
+                (start - Vec3::new(0.0, 0.0, 1.0 + 2e-3 * 3f32.sqrt())).length() < 1e-6,
+                "{z}: {start}"
+            );
         }
     }
 

@@ -256,7 +256,7 @@ impl Renderer<'_> {
             return None;
         };
         let size = (self.scene.width, self.scene.height);
-        Some(Disc::new(&self.scene.camera, height, size, center, radius))
+        Some(Disc::new(&self.rays, height, size, center, radius))
     }
 
     /// The first pass over `band`: each pixel's centre, what it hit written

@@ -3,7 +3,8 @@
 //! is closed form. An adaptive render takes it as the pixel's alpha, so that
 //! a silhouette pixel needs samples only for its shading, not its coverage.
 
-use crate::scene::{Basis, Camera};
+use crate::scene::Basis;
+use crate::trace::camera::RayGenerator;
 use glam::Vec3;
 
 /// The sphere's silhouette in pixel units: pixel (i, j) is the square
@@ -19,18 +20,20 @@ pub(super) struct Disc {
 
 impl Disc {
     /// The silhouette of the sphere at `center` of `radius` seen by the
-    /// orthographic `camera` of `view_height` world units, in an image of
-    /// `width`×`height` pixels.
+    /// orthographic camera of `rays`, `view_height` world units, in an
+    /// image of `width`×`height` pixels.
     pub fn new(
-        camera: &Camera,
+        rays: &RayGenerator,
         view_height: f32,
         (width, height): (u32, u32),
         center: Vec3,
         radius: f32,
     ) -> Disc {
-        let basis = camera.basis();
+        let basis = rays.basis();
         let pixel = f64::from(view_height) / f64::from(height);
-        let offset = center - camera.eye;
+        // From where the rays start, which for an eye far away is not the
+        // eye: the rays' own image plane.
+        let offset = center - rays.origin();
         Disc {
             cx: 0.5 * f64::from(width) + f64::from(offset.dot(basis.right)) / pixel,
             cy: 0.5 * f64::from(height) - f64::from(offset.dot(basis.up)) / pixel,
@@ -190,7 +193,7 @@ mod tests {
     use super::*;
 
     fn disc(cx: f64, cy: f64, radius: f64) -> Disc {
-        let camera = Camera {
+        let camera = crate::scene::Camera {
             projection: crate::scene::Projection::Orthographic { height: 2.0 },
             eye: Vec3::new(0.0, 0.0, 5.0),
             target: Vec3::ZERO,

@@ -252,7 +252,8 @@ mod tests {
             up: Vec3::Y,
         };
         let height = size as f32 / radius;
-        Disc::new(&camera, height, (size, size), Vec3::ZERO, 1.0)
+        let rays = crate::trace::camera::RayGenerator::new(&camera, size, size, None);
+        Disc::new(&rays, height, (size, size), Vec3::ZERO, 1.0)
     }
 
     /// The direction of azimuth and elevation in degrees, azimuth 0
