@@ -256,7 +256,8 @@ impl PatchSurface {
                 points: p.points.map(|row| row.map(|q| matrix.transform_point3(q))),
             })
             .collect();
-        let diagonal = bounds(&patches).length();
+        let hull = control_box(&patches);
+        let diagonal = (hull.max - hull.min).as_dvec3().length();
         let tolerance = CHORD_TOLERANCE * diagonal.max(f64::MIN_POSITIVE);
         let cells = (GRID_RANGE.0..GRID_RANGE.1)
             .find(|&n| patches.iter().all(|p| p.chord_error(n) <= tolerance))
@@ -295,9 +296,10 @@ impl PatchSurface {
         self.triangles.len()
     }
 
-    /// The box around the tessellation.
+    /// The box of every control point, which holds the surface (the convex
+    /// hull property); the tessellation's may leave out a chord's bulge.
     pub fn bounds(&self) -> Aabb {
-        self.triangles.bounds()
+        control_box(&self.patches)
     }
 
     /// Nearest hit with t in (t_min, t_max): the patch's point, normal and
@@ -434,13 +436,12 @@ struct Refined {
 }
 
 /// The box of every control point (the convex hull property: it holds the surface).
-fn bounds(patches: &[Patch]) -> DVec3 {
+fn control_box(patches: &[Patch]) -> Aabb {
     let points: Vec<Vec3> = patches
         .iter()
         .flat_map(|p| p.points.iter().flatten().map(|q| q.as_vec3()))
         .collect();
-    let b = Aabb::of(&points);
-    (b.max - b.min).as_dvec3()
+    Aabb::of(&points)
 }
 
 /// The flat normal of a facet's patch corners (where the patch has none).
