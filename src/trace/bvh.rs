@@ -73,6 +73,19 @@ impl Aabb {
     pub fn centroid(self) -> Vec3 {
         0.5 * (self.min + self.max)
     }
+
+    /// The eight corners.
+    pub fn corners(self) -> [Vec3; 8] {
+        let (lo, hi) = (self.min, self.max);
+        std::array::from_fn(|i| {
+            let pick = |bit: usize, lo: f32, hi: f32| if i >> bit & 1 == 0 { lo } else { hi };
+            Vec3::new(
+                pick(0, lo.x, hi.x),
+                pick(1, lo.y, hi.y),
+                pick(2, lo.z, hi.z),
+            )
+        })
+    }
 }
 
 /// A node's box in 16-byte lanes, so that its slab test is a few SIMD

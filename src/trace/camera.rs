@@ -137,17 +137,9 @@ fn near_start(camera: &Camera, basis: Basis, pixel: f32, bounds: &Aabb) -> Optio
         return None;
     }
     let (target, back) = (camera.target.as_dvec3(), -basis.forward.as_dvec3());
-    let corners = (0..8).map(|i: u32| {
-        let pick = |bit: u32, lo: f32, hi: f32| if i >> bit & 1 == 0 { lo } else { hi };
-        let (lo, hi) = (bounds.min, bounds.max);
-        Vec3::new(
-            pick(0, lo.x, hi.x),
-            pick(1, lo.y, hi.y),
-            pick(2, lo.z, hi.z),
-        )
-        .as_dvec3()
-    });
+    let corners = bounds.corners().map(Vec3::as_dvec3);
     let nearest = corners
+        .into_iter()
         .map(|c| (c - target).dot(back))
         .fold(f64::NEG_INFINITY, f64::max);
     // A step back past the box, a thousandth of its size.

@@ -15,7 +15,7 @@ use crate::plan::NARROW_PIXELS;
 use crate::trace::bvh::Aabb;
 use crate::trace::camera::RayGenerator;
 use crate::trace::shapes::Shape;
-use glam::{DVec2, Vec3};
+use glam::DVec2;
 
 /// For each row of a `width` × `height` frame, in order, the pixels that
 /// an object among `shapes` with a narrow image may cover.
@@ -61,16 +61,7 @@ fn image_box(
     rays: &RayGenerator,
     (width, height): (u32, u32),
 ) -> Option<(DVec2, DVec2)> {
-    let mut corners = (0..8).map(|i: u32| {
-        let pick = |bit: u32, lo: f32, hi: f32| if i >> bit & 1 == 0 { lo } else { hi };
-        let (lo, hi) = (bounds.min, bounds.max);
-        Vec3::new(
-            pick(0, lo.x, hi.x),
-            pick(1, lo.y, hi.y),
-            pick(2, lo.z, hi.z),
-        )
-    });
-    corners.try_fold(
+    bounds.corners().into_iter().try_fold(
         (DVec2::INFINITY, DVec2::NEG_INFINITY),
         |(min, max), corner| {
             let at = rays.image_position(corner, width, height)?;
@@ -83,6 +74,7 @@ fn image_box(
 mod tests {
     use super::*;
     use crate::scene;
+    use glam::Vec3;
 
     /// The rays of a perspective camera 5 from the origin, 32×32.
     fn rays() -> RayGenerator {
