@@ -61,10 +61,10 @@
 //! | `fov_deg` | number | perspective only: vertical field of view, degrees | (0, 180) | 40 |
 //!
 //! An orthographic eye may be as far as f32 goes (the paper's eye at
-//! infinity, say at [0, 0, 1e30]): where it is too far for rays to start
-//! from it a pixel apart, they start on its line of sight just before the
-//! scene, which shows the same view. (A scene with a plane has no near
-//! side, and its rays start at the eye.)
+//! infinity, say at [0, 0, 1e30]): where f32 could not place rays started
+//! at it to a thousandth of a pixel, they start on its line of sight just
+//! before the scene, which shows the same view. (A scene with a plane has
+//! no near side, and its rays start at the eye.)
 //!
 //! ## Objects
 //!

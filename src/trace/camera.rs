@@ -124,9 +124,10 @@ impl RayGenerator {
 
 /// Where an orthographic camera's rays start instead of its eye, if they
 /// must: where f32's step at the eye is more than a thousandth of a
-/// `pixel`, rays started there could not be placed a pixel apart (past
-/// about 10⁷ from the origin for a 512-pixel view 2 across; at 10¹⁹ every
-/// ray started from one point). They start then on the line of sight,
+/// `pixel`, rays started there are placed no closer than that (past about
+/// 33 from the origin for a 512-pixel view 2 across; the frame changes
+/// visibly past about 10⁷, and at 10¹⁹ every ray starts from one point).
+/// They start then on the line of sight,
 /// just before the nearest of the scene's `bounds`, which an orthographic
 /// view may do without changing what it sees: its rays are parallel, and
 /// nothing lies between there and the eye. None where the eye is near
@@ -216,9 +217,9 @@ mod tests {
             let json = format!(
                 r#"{{"type": "orthographic", "eye": [0, 0, {z}], "target": [0, 0, 0], "height": 2.5}}"#
             );
-            let scene = generator(&json);
+            let unbounded = generator(&json);
             (
-                scene,
+                unbounded,
                 RayGenerator::new(&camera_of(&json), 64, 48, Some(unit)),
             )
         };

@@ -20,9 +20,9 @@ use glam::Vec3;
 
 /// How far along the normal a shadow ray from `point` starts off the
 /// surface it leaves, in a scene of `size` ([`World::size`]): 10⁻⁴ of the
-/// point's distance from the origin, kept within 10⁻⁴ of the scene's size
-/// (and of 1, where the scene is larger), and at least 16 of f32's steps at
-/// the point. So a scene a thousandth of a unit across keeps its shadows
+/// point's distance from the origin, but at least 10⁻⁴ of the lesser of 1
+/// and the scene's size, at most 10⁻⁴ of the scene's size, and at least
+/// 16 of f32's steps at the point. So a scene a thousandth of a unit across keeps its shadows
 /// as at full size (a fixed 10⁻⁴ was a tenth of it), one 10⁵ from the
 /// origin keeps its own (10⁻⁴ · |P| was 10 units), and the rounding of
 /// the hit point never puts the ray's start inside the surface. Where the
