@@ -405,8 +405,8 @@ fn a_scene_scaled_down_or_moved_away_keeps_its_shadows() {
     }
 }
 
-/// A unit sphere (alone, or with a torus before it: `objects`), seen by an
-/// orthographic camera from `eye`, at `samples`.
+/// A unit sphere (alone, or with a torus before it or a plane under it:
+/// `objects`), seen by an orthographic camera from `eye`, at `samples`.
 fn seen_from(eye: [f64; 3], samples: &str, objects: &str) -> Scene {
     let json = format!(
         r#"{{"name": "far", "frames": 1, "resolution": [64, 64] {samples},
@@ -426,7 +426,14 @@ fn seen_from(eye: [f64; 3], samples: &str, objects: &str) -> Scene {
 fn an_orthographic_eye_at_any_distance_sees_the_same_frame() {
     let torus = r#", {"type": "torus", "center": [0.5, 0.5, 1.2], "axis": [1, 0, 0],
         "major_radius": 0.4, "minor_radius": 0.1, "material": "mgo"}"#;
-    for (samples, objects) in [("", ""), (r#", "samples": 4"#, ""), ("", torus)] {
+    let plane =
+        r#", {"type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0], "material": "mgo"}"#;
+    for (samples, objects) in [
+        ("", ""),
+        (r#", "samples": 4"#, ""),
+        ("", torus),
+        ("", plane),
+    ] {
         for direction in [[0.0, 0.0, 1.0], [0.3, 0.5, 0.8]] {
             let at = |d: f64| direction.map(|c| c * d);
             let (near_alpha, near) = render(&seen_from(at(5.0), samples, objects));

@@ -63,8 +63,9 @@
 //! An orthographic eye may be as far as f32 goes (the paper's eye at
 //! infinity, say at [0, 0, 1e30]): where f32 could not place rays started
 //! at it to a thousandth of a pixel, they start on its line of sight just
-//! before the scene, which shows the same view. (A scene with a plane has
-//! no near side, and its rays start at the eye.)
+//! before the scene, which shows the same view. (Where a plane nearly along
+//! the line of sight reaches behind the eye within the view, they start at
+//! the eye.)
 //!
 //! ## Objects
 //!

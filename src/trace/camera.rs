@@ -2,6 +2,7 @@
 
 use super::bvh::Aabb;
 use super::ray::Ray;
+use super::shapes::Shape;
 use crate::scene::{Basis, Camera, Projection};
 use glam::{DVec2, Vec3};
 
@@ -19,13 +20,14 @@ pub struct RayGenerator {
 
 impl RayGenerator {
     /// The generator for `camera` and an image of `width`×`height`, of a
-    /// scene inside `bounds` (None where it has no bounds: a plane).
-    pub fn new(camera: &Camera, width: u32, height: u32, bounds: Option<Aabb>) -> RayGenerator {
+    /// scene of `shapes`.
+    pub fn new(camera: &Camera, width: u32, height: u32, shapes: &[Shape]) -> RayGenerator {
         let basis = camera.basis();
+        let aspect = width as f32 / height as f32;
         let (half_height, origin) = match camera.projection {
             Projection::Orthographic { height: view } => {
-                let pixel = view / height as f32;
-                let start = bounds.and_then(|b| near_start(camera, basis, pixel, &b));
+                let half = (0.5 * view * aspect, 0.5 * view);
+                let start = near_start(camera, basis, (half, view / height as f32), shapes);
                 (0.5 * view, start)
             }
             Projection::Perspective { fov_deg } => ((0.5 * fov_deg).to_radians().tan(), None),
@@ -34,7 +36,7 @@ impl RayGenerator {
             origin: origin.unwrap_or(camera.eye),
             basis,
             half_height,
-            aspect: width as f32 / height as f32,
+            aspect,
             orthographic: matches!(camera.projection, Projection::Orthographic { .. }),
         }
     }
@@ -127,29 +129,57 @@ impl RayGenerator {
 /// `pixel`, rays started there are placed no closer than that (past about
 /// 33 from the origin for a 512-pixel view 2 across; the frame changes
 /// visibly past about 10⁷, and at 10¹⁹ every ray starts from one point).
-/// They start then on the line of sight,
-/// just before the nearest of the scene's `bounds`, which an orthographic
-/// view may do without changing what it sees: its rays are parallel, and
-/// nothing lies between there and the eye. None where the eye is near
-/// enough, or is no farther than that point.
-fn near_start(camera: &Camera, basis: Basis, pixel: f32, bounds: &Aabb) -> Option<Vec3> {
+/// They start then on the line of sight, just before the nearest point of
+/// `shapes` within the view (whose half extents are `half`), which an
+/// orthographic view may do without changing what it sees: its rays are
+/// parallel, and nothing lies between there and the eye. None where the
+/// eye is near enough, or no farther than that point, or where a plane
+/// reaches behind the eye within the view.
+fn near_start(
+    camera: &Camera,
+    basis: Basis,
+    (half, pixel): ((f32, f32), f32),
+    shapes: &[Shape],
+) -> Option<Vec3> {
     let largest = camera.eye.abs().max_element();
     if largest.next_up() - largest <= 1e-3 * pixel {
         return None;
     }
-    let (target, back) = (camera.target.as_dvec3(), -basis.forward.as_dvec3());
-    let corners = bounds.corners().map(Vec3::as_dvec3);
-    let nearest = corners
-        .into_iter()
-        .map(|c| (c - target).dot(back))
-        .fold(f64::NEG_INFINITY, f64::max);
-    // A step back past the box, a thousandth of its size.
-    let margin = 1e-3
-        * (bounds.max - bounds.min)
-            .as_dvec3()
-            .length()
-            .max(f64::from(pixel));
-    let start = nearest + margin;
+    // Distances are taken along the line of sight back from the target
+    // (the eye's is `eye`), in f64 and without the eye's own large
+    // coordinates, which are what f32 cannot add a pixel to.
+    let target = camera.target.as_dvec3();
+    let [right, up, back] = [basis.right, basis.up, -basis.forward].map(Vec3::as_dvec3);
+    let view = [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]
+        .map(|(x, y)| (x * f64::from(half.0), y * f64::from(half.1)));
+    let along = |shape: &Shape| -> f64 {
+        if let Some(bounds) = shape.bounds() {
+            return (bounds.corners().into_iter())
+                .map(|c| (c.as_dvec3() - target).dot(back))
+                .fold(f64::NEG_INFINITY, f64::max);
+        }
+        let &Shape::Plane { point, normal } = shape else {
+            return f64::INFINITY;
+        };
+        // Where the ray through (x, y) meets the plane; along the view that
+        // is linear in (x, y), so greatest at a corner. A plane along the
+        // line of sight is met by no ray.
+        let n = normal.as_dvec3();
+        if back.dot(n) == 0.0 {
+            return f64::NEG_INFINITY;
+        }
+        let height = (point.as_dvec3() - target).dot(n);
+        let meets = |(x, y): (f64, f64)| (height - x * right.dot(n) - y * up.dot(n)) / back.dot(n);
+        view.map(meets)
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let nearest = shapes.iter().map(along).fold(f64::NEG_INFINITY, f64::max);
+    let size = (shapes.iter().filter_map(Shape::bounds).reduce(Aabb::union))
+        .map_or(0.0, |b| (b.max - b.min).as_dvec3().length());
+    // A step back past the nearest point, a thousandth of the scene's size
+    // or of the view's height, the greater.
+    let start = nearest + 1e-3 * size.max(f64::from(2.0 * half.1));
     let eye = (camera.eye.as_dvec3() - target).dot(back);
     (start.is_finite() && start < eye).then(|| (target + back * start).as_vec3())
 }
@@ -171,7 +201,7 @@ mod tests {
     /// The camera of a timeline with `camera` (JSON) at 64×48, of a scene
     /// without bounds.
     fn generator(camera: &str) -> RayGenerator {
-        RayGenerator::new(&camera_of(camera), 64, 48, None)
+        RayGenerator::new(&camera_of(camera), 64, 48, &[])
     }
 
     /// The camera of a timeline with `camera` (JSON).
@@ -209,10 +239,10 @@ mod tests {
 
     #[test]
     fn a_far_orthographic_eye_s_rays_start_just_before_the_scene() {
-        let unit = Aabb {
-            min: Vec3::splat(-1.0),
-            max: Vec3::ONE,
-        };
+        let unit = [Shape::Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+        }];
         let camera = |z: f32| {
             let json = format!(
                 r#"{{"type": "orthographic", "eye": [0, 0, {z}], "target": [0, 0, 0], "height": 2.5}}"#
@@ -220,7 +250,7 @@ mod tests {
             let unbounded = generator(&json);
             (
                 unbounded,
-                RayGenerator::new(&camera_of(&json), 64, 48, Some(unit)),
+                RayGenerator::new(&camera_of(&json), 64, 48, &unit),
             )
         };
         // Near enough (every shipped timeline's camera), or no bounds: the eye.
@@ -228,6 +258,17 @@ mod tests {
             assert_eq!(camera(z).1.origin(), Vec3::new(0.0, 0.0, z));
         }
         assert_eq!(camera(1e15).0.origin(), Vec3::new(0.0, 0.0, 1e15));
+        // A plane nearly along the line of sight reaches behind an eye
+        // 10⁷ away at the view's bottom edge (10⁻⁷ of a turn away: met 1.25
+        // · 10⁷ back from the target there): the eye, then.
+        let tilted = Shape::Plane {
+            point: Vec3::ZERO,
+            normal: Vec3::new(0.0, 1.0, 1e-7).normalize(),
+        };
+        let json =
+            r#"{"type": "orthographic", "eye": [0, 0, 1e7], "target": [0, 0, 0], "height": 2.5}"#;
+        let rays = RayGenerator::new(&camera_of(json), 64, 48, &[unit[0].clone(), tilted]);
+        assert_eq!(rays.origin(), Vec3::new(0.0, 0.0, 1e7));
         // Far: a thousandth of the box's size before its nearest corner.
         for z in [1e7, 1e15, 1e30] {
             let start = camera(z).1.origin();

@@ -41,12 +41,6 @@ impl World {
         bounds.map_or(f32::INFINITY, |b| (b.max - b.min).length())
     }
 
-    /// The box around every shape, or None where a plane has none.
-    pub fn bounds(&self) -> Option<Aabb> {
-        let boxes: Option<Vec<Aabb>> = self.shapes.iter().map(Shape::bounds).collect();
-        boxes?.into_iter().reduce(Aabb::union)
-    }
-
     /// The nearest hit with t in (t_min, ∞).
     #[inline]
     pub fn nearest(&self, ray: &Ray, t_min: f32) -> Option<WorldHit> {

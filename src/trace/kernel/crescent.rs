@@ -252,7 +252,7 @@ mod tests {
             up: Vec3::Y,
         };
         let height = size as f32 / radius;
-        let rays = crate::trace::camera::RayGenerator::new(&camera, size, size, None);
+        let rays = crate::trace::camera::RayGenerator::new(&camera, size, size, &[]);
         Disc::new(&rays, height, (size, size), Vec3::ZERO, 1.0)
     }
 

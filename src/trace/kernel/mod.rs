@@ -67,7 +67,7 @@ impl<'s> Renderer<'s> {
     pub fn new(scene: &'s Scene, built: &Built, plan: SequencePlan) -> Renderer<'s> {
         let cached = matches!(plan.visibility, plan::Visibility::Cached { .. });
         let world = World::new(built.shapes().to_vec());
-        let rays = RayGenerator::new(&scene.camera, scene.width, scene.height, world.bounds());
+        let rays = RayGenerator::new(&scene.camera, scene.width, scene.height, built.shapes());
         let mut renderer = Renderer {
             scene_size: world.size(),
             narrow: narrow::narrow_object_pixels(

@@ -83,7 +83,7 @@ mod tests {
             "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "mgo"}],
             "lights": [{"keys": [{"frame": 1, "azimuth": 0}]}]}"#;
         let scene = scene::parse(json, "n.json").unwrap();
-        RayGenerator::new(&scene.camera, 32, 32, None)
+        RayGenerator::new(&scene.camera, 32, 32, &[])
     }
 
     fn sphere(center: Vec3, radius: f32) -> Shape {
