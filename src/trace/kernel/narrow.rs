@@ -29,7 +29,9 @@ pub(super) fn narrow_object_pixels(
         let Some((min, max)) = image_box(&bounds, rays, (width, height)) else {
             continue;
         };
-        let narrow = (max - min).min_element() < NARROW_PIXELS;
+        if (max - min).min_element() >= NARROW_PIXELS {
+            continue;
+        }
         // The pixels the box touches, within the frame.
         let pixels = |lo: f64, hi: f64, size: u32| {
             let last = f64::from(size) - 1.0;
@@ -40,10 +42,8 @@ pub(super) fn narrow_object_pixels(
         else {
             continue;
         };
-        if narrow {
-            for row in &mut rows[ys.0 as usize..=ys.1 as usize] {
-                row.extend(xs.0..=xs.1);
-            }
+        for row in &mut rows[ys.0 as usize..=ys.1 as usize] {
+            row.extend(xs.0..=xs.1);
         }
     }
     for row in &mut rows {
